@@ -1,0 +1,30 @@
+#include "mesh.hpp"
+
+namespace softvs {
+
+std::string validate(const Mesh& mesh) {
+    const std::size_t n = mesh.vertex_count();
+    auto stream = [&](std::size_t size, const char* name) -> std::string {
+        if (size != 0 && size != n)
+            return std::string(name) + " has " + std::to_string(size) + " elements but POSITION has " +
+                   std::to_string(n);
+        return {};
+    };
+    for (std::string e : {stream(mesh.normals.size(), "NORMAL"), stream(mesh.colors.size(), "COLOR0"),
+                          stream(mesh.texcoords.size(), "TEXCOORD0")})
+        if (!e.empty()) return e;
+    if (mesh.index_count() % 3 != 0)
+        return "index count " + std::to_string(mesh.index_count()) + " is not a multiple of 3";
+    return std::visit(
+        [&](const auto& ib) -> std::string {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(ib)>, std::monostate>)
+                for (std::size_t i = 0; i < ib.size(); ++i)
+                    if (ib[i] >= n)
+                        return "index " + std::to_string(i) + " is " + std::to_string(ib[i]) +
+                               ", past the last vertex " + std::to_string(n ? n - 1 : 0);
+            return {};
+        },
+        mesh.indices);
+}
+
+}  // namespace softvs

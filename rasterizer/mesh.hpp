@@ -1,0 +1,45 @@
+// mesh.hpp — what a draw reads: vertex streams by semantic, and an optional index buffer.
+//
+// Streams are named after the HLSL input semantics a program's In struct uses (POSITION, NORMAL,
+// COLOR0, TEXCOORD0). A stream is either empty (absent) or holds one element per vertex.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "hlsl.hpp"
+
+namespace softvs {
+
+// Triangle list indices: none (vertices 0,1,2 form triangle 0, and so on), 16-bit or 32-bit.
+using IndexBuffer = std::variant<std::monostate, std::vector<std::uint16_t>, std::vector<std::uint32_t>>;
+
+struct Mesh {
+    std::vector<hlsl::float3> positions;  // POSITION
+    std::vector<hlsl::float3> normals;    // NORMAL
+    std::vector<hlsl::float4> colors;     // COLOR0
+    std::vector<hlsl::float2> texcoords;  // TEXCOORD0
+    IndexBuffer indices;
+
+    std::size_t vertex_count() const { return positions.size(); }
+    std::size_t index_count() const {
+        return std::visit(
+            [&](const auto& ib) -> std::size_t {
+                if constexpr (std::is_same_v<std::decay_t<decltype(ib)>, std::monostate>)
+                    return positions.size();
+                else
+                    return ib.size();
+            },
+            indices);
+    }
+    std::size_t triangle_count() const { return index_count() / 3; }
+};
+
+// Checks what a draw relies on: stream sizes agree, the index count is a multiple of 3, and every
+// index names a vertex. Returns an empty string when the mesh is sound, else what is wrong.
+std::string validate(const Mesh& mesh);
+
+}  // namespace softvs

@@ -1,0 +1,121 @@
+// program.hpp — what a vertex program is, and how the pipeline feeds it.
+//
+// A vertex program is a functor with three nested aggregates, read like an HLSL signature:
+//   struct In      { float3 POSITION; float3 NORMAL; };          // member names are the semantics
+//   struct Globals { float4x4 g_WVP; float4x4 g_WIT; ... };      // the shader constants it declares
+//   struct Out     { float4 SV_Position; float4 COLOR0; };       // SV_Position first, then varyings
+//   Out operator()(const In&, const Globals&) const;
+// plus `static constexpr const char* name`.
+//
+// The pipeline fills only what a program declares: each In member from the mesh stream of the same
+// semantic, each Globals member from the object's state under the same name. A global that is not
+// declared is never computed — g_WIT (an inverse in double) costs nothing for a program without it.
+#pragma once
+
+#include <concepts>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hlsl.hpp"
+#include "mesh.hpp"
+#include "normal_matrix.hpp"
+#include "varyings.hpp"
+
+namespace softvs {
+
+template <typename P>
+concept VertexProgram = requires(const P& p, const typename P::In& in, const typename P::Globals& g) {
+    { p(in, g) } -> std::same_as<typename P::Out>;
+    { P::name } -> std::convertible_to<std::string_view>;
+} && OutputSignature<typename P::Out> && std::is_aggregate_v<typename P::In> &&
+                        std::is_aggregate_v<typename P::Globals>;
+
+// What the CPU side knows about one object when it draws it. Everything is double: matrices are
+// composed in double and rounded to float once, when they become a program's globals (as D3D9
+// applications do with D3DXMATRIX products uploaded by SetVertexShaderConstantF).
+struct ObjectState {
+    hlsl::double4x4 world{1.0}, view{1.0}, proj{1.0};
+    hlsl::double3 light_dir{0, 0, 1};  // the direction the light travels, unit length
+    hlsl::double4 light_diffuse{1, 1, 1, 1}, light_ambient{0, 0, 0, 1};
+    hlsl::double4 mat_diffuse{1, 1, 1, 1}, mat_ambient{1, 1, 1, 1}, mat_emissive{0, 0, 0, 0};
+    hlsl::double3 eye{0, 0, 0};  // camera position in world space
+};
+
+// The globals softvs knows, each with how it is computed. One list serves both filling a program's
+// Globals and telling a user which of them a program reads (`softvs programs`).
+#define SOFTVS_GLOBALS(X)                                                                \
+    X(g_World, hlsl::float4x4(s.world))                                                  \
+    X(g_View, hlsl::float4x4(s.view))                                                    \
+    X(g_Proj, hlsl::float4x4(s.proj))                                                    \
+    X(g_WorldView, hlsl::float4x4(hlsl::mul(s.world, s.view)))                           \
+    X(g_ViewProj, hlsl::float4x4(hlsl::mul(s.view, s.proj)))                             \
+    X(g_WVP, hlsl::float4x4(hlsl::mul(hlsl::mul(s.world, s.view), s.proj)))             \
+    X(g_WIT, hlsl::float4x4(world_inverse_transpose(s.world)))                           \
+    X(g_LightDir, hlsl::float3(s.light_dir))                                             \
+    X(g_LightDiffuse, hlsl::float4(s.light_diffuse))                                     \
+    X(g_LightAmbient, hlsl::float4(s.light_ambient))                                     \
+    X(g_MatDiffuse, hlsl::float4(s.mat_diffuse))                                         \
+    X(g_MatAmbient, hlsl::float4(s.mat_ambient))                                         \
+    X(g_MatEmissive, hlsl::float4(s.mat_emissive))                                       \
+    X(g_EyePos, hlsl::float3(s.eye))
+
+template <typename G>
+G make_globals(const ObjectState& s) {
+    G g{};
+#define SOFTVS_FILL(name, value) \
+    if constexpr (requires { g.name; }) g.name = value;
+    SOFTVS_GLOBALS(SOFTVS_FILL)
+#undef SOFTVS_FILL
+    return g;
+}
+
+template <typename G>
+std::vector<std::string> declared_globals() {
+    std::vector<std::string> names;
+#define SOFTVS_NAME(name, value) \
+    if constexpr (requires(G g) { g.name; }) names.push_back(#name);
+    SOFTVS_GLOBALS(SOFTVS_NAME)
+#undef SOFTVS_NAME
+    return names;
+}
+
+// The input semantics softvs can feed, each from its mesh stream.
+template <typename In>
+std::vector<std::string> declared_inputs() {
+    std::vector<std::string> names;
+    if constexpr (requires(In in) { in.POSITION; }) names.push_back("POSITION");
+    if constexpr (requires(In in) { in.NORMAL; }) names.push_back("NORMAL");
+    if constexpr (requires(In in) { in.COLOR0; }) names.push_back("COLOR0");
+    if constexpr (requires(In in) { in.TEXCOORD0; }) names.push_back("TEXCOORD0");
+    return names;
+}
+
+// Throws when the mesh lacks a stream the program reads.
+template <typename In>
+void check_inputs(const Mesh& m) {
+    auto need = [](bool present, const char* semantic) {
+        if (!present) throw std::invalid_argument(std::string("the program reads ") + semantic +
+                                                  " but the mesh has no such stream");
+    };
+    if constexpr (requires(In in) { in.NORMAL; }) need(!m.normals.empty(), "NORMAL");
+    if constexpr (requires(In in) { in.COLOR0; }) need(!m.colors.empty(), "COLOR0");
+    if constexpr (requires(In in) { in.TEXCOORD0; }) need(!m.texcoords.empty(), "TEXCOORD0");
+}
+
+// Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it).
+template <typename In>
+In fetch_vertex(const Mesh& m, std::size_t i) {
+    In in{};
+    if constexpr (requires { in.POSITION = hlsl::float4(m.positions[i], 1.0f); })
+        in.POSITION = hlsl::float4(m.positions[i], 1.0f);
+    else
+        in.POSITION = m.positions[i];
+    if constexpr (requires { in.NORMAL; }) in.NORMAL = m.normals[i];
+    if constexpr (requires { in.COLOR0; }) in.COLOR0 = m.colors[i];
+    if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = m.texcoords[i];
+    return in;
+}
+
+}  // namespace softvs

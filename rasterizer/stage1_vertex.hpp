@@ -1,0 +1,33 @@
+// stage1_vertex.hpp — the vertex stage: run the program once per vertex of the mesh.
+//
+// Every vertex in the vertex buffer is shaded exactly once, whatever the index buffer says, so a
+// vertex shared by six triangles costs one program call (D3D's post-transform cache, made total).
+// Chunks of vertices run in parallel; each output slot has one writer, so the result does not
+// depend on the thread count. Outputs are stored as flat float arrays (ClipVertex): position then
+// varyings, contiguous, which is what clipping and setup read three at a time.
+#pragma once
+
+#include <bit>
+#include <vector>
+
+#include "program.hpp"
+#include "stage2_clip.hpp"
+#include "thread_pool.hpp"
+
+namespace softvs {
+
+template <VertexProgram P>
+void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
+                      std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool) {
+    constexpr std::size_t kChunk = 2048;
+    const std::size_t n = mesh.vertex_count();
+    out.resize(n);
+    pool.parallel_for((n + kChunk - 1) / kChunk, [&](std::size_t chunk, unsigned) {
+        const std::size_t end = std::min(n, (chunk + 1) * kChunk);
+        for (std::size_t i = chunk * kChunk; i < end; ++i)
+            out[i] = std::bit_cast<ClipVertex<OutputLayout<typename P::Out>::floats>>(
+                program(fetch_vertex<typename P::In>(mesh, i), globals));
+    });
+}
+
+}  // namespace softvs

@@ -1,0 +1,108 @@
+// stage3_setup.hpp — triangle setup: divide by w, viewport, snap, cull, and the per-triangle
+// constants the scanline stage needs.
+//
+// Conventions (written down once, here):
+//   - Viewport: x_window = (x/w + 1) * width/2,  y_window = (1 - y/w) * height/2  (row 0 at the top).
+//     Pixel (px, py) has its centre at (px + 0.5, py + 0.5): the D3D10+/GL convention, not D3D9's
+//     integer centres (D3D9 content gets D3D9 placement with a -0.5 px viewport offset).
+//   - Snapping: to 1/256 px, round to nearest even (fixed_point.hpp). Culling and interpolation
+//     both use the snapped positions, as D3D11 §15.16 requires.
+//   - Winding is as the viewer sees the image. In y-down window coordinates, twice the signed area
+//     area2 = (X1-X0)(Y2-Y0) - (X2-X0)(Y1-Y0) is > 0 for a clockwise triangle.
+//   - Depth is z/w, interpolated linearly in screen space (D3D). Varyings are interpolated from the
+//     exact integer edge functions: perspective-correct by default, by screen distance if
+//     noperspective, from vertex 0 (the provoking vertex) if flat.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include "fixed_point.hpp"
+#include "stage2_clip.hpp"
+
+namespace softvs {
+
+// Which on-screen winding is discarded, as D3D9's D3DRS_CULLMODE names it: D3DCULL_CCW (the D3D9
+// default, for left-handed content with clockwise front faces) culls counter-clockwise triangles.
+enum class CullMode { none, clockwise, counter_clockwise };
+
+// The front/back flip for mirrored objects: a world matrix with det < 0 reverses every triangle's
+// on-screen winding, so the same faces stay front only if the cull winding flips too (glTF rule).
+inline CullMode mirrored(CullMode c) {
+    return c == CullMode::clockwise           ? CullMode::counter_clockwise
+           : c == CullMode::counter_clockwise ? CullMode::clockwise
+                                              : CullMode::none;
+}
+
+struct Viewport {
+    int width, height;
+};
+
+// Everything the scanline stage needs about one triangle, oriented so that area2 > 0.
+template <std::size_t V>  // V = number of varying floats
+struct SetupTriangle {
+    std::int32_t X[3], Y[3];   // snapped window positions, 1/256 px
+    std::int64_t area2;        // > 0
+    std::int32_t row_begin, row_end;  // pixel rows [begin, end) whose centres can be covered, clamped
+    float inv_area2;           // 1 / area2, for screen-linear weights
+    float z[3];                // z/w per vertex
+    float kw[3];               // perspective weights: w_min / w_i, in (0, 1]
+    std::array<std::array<float, V>, 3> attr;  // varyings per vertex
+};
+
+enum class SetupResult { drawn, culled, outside };
+
+// Sets up the triangle (a, b, c) of clip vertices. Returns `culled` for back faces and zero area,
+// `outside` for non-finite or out-of-range positions (impossible after clipping unless the program
+// wrote NaN/Inf), and `drawn` with `t` filled.
+template <std::size_t N>
+SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
+    const ClipVertex<N>* v[3] = {&a, &b, &c};
+    double w[3];
+    for (int i = 0; i < 3; ++i) {
+        const ClipVertex<N>& p = *v[i];
+        const double inv_w = 1.0 / double(p[3]);
+        const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width;
+        const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height;
+        const double zw = double(p[2]) * inv_w;
+        // The negated comparisons also catch NaN.
+        if (!(std::fabs(xw) <= 2 * fixed::kMaxWindowCoord) || !(std::fabs(yw) <= 2 * fixed::kMaxWindowCoord) ||
+            !std::isfinite(zw) || !(p[3] > 0))
+            return SetupResult::outside;
+        t.X[i] = std::int32_t(std::nearbyint(xw * fixed::kOne));
+        t.Y[i] = std::int32_t(std::nearbyint(yw * fixed::kOne));
+        t.z[i] = float(zw);
+        w[i] = p[3];
+    }
+    std::int64_t area2 = std::int64_t(t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) -
+                         std::int64_t(t.X[2] - t.X[0]) * (t.Y[1] - t.Y[0]);
+    if (area2 == 0) return SetupResult::culled;
+    const bool clockwise = area2 > 0;
+    if ((cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise))
+        return SetupResult::culled;
+    for (int i = 0; i < 3; ++i)
+        for (std::size_t k = 0; k < N - 4; ++k) t.attr[i][k] = (*v[i])[4 + k];
+    if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
+        std::swap(t.X[1], t.X[2]), std::swap(t.Y[1], t.Y[2]), std::swap(t.z[1], t.z[2]);
+        std::swap(w[1], w[2]), std::swap(t.attr[1], t.attr[2]);
+        area2 = -area2;
+    }
+    t.area2 = area2;
+    t.inv_area2 = float(1.0 / double(area2));
+    const double w_min = std::min({w[0], w[1], w[2]});
+    for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / w[i]);
+
+    // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
+    // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
+    // or bottom vertex the span comes out empty by itself.
+    const std::int32_t y_min = std::min({t.Y[0], t.Y[1], t.Y[2]});
+    const std::int32_t y_max = std::max({t.Y[0], t.Y[1], t.Y[2]});
+    t.row_begin = std::int32_t(std::max<std::int64_t>(0, fixed::first_centre_at_or_after(y_min)));
+    t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, fixed::first_centre_at_or_after(y_max)));
+    return SetupResult::drawn;
+}
+
+}  // namespace softvs

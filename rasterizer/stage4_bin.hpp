@@ -1,0 +1,36 @@
+// stage4_bin.hpp — binning: which set-up triangles touch which band of rows.
+//
+// The screen is cut into bands of kBandRows rows. A band is the unit of ownership: exactly one
+// thread rasterizes it, and it replays its triangles in submission order. That alone makes every
+// pixel's result independent of the thread count.
+//
+// Setup runs in parallel over chunks of consecutive triangles; each chunk keeps its own triangles
+// and its own per-band lists, so binning needs no locks, and reading the chunks in chunk order
+// restores submission order exactly.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "stage3_setup.hpp"
+
+namespace softvs {
+
+inline constexpr int kBandRows = 32;
+
+inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
+
+template <std::size_t V>
+struct BinnedChunk {
+    std::vector<SetupTriangle<V>> triangles;          // in submission order (clipped fans in order)
+    std::vector<std::vector<std::uint32_t>> bands;    // bands[b] = indices into `triangles`
+
+    void add(const SetupTriangle<V>& t) {
+        if (t.row_begin >= t.row_end) return;  // covers no pixel row of the viewport
+        const auto index = std::uint32_t(triangles.size());
+        triangles.push_back(t);
+        for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b) bands[b].push_back(index);
+    }
+};
+
+}  // namespace softvs

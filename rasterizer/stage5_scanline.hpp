@@ -1,0 +1,152 @@
+// stage5_scanline.hpp — scanline rasterization of one set-up triangle over a range of rows.
+//
+// For each pixel row, each non-horizontal edge bounds the span: a *left* edge (inside lies to its
+// right) gives the first covered pixel, a *right* edge the first uncovered one. For a convex
+// triangle the span is [max of the left bounds, min of the right bounds), so no edge bookkeeping
+// is needed: all edges are walked on every row.
+//
+// Both bounds are the same formula: the first pixel whose centre is at or after the edge's x at
+// this row's centre line, ceil((x_edge - 128) / 256) in fixed point. A centre exactly on a left
+// edge is therefore inside, and exactly on a right edge outside: the top-left rule's "left" half
+// (setup's row range gives the "top" half). x_edge is rational; it is walked row by row with an
+// exact integer DDA (quotient and remainder), so no error accumulates however long the edge.
+//
+// Inside the span, the three edge functions are stepped exactly in int64 and give the barycentric
+// weights for depth and varyings; nothing is accumulated in float.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+
+#include "fixed_point.hpp"
+#include "stage3_setup.hpp"
+#include "stats.hpp"
+#include "target.hpp"
+#include "varyings.hpp"
+
+namespace softvs {
+
+enum class DepthTest { less, always };
+enum class Blend { replace, add };  // add: for tests that count how often each pixel is written
+
+// One edge's span bound, ceil(N / D) with D > 0, advanced exactly from row to row.
+struct EdgeWalker {
+    std::int64_t q, r;    // N = q*D + r, 0 <= r < D
+    std::int64_t D;       // 256 * dy
+    std::int64_t sq, sr;  // the per-row step 256*dx = sq*D + sr, 0 <= sr < D
+    bool left;            // left edge: bounds the span from below
+
+    // Edge from (xa, ya) to (xb, yb), ya < yb, starting at pixel row `row`.
+    void start(std::int64_t xa, std::int64_t ya, std::int64_t xb, std::int64_t yb, bool is_left,
+               std::int64_t row) {
+        const std::int64_t dx = xb - xa, dy = yb - ya;
+        D = fixed::kOne * dy, left = is_left;
+        const std::int64_t n = (xa - fixed::kHalf) * dy + (fixed::kOne * row + fixed::kHalf - ya) * dx;
+        q = fixed::floor_div(n, D), r = n - q * D;
+        const std::int64_t step = fixed::kOne * dx;
+        sq = fixed::floor_div(step, D), sr = step - sq * D;
+    }
+    std::int64_t bound() const { return q + (r != 0); }  // ceil(N / D)
+    void next_row() {
+        q += sq, r += sr;
+        if (r >= D) ++q, r -= D;
+    }
+};
+
+struct RasterOptions {
+    DepthTest depth_test = DepthTest::less;
+    bool depth_write = true;
+    Blend blend = Blend::replace;
+};
+
+// Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
+// target. `Out` is the program's output signature: its COLOR0 member is written to the colour buffer.
+template <OutputSignature Out, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
+void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, int row_begin, int row_end,
+                    bool depth_write, RenderTarget& target, PipelineStats& stats) {
+    using Layout = OutputLayout<Out>;
+    constexpr std::size_t V = Layout::varying_floats;
+    const int width = target.width();
+
+    // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
+    // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
+    std::int64_t ex[3], ey[3], ox[3], oy[3];
+    EdgeWalker walkers[3];
+    int n_walkers = 0;
+    for (int i = 0; i < 3; ++i) {
+        const int a = (i + 1) % 3, b = (i + 2) % 3;
+        ex[i] = std::int64_t(t.X[b]) - t.X[a], ey[i] = std::int64_t(t.Y[b]) - t.Y[a];
+        ox[i] = t.X[a], oy[i] = t.Y[a];
+        if (ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
+        // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
+        const bool left = ey[i] < 0;
+        if (ey[i] > 0)
+            walkers[n_walkers++].start(t.X[a], t.Y[a], t.X[b], t.Y[b], left, row_begin);
+        else
+            walkers[n_walkers++].start(t.X[b], t.Y[b], t.X[a], t.Y[a], left, row_begin);
+    }
+
+    for (int row = row_begin; row < row_end; ++row) {
+        std::int64_t x_begin = 0, x_end = width;
+        for (int k = 0; k < n_walkers; ++k) {
+            const std::int64_t b = walkers[k].bound();
+            if (walkers[k].left)
+                x_begin = std::max(x_begin, b);
+            else
+                x_end = std::min(x_end, b);
+            walkers[k].next_row();
+        }
+        if (x_begin >= x_end) continue;
+
+        // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -256*ey.
+        const std::int64_t py = fixed::kOne * row + fixed::kHalf, px0 = fixed::kOne * x_begin + fixed::kHalf;
+        std::int64_t e[3], step[3];
+        for (int i = 0; i < 3; ++i) {
+            e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
+            step[i] = -fixed::kOne * ey[i];
+        }
+        float* depth = target.depth_row(row);
+        for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
+            ++stats.fragments_tested;
+            const float e0 = float(e[0]), e1 = float(e[1]), e2 = float(e[2]);
+            const float z = (e0 * t.z[0] + e1 * t.z[1] + e2 * t.z[2]) * t.inv_area2;
+            if constexpr (kDepth == DepthTest::less)
+                if (!(z < depth[x])) continue;
+            if (depth_write) depth[x] = z;
+            ++stats.fragments_written;
+
+            // Varyings. Perspective-correct: weights e_i / w_i, renormalised; screen-linear:
+            // e_i / area2; flat: vertex 0.
+            const float p0 = e0 * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
+            const float inv_p = 1.0f / (p0 + p1 + p2);
+            std::array<float, 4 + V> o;
+            for (std::size_t k = 0; k < V; ++k) {
+                const float a0 = t.attr[0][k], a1 = t.attr[1][k], a2 = t.attr[2][k];
+                switch (Layout::interpolation[4 + k]) {
+                    case Interpolation::perspective: o[4 + k] = (p0 * a0 + p1 * a1 + p2 * a2) * inv_p; break;
+                    case Interpolation::noperspective:
+                        o[4 + k] = (e0 * a0 + e1 * a1 + e2 * a2) * t.inv_area2;
+                        break;
+                    case Interpolation::flat: o[4 + k] = a0; break;
+                }
+            }
+            o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
+            const Out frag = std::bit_cast<Out>(o);  // a pixel shader would see it (w: unused)
+            const hlsl::float4 c = frag.COLOR0;
+            if constexpr (kFormat == ColorFormat::rgba32f) {
+                float* dst = target.color_f32_row(row) + 4 * x;
+                for (int ch = 0; ch < 4; ++ch) dst[ch] = kBlend == Blend::add ? dst[ch] + c[ch] : c[ch];
+            } else {
+                std::uint8_t* dst = target.color_u8_row(row) + 4 * x;
+                for (int ch = 0; ch < 4; ++ch) {
+                    const std::uint8_t q = to_unorm8(c[ch]);
+                    dst[ch] = kBlend == Blend::add ? std::uint8_t(std::min(255, dst[ch] + q)) : q;
+                }
+            }
+        }
+    }
+}
+
+}  // namespace softvs

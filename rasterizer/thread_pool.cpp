@@ -1,0 +1,74 @@
+#include "thread_pool.hpp"
+
+#include <algorithm>
+
+namespace softvs {
+
+ThreadPool::ThreadPool(unsigned threads, Denormals denormals) : denormals_(denormals) {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned w = 1; w < threads; ++w) workers_.emplace_back([this, w] { worker_loop(w); });
+}
+
+ThreadPool::~ThreadPool() {
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : workers_) t.join();
+}
+
+// Hands out indices one at a time under the lock. Jobs are coarse (thousands of vertices or
+// triangles, or a band of rows), so the lock is not contended enough to matter.
+void ThreadPool::run_indices(unsigned worker) {
+    ScopedFloatEnvironment env(denormals_);  // every job, every thread: MXCSR is per thread
+    std::unique_lock lock(mutex_);
+    while (next_ < count_) {
+        const std::size_t i = next_++;
+        lock.unlock();
+        (*job_)(i, worker);
+        lock.lock();
+    }
+}
+
+void ThreadPool::worker_loop(unsigned worker) {
+    unsigned long seen = 0;
+    for (;;) {
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+            if (stopping_) return;
+            seen = generation_;
+            ++busy_;
+        }
+        run_indices(worker);
+        {
+            std::lock_guard lock(mutex_);
+            if (--busy_ == 0) done_.notify_all();
+        }
+    }
+}
+
+void ThreadPool::parallel_for(std::size_t n, const Job& job) {
+    if (n == 0) return;
+    if (workers_.empty() || n == 1) {
+        ScopedFloatEnvironment env(denormals_);
+        for (std::size_t i = 0; i < n; ++i) job(i, 0);
+        return;
+    }
+    {
+        std::lock_guard lock(mutex_);
+        job_ = &job;
+        count_ = n;
+        next_ = 0;
+        ++generation_;
+    }
+    wake_.notify_all();
+    run_indices(0);
+    std::unique_lock lock(mutex_);
+    // Wait until every index is handed out and every worker that joined this job has finished.
+    done_.wait(lock, [&] { return next_ >= count_ && busy_ == 0; });
+    job_ = nullptr;
+}
+
+}  // namespace softvs

@@ -1,0 +1,50 @@
+// thread_pool.hpp — a fixed set of worker threads that run indexed jobs.
+//
+// parallel_for(n, job) runs job(i, worker) for every i in [0, n), each exactly once, on the caller
+// plus the pool's workers, and returns when all are done. Which thread runs which index is not
+// fixed, so a job must write only what index i owns (a vertex chunk, a triangle chunk, a row band):
+// that is what makes the pipeline's output independent of the thread count. `worker` (0..size()-1)
+// indexes per-thread scratch such as statistics counters.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "float_env.hpp"
+
+namespace softvs {
+
+class ThreadPool {
+public:
+    // threads = total threads that run jobs, the caller included; 0 means all hardware threads.
+    explicit ThreadPool(unsigned threads = 0, Denormals denormals = Denormals::flush);
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    unsigned size() const { return static_cast<unsigned>(workers_.size()) + 1; }
+    Denormals denormals() const { return denormals_; }
+
+    using Job = std::function<void(std::size_t index, unsigned worker)>;
+    void parallel_for(std::size_t n, const Job& job);
+
+private:
+    void worker_loop(unsigned worker);
+    void run_indices(unsigned worker);
+
+    Denormals denormals_;
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable wake_, done_;
+    const Job* job_ = nullptr;
+    std::size_t count_ = 0, next_ = 0;
+    unsigned busy_ = 0;
+    unsigned long generation_ = 0;
+    bool stopping_ = false;
+};
+
+}  // namespace softvs

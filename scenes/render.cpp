@@ -1,0 +1,54 @@
+#include "render.hpp"
+
+#include <numbers>
+
+#include "vertex_programs/registry.hpp"
+
+namespace softvs::scenes {
+
+ObjectState object_state(const Scene& scene, const Object& object, int width, int height) {
+    const Camera& c = scene.camera;
+    ObjectState s;
+    s.world = object.world;
+    s.view = hlsl::look_at(c.eye, c.target, c.up, c.right_handed);
+    s.proj = hlsl::perspective_fov(c.fov_y_degrees * std::numbers::pi / 180.0, double(width) / height, c.z_near,
+                                   c.z_far, c.right_handed);
+    s.eye = c.eye;
+    s.light_dir = scene.light.direction;
+    s.light_diffuse = hlsl::double4(scene.light.diffuse, 1.0);
+    s.light_ambient = hlsl::double4(scene.light.ambient, 1.0);
+    s.mat_diffuse = hlsl::double4(object.material.diffuse, 1.0);
+    s.mat_ambient = hlsl::double4(object.material.ambient, 1.0);
+    s.mat_emissive = hlsl::double4(object.material.emissive, 0.0);
+    return s;
+}
+
+CullMode cull_mode(const Scene& scene, const Object& object) {
+    if (scene.cull == Cull::none) return CullMode::none;
+    // softvs meshes are counter-clockwise seen from outside in a right-handed world. A right-handed
+    // camera shows them counter-clockwise on screen, a left-handed one mirrors them to clockwise.
+    const bool front_is_ccw = scene.camera.right_handed;
+    const bool cull_ccw = (scene.cull == Cull::back) != front_is_ccw;
+    const CullMode mode = cull_ccw ? CullMode::counter_clockwise : CullMode::clockwise;
+    return glm::determinant(hlsl::double3x3(object.world)) < 0 ? mirrored(mode) : mode;
+}
+
+RenderResult render(const Scene& scene, const RenderOptions& options) {
+    const int width = options.width > 0 ? options.width : scene.width;
+    const int height = options.height > 0 ? options.height : scene.height;
+    RenderResult result{RenderTarget(width, height, options.format), {}};
+    result.target.clear(hlsl::float4(scene.background));
+    ThreadPool pool(options.threads, options.denormals);
+    for (const Object& object : scene.objects) {
+        const std::string& name = options.program.empty() ? object.program : options.program;
+        const programs::ProgramEntry* program = programs::find(name);
+        if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
+        RasterState raster;
+        raster.cull = cull_mode(scene, object);
+        result.stats +=
+            program->draw(object_state(scene, object, width, height), *object.mesh, raster, result.target, pool);
+    }
+    return result;
+}
+
+}  // namespace softvs::scenes

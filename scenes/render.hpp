@@ -1,0 +1,34 @@
+// render.hpp — a whole scene through the pipeline: one draw per object, in order.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "scene.hpp"
+
+namespace softvs::scenes {
+
+struct RenderOptions {
+    int width = 0, height = 0;  // 0: the scene's own size
+    unsigned threads = 0;       // 0: all hardware threads
+    std::string program;        // non-empty: draw every object with this program instead
+    ColorFormat format = ColorFormat::rgba8;
+    Denormals denormals = Denormals::flush;
+};
+
+struct RenderResult {
+    RenderTarget target;
+    PipelineStats stats;
+};
+
+// Throws SceneError for an unknown program, std::invalid_argument for a bad size or mesh.
+RenderResult render(const Scene& scene, const RenderOptions& options);
+
+// The object's state as its program will see it: matrices from the scene's camera, composed in
+// double; the light and the material with alpha 1 (emissive alpha 0), as D3D9 samples set them.
+ObjectState object_state(const Scene& scene, const Object& object, int width, int height);
+
+// Which on-screen winding to discard for this object (flips for a mirroring world matrix).
+CullMode cull_mode(const Scene& scene, const Object& object);
+
+}  // namespace softvs::scenes

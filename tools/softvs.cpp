@@ -1,0 +1,127 @@
+// softvs — the command line.
+//
+//   softvs render SCENE.json -o OUT.png|OUT.exr [--size WxH] [--threads N] [--program NAME] [--stats]
+//   softvs programs
+//
+// Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors go to stderr, results
+// (statistics, listings) to stdout. An existing output file is replaced only by a complete image.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <regex>
+
+#include <CLI/CLI.hpp>
+
+#include "scenes/render.hpp"
+#include "tools/image_io.hpp"
+#include "vertex_programs/registry.hpp"
+
+namespace {
+
+using namespace softvs;
+
+constexpr int kExitRenderFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct RenderArgs {
+    std::string scene, output, size, program, depth_out;
+    unsigned threads = 0;
+    bool stats = false;
+};
+
+int run_render(const RenderArgs& a) {
+    scenes::RenderOptions opt;
+    if (!a.size.empty()) {
+        std::smatch m;
+        if (!std::regex_match(a.size, m, std::regex(R"((\d{1,6})x(\d{1,6}))")))
+            throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got \"" + a.size + "\"");
+        opt.width = std::stoi(m[1]), opt.height = std::stoi(m[2]);
+        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide || opt.height > RenderTarget::kMaxSide)
+            throw CLI::ValidationError("--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide));
+    }
+    if (!a.program.empty() && !programs::find(a.program))
+        throw CLI::ValidationError("--program", "unknown program \"" + a.program + "\"; known: " + programs::names());
+    opt.program = a.program;
+    opt.threads = a.threads;
+    try {
+        opt.format = color_format_for(a.output);  // fails before any work for an unknown extension
+    } catch (const ImageError& e) {
+        throw CLI::ValidationError("--output", e.what());
+    }
+    if (!a.depth_out.empty() && std::filesystem::path(a.depth_out).extension() != ".exr")
+        throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
+
+    const scenes::Scene scene = scenes::load_scene(a.scene);
+    const auto t0 = std::chrono::steady_clock::now();
+    const scenes::RenderResult r = scenes::render(scene, opt);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    write_color(a.output, r.target);
+    if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
+    if (a.stats) {
+        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
+                  << r.stats << "render ms           " << ms << "\n";
+    }
+    return 0;
+}
+
+int run_programs() {
+    for (const programs::ProgramEntry& p : programs::all()) {
+        auto join = [](const std::vector<std::string>& v) {
+            std::string s;
+            for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+            return s;
+        };
+        std::cout << p.name << " — " << p.summary << "\n"
+                  << "  In:      " << join(p.inputs) << "\n"
+                  << "  Globals: " << join(p.globals) << "\n"
+                  << "  Out:     " << join(p.outputs) << "\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"softvs — a CPU rasterizer that runs D3D9-style vertex programs written in C++"};
+    app.set_version_flag("--version", std::string("softvs ") + SOFTVS_VERSION);
+    app.require_subcommand(1);
+
+    RenderArgs ra;
+    CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
+    render->add_option("scene", ra.scene, "scene file (JSON, see scenes/README.md)")->required()->check(CLI::ExistingFile);
+    render->add_option("-o,--output", ra.output, "output image: .png, .exr (float), .tif, .jpg")->required();
+    render->add_option("--size", ra.size, "image size WxH, overriding the scene's");
+    render->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+    render->add_option("--program", ra.program, "draw every object with this vertex program");
+    render->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
+    render->add_flag("--stats", ra.stats, "print pipeline statistics to stdout");
+
+    app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);  // prints help/version (code 0) or the error
+        return code == 0 ? 0 : kExitBadInput;
+    }
+    try {
+        if (render->parsed()) return run_render(ra);
+        return run_programs();
+    } catch (const CLI::ValidationError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const scenes::SceneError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const ImageError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitRenderFailed;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::cerr << "softvs: rendering failed: " << e.what() << "\n";
+        return kExitRenderFailed;
+    }
+}

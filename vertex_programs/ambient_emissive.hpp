@@ -1,0 +1,36 @@
+// ambient_emissive — the lesson's first step: no diffuse term, so no normal at all.
+//
+//   Out.Position = mul(Position, g_WVP);
+//   Out.Diffuse  = saturate(g_MatEmissive + g_LightAmbient * g_MatAmbient);
+#pragma once
+
+#include "rasterizer/hlsl.hpp"
+
+namespace softvs::programs {
+using namespace softvs::hlsl;
+
+struct AmbientEmissive {
+    static constexpr const char* name = "ambient_emissive";
+    static constexpr const char* summary = "emissive + ambient only: flat colour, no normal read";
+
+    struct In {
+        float4 POSITION;
+    };
+    struct Globals {
+        float4x4 g_WVP;
+        float4 g_LightAmbient, g_MatAmbient, g_MatEmissive;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+    };
+
+    Out operator()(const In& in, const Globals& g) const {
+        Out out;
+        out.SV_Position = mul(in.POSITION, g.g_WVP);
+        out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient);
+        return out;
+    }
+};
+
+}  // namespace softvs::programs

@@ -1,0 +1,42 @@
+// lambert_world — the lesson's wrong way, kept for teaching: the normal is transformed by the
+// world matrix itself. Right only while World is a rotation times a uniform scale; under a
+// non-uniform scale the normals tilt toward the stretched axis and the lighting is wrong.
+//
+//   float3 N = normalize(mul(Normal, (float3x3)g_World));     // <- the bug
+#pragma once
+
+#include "rasterizer/hlsl.hpp"
+
+namespace softvs::programs {
+using namespace softvs::hlsl;
+
+struct LambertWorld {
+    static constexpr const char* name = "lambert_world";
+    static constexpr const char* summary = "Lambert, normal by the world matrix (wrong under non-uniform scale)";
+
+    struct In {
+        float4 POSITION;
+        float3 NORMAL;
+    };
+    struct Globals {
+        float4x4 g_WVP, g_World;
+        float3 g_LightDir;
+        float4 g_LightDiffuse, g_LightAmbient, g_MatDiffuse, g_MatAmbient, g_MatEmissive;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+    };
+
+    Out operator()(const In& in, const Globals& g) const {
+        Out out;
+        out.SV_Position = mul(in.POSITION, g.g_WVP);
+        float3 N = normalize(mul(in.NORMAL, float3x3(g.g_World)));
+        float diffuse = max(0.0f, dot(N, -g.g_LightDir));
+        out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient +
+                              g.g_LightDiffuse * g.g_MatDiffuse * diffuse);
+        return out;
+    }
+};
+
+}  // namespace softvs::programs

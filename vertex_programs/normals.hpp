@@ -1,0 +1,38 @@
+// normals — a debugging view: the world-space normal (by g_WIT) as a colour, N * 0.5 + 0.5,
+// so +X is red, +Y green, +Z blue, and a face pointing along -X has no red.
+//
+//   float3 N = normalize(mul(Normal, (float3x3)g_WIT));
+//   Out.Diffuse = saturate(float4(N * 0.5 + 0.5, 1));
+#pragma once
+
+#include "rasterizer/hlsl.hpp"
+
+namespace softvs::programs {
+using namespace softvs::hlsl;
+
+struct Normals {
+    static constexpr const char* name = "normals";
+    static constexpr const char* summary = "world normal (by g_WIT) as colour: N * 0.5 + 0.5";
+
+    struct In {
+        float4 POSITION;
+        float3 NORMAL;
+    };
+    struct Globals {
+        float4x4 g_WVP, g_WIT;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+    };
+
+    Out operator()(const In& in, const Globals& g) const {
+        Out out;
+        out.SV_Position = mul(in.POSITION, g.g_WVP);
+        float3 N = normalize(mul(in.NORMAL, float3x3(g.g_WIT)));
+        out.COLOR0 = saturate(float4(N * 0.5f + 0.5f, 1.0f));
+        return out;
+    }
+};
+
+}  // namespace softvs::programs
