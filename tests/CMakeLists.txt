@@ -1,1 +1,25 @@
-# tests added below
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One gtest executable per area; every TEST becomes its own ctest test (gtest_discover_tests).
+function(softvs_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE softvs_scenes GTest::gtest_main ZLIB::ZLIB)
+  target_compile_definitions(${name} PRIVATE
+    SOFTVS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SOFTVS_SHARED_DIR="${SOFTVS_SHARED_DIR}"
+    SOFTVS_BINARY="$<TARGET_FILE:softvs>"
+    SOFTVS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}")
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
+
+softvs_test(hlsl_test)
+softvs_test(programs_test)
+softvs_test(raster_rules_test)
+softvs_test(pipeline_test)
+softvs_test(golden_test)
+softvs_test(llvmpipe_parity_test)
+softvs_test(cli_test)
+add_dependencies(cli_test softvs)
