@@ -47,9 +47,12 @@ struct SetupTriangle {
     std::int64_t area2;        // > 0
     std::int32_t row_begin, row_end;  // pixel rows [begin, end) whose centres can be covered, clamped
     float inv_area2;           // 1 / area2, for screen-linear weights
-    float z[3];                // z/w per vertex
     float kw[3];               // perspective weights: w_min / w_i, in (0, 1]
-    std::array<std::array<float, V>, 3> attr;  // varyings per vertex
+    // Depth and varyings as vertex 0's value plus differences to vertices 1 and 2: interpolating
+    // v0 + l1 (v1 - v0) + l2 (v2 - v0) reproduces a constant exactly (l0 v0 + l1 v1 + l2 v2 would
+    // not: the weights' rounding makes 1 into 0.99999994), and vertex 0 is also the flat value.
+    float z0, dz1, dz2;
+    std::array<float, V> a0, da1, da2;
 };
 
 enum class SetupResult { drawn, culled, outside };
@@ -62,6 +65,7 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
                            const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
     const ClipVertex<N>* v[3] = {&a, &b, &c};
     double w[3];
+    float z[3];
     for (int i = 0; i < 3; ++i) {
         const ClipVertex<N>& p = *v[i];
         const double inv_w = 1.0 / double(p[3]);
@@ -74,7 +78,7 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
             return SetupResult::outside;
         t.X[i] = std::int32_t(std::nearbyint(xw * fixed::kOne));
         t.Y[i] = std::int32_t(std::nearbyint(yw * fixed::kOne));
-        t.z[i] = float(zw);
+        z[i] = float(zw);
         w[i] = p[3];
     }
     std::int64_t area2 = std::int64_t(t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) -
@@ -83,12 +87,15 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     const bool clockwise = area2 > 0;
     if ((cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise))
         return SetupResult::culled;
-    for (int i = 0; i < 3; ++i)
-        for (std::size_t k = 0; k < N - 4; ++k) t.attr[i][k] = (*v[i])[4 + k];
     if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
-        std::swap(t.X[1], t.X[2]), std::swap(t.Y[1], t.Y[2]), std::swap(t.z[1], t.z[2]);
-        std::swap(w[1], w[2]), std::swap(t.attr[1], t.attr[2]);
+        std::swap(t.X[1], t.X[2]), std::swap(t.Y[1], t.Y[2]), std::swap(z[1], z[2]);
+        std::swap(w[1], w[2]), std::swap(v[1], v[2]);
         area2 = -area2;
+    }
+    t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
+    for (std::size_t k = 0; k < N - 4; ++k) {
+        const float a0 = (*v[0])[4 + k];
+        t.a0[k] = a0, t.da1[k] = (*v[1])[4 + k] - a0, t.da2[k] = (*v[2])[4 + k] - a0;
     }
     t.area2 = area2;
     t.inv_area2 = float(1.0 / double(area2));

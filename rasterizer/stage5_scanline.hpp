@@ -110,26 +110,25 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
         float* depth = target.depth_row(row);
         for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
             ++stats.fragments_tested;
-            const float e0 = float(e[0]), e1 = float(e[1]), e2 = float(e[2]);
-            const float z = (e0 * t.z[0] + e1 * t.z[1] + e2 * t.z[2]) * t.inv_area2;
+            // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
+            const float e1 = float(e[1]), e2 = float(e[2]);
+            const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
+            const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
             if constexpr (kDepth == DepthTest::less)
                 if (!(z < depth[x])) continue;
             if (depth_write) depth[x] = z;
             ++stats.fragments_written;
 
-            // Varyings. Perspective-correct: weights e_i / w_i, renormalised; screen-linear:
-            // e_i / area2; flat: vertex 0.
-            const float p0 = e0 * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
+            // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
+            const float p0 = float(e[0]) * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
             const float inv_p = 1.0f / (p0 + p1 + p2);
+            const float q1 = p1 * inv_p, q2 = p2 * inv_p;
             std::array<float, 4 + V> o;
             for (std::size_t k = 0; k < V; ++k) {
-                const float a0 = t.attr[0][k], a1 = t.attr[1][k], a2 = t.attr[2][k];
                 switch (Layout::interpolation[4 + k]) {
-                    case Interpolation::perspective: o[4 + k] = (p0 * a0 + p1 * a1 + p2 * a2) * inv_p; break;
-                    case Interpolation::noperspective:
-                        o[4 + k] = (e0 * a0 + e1 * a1 + e2 * a2) * t.inv_area2;
-                        break;
-                    case Interpolation::flat: o[4 + k] = a0; break;
+                    case Interpolation::perspective: o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k]; break;
+                    case Interpolation::noperspective: o[4 + k] = t.a0[k] + s1 * t.da1[k] + s2 * t.da2[k]; break;
+                    case Interpolation::flat: o[4 + k] = t.a0[k]; break;
                 }
             }
             o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as

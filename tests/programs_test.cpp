@@ -1,0 +1,332 @@
+// programs_test — the shipped vertex programs, called directly as functors, with their Globals filled
+// by softvs::make_globals from an ObjectState (as the pipeline does) or by hand. Expected colours are
+// worked out by hand in the comments next to them.
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rasterizer/hlsl.hpp"
+#include "rasterizer/mesh.hpp"
+#include "rasterizer/normal_matrix.hpp"
+#include "rasterizer/program.hpp"
+#include "vertex_programs/ambient_emissive.hpp"
+#include "vertex_programs/half_lambert.hpp"
+#include "vertex_programs/lambert_wit.hpp"
+#include "vertex_programs/lambert_world.hpp"
+#include "vertex_programs/normals.hpp"
+
+namespace softvs {
+namespace {
+
+using namespace softvs::hlsl;
+using namespace softvs::programs;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+static_assert(VertexProgram<AmbientEmissive>);
+static_assert(VertexProgram<LambertWorld>);
+static_assert(VertexProgram<LambertWit>);
+static_assert(VertexProgram<HalfLambert>);
+static_assert(VertexProgram<Normals>);
+
+// What a Globals/In struct declares, as requires-expressions (in a concept, so a missing member is
+// simply false rather than an error).
+template <typename G>
+concept DeclaresWIT = requires(G g) { g.g_WIT; };
+template <typename G>
+concept DeclaresWorld = requires(G g) { g.g_World; };
+template <typename In>
+concept ReadsNormal = requires(In in) { in.NORMAL; };
+
+// Runs program P on one vertex with its globals filled from `s`, as the pipeline would.
+template <typename P>
+typename P::Out run(const ObjectState& s, float4 position, float3 normal) {
+    typename P::In in{};
+    in.POSITION = position;
+    if constexpr (ReadsNormal<typename P::In>) in.NORMAL = normal;
+    return P{}(in, make_globals<typename P::Globals>(s));
+}
+
+// A state where COLOR0.rgb is exactly the diffuse factor: diffuse 1, no ambient, no emissive.
+ObjectState factor_state() {
+    ObjectState s;
+    s.light_dir = {0, 0, 1};  // the light travels along +z, so -L = (0,0,-1)
+    s.light_diffuse = {1, 1, 1, 1};
+    s.light_ambient = {0, 0, 0, 0};
+    s.mat_diffuse = {1, 1, 1, 1};
+    s.mat_ambient = {0, 0, 0, 0};
+    s.mat_emissive = {0, 0, 0, 0};
+    return s;
+}
+
+// The lesson's material: emissive 0.05, light ambient 0.2, ambient = diffuse = (0.8, 0.5, 0.3).
+ObjectState material_state() {
+    ObjectState s;
+    s.mat_emissive = {0.05, 0.05, 0.05, 0};
+    s.light_ambient = {0.2, 0.2, 0.2, 1};
+    s.mat_ambient = {0.8, 0.5, 0.3, 1};
+    s.light_diffuse = {1, 1, 1, 1};
+    s.mat_diffuse = {0.8, 0.5, 0.3, 1};
+    return s;
+}
+
+// Light travelling (0, -sqrt(3)/2, 1/2): for N = (0,0,-1), N.(-L) = (-1)(-1/2) = 0.5 exactly in float;
+// for N = (0,0,1) it is -0.5 exactly.
+constexpr double kHalfSqrt3 = 0.86602540378443864676;
+const double3 kSlantLight{0, -kHalfSqrt3, 0.5};
+
+const float4 kOrigin{0, 0, 0, 1};
+
+// ---- the diffuse factor at N.L = -1, 0, 1 ----------------------------------------------------------
+
+// Why: Lambert is max(0, N.L): the back side and the terminator are both black, facing the light is 1.
+TEST(Lambert, FactorAtMinusOneZeroOneIsZeroZeroOne) {
+    const ObjectState s = factor_state();
+    // -L = (0,0,-1): N = (0,0,1) -> -1, N = (1,0,0) -> 0, N = (0,0,-1) -> 1.
+    EXPECT_EQ(run<LambertWit>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0f);
+    EXPECT_EQ(run<LambertWit>(s, kOrigin, {1, 0, 0}).COLOR0.r, 0.0f);
+    EXPECT_EQ(run<LambertWit>(s, kOrigin, {0, 0, -1}).COLOR0.r, 1.0f);
+    // The wrong-normal variant agrees while World is the identity.
+    EXPECT_EQ(run<LambertWorld>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0f);
+    EXPECT_EQ(run<LambertWorld>(s, kOrigin, {1, 0, 0}).COLOR0.r, 0.0f);
+    EXPECT_EQ(run<LambertWorld>(s, kOrigin, {0, 0, -1}).COLOR0.r, 1.0f);
+}
+
+// Why: Half-Lambert is (0.5 N.L + 0.5)^2: -1 -> 0, 0 -> 0.5^2 = 0.25, 1 -> 1.
+TEST(HalfLambert, FactorAtMinusOneZeroOneIsZeroQuarterOne) {
+    const ObjectState s = factor_state();
+    EXPECT_EQ(run<HalfLambert>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0f);
+    EXPECT_EQ(run<HalfLambert>(s, kOrigin, {1, 0, 0}).COLOR0.r, 0.25f);
+    EXPECT_EQ(run<HalfLambert>(s, kOrigin, {0, 0, -1}).COLOR0.r, 1.0f);
+}
+
+// Why: Half-Lambert must not clamp N.L first: -0.5 -> (0.5*-0.5 + 0.5)^2 = 0.25^2 = 0.0625, not 0.5^2 = 0.25.
+TEST(HalfLambert, DoesNotClampBeforeRemapping) {
+    ObjectState s = factor_state();
+    s.light_dir = kSlantLight;
+    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, 1});  // N.(-L) = 1*(-0.5) = -0.5
+    EXPECT_EQ(c.r, 0.0625f);
+    EXPECT_EQ(c.g, 0.0625f);
+    EXPECT_EQ(c.b, 0.0625f);
+    EXPECT_EQ(run<LambertWit>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0f);  // while Lambert clamps to 0
+}
+
+// ---- full colours ---------------------------------------------------------------------------------
+
+// Why: the whole lighting equation emissive + La*Ma + Ld*Md*max(0, N.L), at N.L = 0.5.
+TEST(Lambert, FullColourAtHalfCosineByHand) {
+    ObjectState s = material_state();
+    s.light_dir = kSlantLight;
+    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1});  // N.(-L) = 0.5
+    // r = 0.05 + 0.2*0.8 + 1*0.8*0.5 = 0.05 + 0.16 + 0.40 = 0.61
+    // g = 0.05 + 0.2*0.5 + 1*0.5*0.5 = 0.05 + 0.10 + 0.25 = 0.40
+    // b = 0.05 + 0.2*0.3 + 1*0.3*0.5 = 0.05 + 0.06 + 0.15 = 0.26
+    // a = 0 + 1*1 + 1*1*0.5 = 1.5 -> saturated to 1
+    EXPECT_FLOAT_EQ(c.r, 0.61f);
+    EXPECT_FLOAT_EQ(c.g, 0.40f);
+    EXPECT_FLOAT_EQ(c.b, 0.26f);
+    EXPECT_EQ(c.a, 1.0f);
+    // lambert_world is the same under the identity world.
+    const float4 w = run<LambertWorld>(s, kOrigin, {0, 0, -1});
+    EXPECT_FLOAT_EQ(w.r, 0.61f);
+    EXPECT_FLOAT_EQ(w.g, 0.40f);
+    EXPECT_FLOAT_EQ(w.b, 0.26f);
+}
+
+// Why: the sum is saturated: facing the light, red is 0.05 + 0.16 + 0.8 = 1.01 -> 1.
+TEST(Lambert, FullColourSaturatesRedAtOne) {
+    ObjectState s = material_state();
+    s.light_dir = {0, 0, 1};
+    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1});  // N.(-L) = 1
+    // r = 0.05 + 0.16 + 0.8 = 1.01 -> 1; g = 0.05 + 0.10 + 0.5 = 0.65; b = 0.05 + 0.06 + 0.3 = 0.41.
+    EXPECT_EQ(c.r, 1.0f);
+    EXPECT_FLOAT_EQ(c.g, 0.65f);
+    EXPECT_FLOAT_EQ(c.b, 0.41f);
+}
+
+// Why: Half-Lambert's full colour at N.L = 0.5: factor (0.75)^2 = 0.5625.
+TEST(HalfLambert, FullColourAtHalfCosineByHand) {
+    ObjectState s = material_state();
+    s.light_dir = kSlantLight;
+    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, -1});
+    // r = 0.05 + 0.16 + 0.8*0.5625 = 0.21 + 0.45 = 0.66
+    // g = 0.05 + 0.10 + 0.5*0.5625 = 0.15 + 0.28125 = 0.43125
+    // b = 0.05 + 0.06 + 0.3*0.5625 = 0.11 + 0.16875 = 0.27875
+    EXPECT_FLOAT_EQ(c.r, 0.66f);
+    EXPECT_FLOAT_EQ(c.g, 0.43125f);
+    EXPECT_FLOAT_EQ(c.b, 0.27875f);
+}
+
+// Why: ambient_emissive reads no normal at all and gives emissive + La*Ma.
+TEST(AmbientEmissive, IgnoresNormalsAndGivesEmissivePlusAmbient) {
+    static_assert(!ReadsNormal<AmbientEmissive::In>, "ambient_emissive must not declare NORMAL");
+    EXPECT_EQ(declared_inputs<AmbientEmissive::In>(), std::vector<std::string>{"POSITION"});
+    ObjectState s = material_state();
+    s.world = scaling(1, 0.4, 2);  // would change any normal-dependent term; must not matter here
+    const float4 c = run<AmbientEmissive>(s, kOrigin, {});
+    // r = 0.05 + 0.2*0.8 = 0.21, g = 0.05 + 0.2*0.5 = 0.15, b = 0.05 + 0.2*0.3 = 0.11, a = 0 + 1*1 = 1.
+    EXPECT_FLOAT_EQ(c.r, 0.21f);
+    EXPECT_FLOAT_EQ(c.g, 0.15f);
+    EXPECT_FLOAT_EQ(c.b, 0.11f);
+    EXPECT_EQ(c.a, 1.0f);
+}
+
+// ---- the normal transform -------------------------------------------------------------------------
+
+// Why: under a non-uniform scale the world matrix tilts normals the wrong way; g_WIT does not.
+TEST(NormalTransform, LambertWorldDiffersFromLambertWitUnderNonUniformScale) {
+    ObjectState s = factor_state();
+    s.world = mul(scaling(1, 0.4, 2), rotation_y(90 * kDeg));  // rotation_y(90°): (x,y,z) -> (z, y, -x)
+    s.light_dir = {0, -1, 0};                                   // -L = +Y
+    const float3 n(1, 1, 1);
+    // Correct (g_WIT): n * S^-1 * R = (1, 2.5, 0.5) -> (0.5, 2.5, -1); N.(+Y) = 2.5/sqrt(7.5) = 0.9128709.
+    // Wrong (World):   n * S * R    = (1, 0.4, 2)   -> (2, 0.4, -1);   N.(+Y) = 0.4/sqrt(5.16) = 0.1760902.
+    const float wit = run<LambertWit>(s, kOrigin, n).COLOR0.r;
+    const float world = run<LambertWorld>(s, kOrigin, n).COLOR0.r;
+    EXPECT_NEAR(wit, 0.9128709, 1e-6);
+    EXPECT_NEAR(world, 0.1760902, 1e-6);
+    EXPECT_GT(wit - world, 0.7f);
+}
+
+// Why: under rotation times uniform scale, World and its inverse-transpose give the same direction.
+TEST(NormalTransform, LambertWorldEqualsLambertWitUnderRotationAndUniformScale) {
+    ObjectState s = material_state();
+    s.world = mul(scaling(3, 3, 3), rotation_axis({1, 2, 3}, 40 * kDeg));
+    s.light_dir = glm::normalize(double3(-1, -2, 0.5));
+    const float3 normals[] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 1, 1}, {0.3f, -0.8f, 0.52f}, {-1, 2, -0.5f}};
+    int lit = 0;
+    for (const float3& n : normals) {
+        const float4 a = run<LambertWit>(s, kOrigin, n).COLOR0;
+        const float4 b = run<LambertWorld>(s, kOrigin, n).COLOR0;
+        for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[i], b[i], 1e-6) << "normal " << n.x << "," << n.y << "," << n.z;
+        if (a.g > 0.15f + 1e-3f) ++lit;  // above emissive + ambient: the diffuse term took part
+    }
+    EXPECT_GE(lit, 2);
+}
+
+// Why: translation never touches a normal: appending translation(100, -50, 7) leaves every colour as is.
+TEST(NormalTransform, TranslationNeverChangesTheColour) {
+    ObjectState a = material_state();
+    a.world = mul(scaling(1, 0.4, 2), rotation_axis({1, 2, 3}, 40 * kDeg));
+    a.light_dir = glm::normalize(double3(-1, -2, 0.5));
+    ObjectState b = a;
+    b.world = mul(a.world, translation(100, -50, 7));
+    const float3 n = normalize(float3(0.3f, 0.8f, -0.52f));
+    const float4 p(0.5f, -1, 2, 1);
+    EXPECT_EQ(run<LambertWit>(a, p, n).COLOR0, run<LambertWit>(b, p, n).COLOR0);
+    EXPECT_EQ(run<LambertWorld>(a, p, n).COLOR0, run<LambertWorld>(b, p, n).COLOR0);
+    EXPECT_EQ(run<HalfLambert>(a, p, n).COLOR0, run<HalfLambert>(b, p, n).COLOR0);
+    EXPECT_EQ(run<Normals>(a, p, n).COLOR0, run<Normals>(b, p, n).COLOR0);
+    // ...while the position did move: x by 100.
+    EXPECT_NEAR(run<Normals>(b, p, n).SV_Position.x - run<Normals>(a, p, n).SV_Position.x, 100.0, 1e-4);
+}
+
+// Why: a mirrored world (det < 0) must still give outward normals: the sphere's +X point moves to -X and
+// its normal must point to -X, i.e. no red in the `normals` view (N*0.5 + 0.5 = (0, 0.5, 0.5)).
+TEST(NormalTransform, MirroredWorldKeepsSphereNormalOutward) {
+    ObjectState s;
+    s.world = scaling(-1, 1, 1);
+    const Normals::Out o = run<Normals>(s, {1, 0, 0, 1}, {1, 0, 0});
+    EXPECT_EQ(o.SV_Position, float4(-1, 0, 0, 1));  // view = proj = identity: WVP = World
+    EXPECT_NEAR(o.COLOR0.r, 0.0, 1e-7);
+    EXPECT_EQ(o.COLOR0.g, 0.5f);
+    EXPECT_EQ(o.COLOR0.b, 0.5f);
+    EXPECT_EQ(o.COLOR0.a, 1.0f);
+}
+
+// Why: the `normals` view shows +X red, +Y green, +Z blue for the identity world.
+TEST(NormalTransform, NormalsViewColoursAxes) {
+    const ObjectState s;
+    EXPECT_EQ(run<Normals>(s, kOrigin, {1, 0, 0}).COLOR0, float4(1, 0.5f, 0.5f, 1));
+    EXPECT_EQ(run<Normals>(s, kOrigin, {0, 2, 0}).COLOR0, float4(0.5f, 1, 0.5f, 1));  // normalised first
+    EXPECT_EQ(run<Normals>(s, kOrigin, {0, 0, -1}).COLOR0, float4(0.5f, 0.5f, 0, 1));
+}
+
+// ---- SV_Position ----------------------------------------------------------------------------------
+
+// Why: SV_Position is mul(POSITION, g_WVP) as a row vector, with a hand-built matrix of distinct entries.
+TEST(Position, SvPositionIsRowVectorTimesWvp) {
+    AmbientEmissive::Globals g{};
+    // g_WVP rows (1,2,3,4), (5,6,7,8), (9,10,11,12), (13,14,15,16) (glm columns = HLSL rows).
+    g.g_WVP = float4x4(float4(1, 2, 3, 4), float4(5, 6, 7, 8), float4(9, 10, 11, 12), float4(13, 14, 15, 16));
+    // (1,2,3,4) * WVP = r0 + 2r1 + 3r2 + 4r3 = (90, 100, 110, 120).
+    const AmbientEmissive::Out o = AmbientEmissive{}({float4(1, 2, 3, 4)}, g);
+    EXPECT_EQ(o.SV_Position, float4(90, 100, 110, 120));
+}
+
+// Why: make_globals composes g_WVP as World * View * Proj (world applied first) for every program.
+TEST(Position, MakeGlobalsComposesWorldViewProjInOrder) {
+    ObjectState s;
+    s.world = translation(1, 2, 3);
+    s.view = scaling(2, 2, 2);
+    s.proj = perspective_fov_lh(90 * kDeg, 2, 1, 9);  // rows (0.5,0,0,0), (0,1,0,0), (0,0,9/8,1), (0,0,-9/8,0)
+    // (1,1,1,1) -> world (2,3,4,1) -> view (4,6,8,1) -> proj (4*0.5, 6, 8*1.125 - 1.125, 8) = (2, 6, 7.875, 8).
+    // (View before World would give (2,2,2) + (1,2,3) = (3,4,5) -> (1.5, 4, 4.5, 5) instead.)
+    const float4 p(1, 1, 1, 1);
+    const float3 n(0, 0, 1);
+    for (const float4& got : {run<AmbientEmissive>(s, p, n).SV_Position, run<LambertWit>(s, p, n).SV_Position,
+                              run<LambertWorld>(s, p, n).SV_Position, run<HalfLambert>(s, p, n).SV_Position,
+                              run<Normals>(s, p, n).SV_Position}) {
+        EXPECT_NEAR(got.x, 2.0, 1e-5);
+        EXPECT_NEAR(got.y, 6.0, 1e-5);
+        EXPECT_NEAR(got.z, 7.875, 1e-5);
+        EXPECT_NEAR(got.w, 8.0, 1e-5);
+    }
+}
+
+// ---- what make_globals fills ------------------------------------------------------------------------
+
+// Why: a program gets only the globals it declares, so g_WIT (an inverse) is never computed for ambient_emissive.
+TEST(Globals, AmbientEmissiveDeclaresNoWit) {
+    static_assert(!DeclaresWIT<AmbientEmissive::Globals>, "ambient_emissive must not declare g_WIT");
+    static_assert(!DeclaresWIT<LambertWorld::Globals>, "lambert_world uses g_World, not g_WIT");
+    static_assert(DeclaresWorld<LambertWorld::Globals>);
+    static_assert(DeclaresWIT<LambertWit::Globals> && DeclaresWIT<HalfLambert::Globals> &&
+                  DeclaresWIT<Normals::Globals>);
+    EXPECT_EQ(declared_globals<AmbientEmissive::Globals>(),
+              (std::vector<std::string>{"g_WVP", "g_LightAmbient", "g_MatAmbient", "g_MatEmissive"}));
+}
+
+// Why: declared_globals lists exactly the members, in SOFTVS_GLOBALS order (what `softvs programs` prints).
+TEST(Globals, LambertWitDeclaredGlobalsInListOrder) {
+    EXPECT_EQ(declared_globals<LambertWit::Globals>(),
+              (std::vector<std::string>{"g_WVP", "g_WIT", "g_LightDir", "g_LightDiffuse", "g_LightAmbient",
+                                        "g_MatDiffuse", "g_MatAmbient", "g_MatEmissive"}));
+    EXPECT_EQ(declared_globals<Normals::Globals>(), (std::vector<std::string>{"g_WVP", "g_WIT"}));
+    EXPECT_EQ(declared_inputs<LambertWit::In>(), (std::vector<std::string>{"POSITION", "NORMAL"}));
+}
+
+// Why: make_globals fills each declared global from the state, rounded to float (g_WIT = diag(1, 2.5, 0.5)
+// for scale (1, 0.4, 2), light and material copied).
+TEST(Globals, MakeGlobalsFillsDeclaredValues) {
+    ObjectState s = material_state();
+    s.world = mul(scaling(1, 0.4, 2), translation(5, 6, 7));
+    s.light_dir = {0, -1, 0};
+    const LambertWit::Globals g = make_globals<LambertWit::Globals>(s);
+    EXPECT_EQ(g.g_WIT[0], float4(1, 0, 0, 0));
+    EXPECT_EQ(g.g_WIT[1], float4(0, 2.5f, 0, 0));
+    EXPECT_EQ(g.g_WIT[2], float4(0, 0, 0.5f, 0));
+    EXPECT_EQ(g.g_WIT[3], float4(0, 0, 0, 1));  // translation dropped
+    EXPECT_EQ(g.g_WVP[3], float4(5, 6, 7, 1));  // view = proj = identity: WVP = World
+    EXPECT_EQ(g.g_LightDir, float3(0, -1, 0));
+    EXPECT_EQ(g.g_MatDiffuse, float4(0.8f, 0.5f, 0.3f, 1));
+    EXPECT_EQ(g.g_MatEmissive, float4(0.05f, 0.05f, 0.05f, 0));
+    EXPECT_EQ(g.g_LightAmbient, float4(0.2f, 0.2f, 0.2f, 1));
+}
+
+// Why: input assembly widens a float3 POSITION to w = 1 (as D3D9 does) and copies NORMAL.
+TEST(Globals, FetchVertexWidensPositionToWOne) {
+    Mesh m;
+    m.positions = {{1, 2, 3}, {4, 5, 6}};
+    m.normals = {{0, 0, 1}, {0, 1, 0}};
+    const LambertWit::In in = fetch_vertex<LambertWit::In>(m, 1);
+    EXPECT_EQ(in.POSITION, float4(4, 5, 6, 1));
+    EXPECT_EQ(in.NORMAL, float3(0, 1, 0));
+    EXPECT_EQ(fetch_vertex<AmbientEmissive::In>(m, 0).POSITION, float4(1, 2, 3, 1));
+}
+
+}  // namespace
+}  // namespace softvs

@@ -1,0 +1,89 @@
+// test_util.hpp — small helpers shared by the tests: test-only programs, pixel-space meshes,
+// counting targets, image hashes and diffs.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rasterizer/draw.hpp"
+
+namespace softvs::test {
+using namespace softvs::hlsl;
+
+// Passes clip-space positions and colours straight through: rasterization tests place vertices
+// exactly where they want them.
+struct ClipSpaceColor {
+    static constexpr const char* name = "test_clip_space_color";
+    struct In {
+        float4 POSITION;
+        float4 COLOR0;
+    };
+    struct Globals {};
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+    };
+    Out operator()(const In& in, const Globals&) const { return {in.POSITION, in.COLOR0}; }
+};
+
+// A pixel-space point (window coordinates, y down) as a clip-space position with w = 1. With a
+// power-of-two viewport the conversion and its inverse in setup are exact.
+inline float3 pixel_to_clip(double x, double y, int width, int height, double z = 0.5) {
+    return float3(float(2.0 * x / width - 1.0), float(1.0 - 2.0 * y / height), float(z));
+}
+
+// Mesh of triangles given in pixel coordinates, each vertex coloured `color`.
+inline Mesh pixel_mesh(const std::vector<float2>& xy, int width, int height, float4 color = {1, 0, 0, 1}) {
+    Mesh m;
+    for (const float2& p : xy) {
+        m.positions.push_back(pixel_to_clip(p.x, p.y, width, height));
+        m.colors.push_back(color);
+    }
+    return m;
+}
+
+// Every draw counts: additive blending, no depth test, no culling. The red channel of the float
+// target then holds how many times each pixel was written.
+inline RasterState counting_state() {
+    RasterState s;
+    s.cull = CullMode::none;
+    s.depth_test = DepthTest::always;
+    s.depth_write = false;
+    s.blend = Blend::add;
+    return s;
+}
+
+inline PipelineStats draw_clip_space(const Mesh& m, RenderTarget& t, const RasterState& s, unsigned threads = 1) {
+    ThreadPool pool(threads);
+    return draw(ClipSpaceColor{}, {}, m, s, t, pool);
+}
+
+// How many pixels were written exactly `times` times (red channel of a counting target).
+inline long count_pixels_with(const RenderTarget& t, float times) {
+    long n = 0;
+    for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x) n += t.pixel(x, y).r == times;
+    return n;
+}
+
+inline std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+inline std::uint64_t image_hash(const RenderTarget& t) {
+    std::uint64_t h = t.format() == ColorFormat::rgba8
+                          ? fnv1a(t.color_u8().data(), t.color_u8().size())
+                          : fnv1a(t.color_f32().data(), t.color_f32().size() * sizeof(float));
+    return fnv1a(t.depth().data(), t.depth().size() * sizeof(float), h);
+}
+
+inline std::filesystem::path source_dir() { return SOFTVS_SOURCE_DIR; }
+inline std::filesystem::path shared_dir() { return SOFTVS_SHARED_DIR; }
+inline std::filesystem::path output_dir() { return SOFTVS_TEST_OUTPUT_DIR; }
+
+}  // namespace softvs::test
