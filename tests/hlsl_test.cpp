@@ -30,6 +30,8 @@ template <glm::length_t N, typename T>
         return ::testing::AssertionFailure() << "expected has " << expected.size() << " components";
     bool ok = true;
     std::ostringstream a, e;
+    a.precision(17);
+    e.precision(17);
     glm::length_t i = 0;
     for (double x : expected) {
         const double v = static_cast<double>(actual[i]);
@@ -39,8 +41,8 @@ template <glm::length_t N, typename T>
         ++i;
     }
     if (ok) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure() << "actual (" << a.str() << ") vs expected (" << e.str()
-                                         << "), tolerance " << tol;
+    return ::testing::AssertionFailure()
+           << "actual (" << a.str() << ") vs expected (" << e.str() << "), tolerance " << tol;
 }
 
 // Compares a matrix against its rows in the HLSL/D3DX reading: rows[i][j] is _(i+1)(j+1) == m[i][j].
@@ -64,7 +66,9 @@ template <glm::length_t C, glm::length_t R, typename T>
 //   r1 = ( 5,  6,  7,  8)
 //   r2 = ( 9, 10, 11, 12)
 //   r3 = (13, 14, 15, 16)
-float4x4 distinct_matrix() { return float4x4(float4(1, 2, 3, 4), float4(5, 6, 7, 8), float4(9, 10, 11, 12), float4(13, 14, 15, 16)); }
+float4x4 distinct_matrix() {
+    return float4x4(float4(1, 2, 3, 4), float4(5, 6, 7, 8), float4(9, 10, 11, 12), float4(13, 14, 15, 16));
+}
 
 // ---- mul ------------------------------------------------------------------------------------------
 
@@ -121,7 +125,8 @@ TEST(HlslLayout, TranslationLivesInFourthRowAndMemoryIsD3dxOrder) {
     EXPECT_EQ(q[15], 1.0);
 }
 
-// Why: the row-constructor helper used in these tests must agree with the memory layout (row i = floats 4i..4i+3).
+// Why: the row-constructor helper used in these tests must agree with the memory layout (row i = floats
+// 4i..4i+3).
 TEST(HlslLayout, DistinctMatrixRowsAreContiguousFloats) {
     const float4x4 m = distinct_matrix();
     const float* p = &m[0][0];
@@ -148,8 +153,8 @@ TEST(HlslMatrix, InverseOfScaleThenTranslateByHand) {
     const float4x4 m(mul(scaling(2, 4, 5), translation(1, 2, 3)));
     EXPECT_TRUE(RowsNear(m, {{2, 0, 0, 0}, {0, 4, 0, 0}, {0, 0, 5, 0}, {1, 2, 3, 1}}, 0));
     // Inverse: ((X-1)/2, (Y-2)/4, (Z-3)/5) = (0.5X - 0.5, 0.25Y - 0.5, 0.2Z - 0.6).
-    EXPECT_TRUE(RowsNear(inverse(m), {{0.5, 0, 0, 0}, {0, 0.25, 0, 0}, {0, 0, 0.2, 0}, {-0.5, -0.5, -0.6, 1}},
-                         1e-6));
+    EXPECT_TRUE(
+        RowsNear(inverse(m), {{0.5, 0, 0, 0}, {0, 0.25, 0, 0}, {0, 0, 0.2, 0}, {-0.5, -0.5, -0.6, 1}}, 1e-6));
     // Same in double, to 1e-15.
     EXPECT_TRUE(RowsNear(inverse(mul(scaling(2, 4, 5), translation(1, 2, 3))),
                          {{0.5, 0, 0, 0}, {0, 0.25, 0, 0}, {0, 0, 0.2, 0}, {-0.5, -0.5, -0.6, 1}}, 1e-15));
@@ -171,7 +176,12 @@ TEST(HlslMatrix, DeterminantByHand) {
 // Why: normalize is v * (1/sqrt(dot(v,v))); (3,4,0) has length 5, so the result is (0.6, 0.8, 0) to an ulp.
 TEST(HlslIntrinsics, NormalizeThreeFourZero) {
     EXPECT_TRUE(VecNear(normalize(float3(3, 4, 0)), {0.6, 0.8, 0.0}, 1e-7));
-    EXPECT_TRUE(VecNear(normalize(double3(3, 4, 0)), {0.6, 0.8, 0.0}, 1e-16));
+    // In float it is even exact: 1/5 rounds to 0.2f = 0.200000003; 3 * 0.2f = 0.600000009 rounds to 0.6f
+    // (= 0.600000024, the nearest float), and 4 * 0.2f = 0.8f exactly (a power-of-two scaling).
+    EXPECT_EQ(normalize(float3(3, 4, 0)).x, 0.6f);
+    EXPECT_EQ(normalize(float3(3, 4, 0)).y, 0.8f);
+    // In double, 3 * (1/5) = 0.6000000000000001: one ulp (1.1e-16) above 0.6.
+    EXPECT_TRUE(VecNear(normalize(double3(3, 4, 0)), {0.6, 0.8, 0.0}, 2.3e-16));
     EXPECT_TRUE(VecNear(normalize(float3(0, 0, -2)), {0, 0, -1}, 0));
     // A zero vector gives NaN (documented: as on a GPU).
     EXPECT_TRUE(std::isnan(normalize(float3(0, 0, 0)).x));
@@ -255,22 +265,27 @@ TEST(HlslBuilders, RotationAxisGeneralPreservesAxisAndTurnsPerpendicular) {
     EXPECT_TRUE(VecNear(mul(double4(2, 4, 6, 1), r), {2, 4, 6, 1}, 1e-14));  // points on the axis too
     // The axis need not be unit length: (2,4,6) is the same axis.
     EXPECT_TRUE(RowsNear(rotation_axis({2, 4, 6}, 40 * kDeg),
-                         {{r[0][0], r[0][1], r[0][2], 0}, {r[1][0], r[1][1], r[1][2], 0},
-                          {r[2][0], r[2][1], r[2][2], 0}, {0, 0, 0, 1}},
+                         {{r[0][0], r[0][1], r[0][2], 0},
+                          {r[1][0], r[1][1], r[1][2], 0},
+                          {r[2][0], r[2][1], r[2][2], 0},
+                          {0, 0, 0, 1}},
                          1e-15));
     // v = (3,0,-1) is perpendicular to a = (1,2,3)/sqrt(14). Rodrigues (right-hand rule):
-    //   v' = v cos40 + (a x v) sin40, a x v = (2*-1 - 3*0, 3*3 - 1*-1, 1*0 - 2*3)/sqrt(14) = (-2,10,-6)/sqrt(14)
-    //   cos40 = 0.766044443, sin40/sqrt(14) = 0.642787610/3.741657387 = 0.171790
-    //   v' = (2.298133 - 0.343580, 1.717902, -0.766044 - 1.030742) = (1.954549, 1.717922, -1.796798)
+    //   v' = v cos40 + (a x v) sin40, a x v = (2*-1 - 3*0, 3*3 - 1*-1, 1*0 - 2*3)/sqrt(14) =
+    //   (-2,10,-6)/sqrt(14) cos40 = 0.766044443, sin40/sqrt(14) = 0.642787610/3.741657387 = 0.171790 v' =
+    //   (2.298133 - 0.343580, 1.717902, -0.766044 - 1.030742) = (1.954549, 1.717922, -1.796798)
     EXPECT_TRUE(VecNear(mul(double4(3, 0, -1, 0), r), {1.9545489, 1.7179221, -1.7967977, 0}, 1e-6));
 }
 
 // Why: D3DXMatrixRotationYawPitchRoll applies roll (Z) first, then pitch (X), then yaw (Y).
 TEST(HlslBuilders, YawPitchRollOrderIsRollPitchYaw) {
     // Each alone: yaw is about Y (+Z -> +X), pitch about X (+Y -> +Z), roll about Z (+X -> +Y).
-    EXPECT_TRUE(VecNear(mul(double4(0, 0, 1, 0), rotation_yaw_pitch_roll(90 * kDeg, 0, 0)), {1, 0, 0, 0}, 1e-15));
-    EXPECT_TRUE(VecNear(mul(double4(0, 1, 0, 0), rotation_yaw_pitch_roll(0, 90 * kDeg, 0)), {0, 0, 1, 0}, 1e-15));
-    EXPECT_TRUE(VecNear(mul(double4(1, 0, 0, 0), rotation_yaw_pitch_roll(0, 0, 90 * kDeg)), {0, 1, 0, 0}, 1e-15));
+    EXPECT_TRUE(
+        VecNear(mul(double4(0, 0, 1, 0), rotation_yaw_pitch_roll(90 * kDeg, 0, 0)), {1, 0, 0, 0}, 1e-15));
+    EXPECT_TRUE(
+        VecNear(mul(double4(0, 1, 0, 0), rotation_yaw_pitch_roll(0, 90 * kDeg, 0)), {0, 0, 1, 0}, 1e-15));
+    EXPECT_TRUE(
+        VecNear(mul(double4(1, 0, 0, 0), rotation_yaw_pitch_roll(0, 0, 90 * kDeg)), {0, 1, 0, 0}, 1e-15));
     // All 90°: Z(90): X->Y, Y->-X, Z->Z; X(90): X->X, Y->Z, Z->-Y; Y(90): X->-Z, Y->Y, Z->X.
     //   X -> Y -> Z -> X;  Y -> -X -> -X -> Z;  Z -> Z -> -Y -> -Y.
     //   So (1,2,3) -> 1*X + 2*Z + 3*(-Y) = (1, -3, 2).
@@ -292,9 +307,9 @@ TEST(HlslBuilders, LookAtLhByHand) {
 
 // Why: D3DXMatrixLookAtRH for the same camera flips x and z (the camera looks down -z).
 TEST(HlslBuilders, LookAtRhByHand) {
-    // zaxis = normalize(eye - at) = (0,0,-1); xaxis = (0,1,0)x(0,0,-1) = (1*-1 - 0*0, 0*0 - 0*-1, 0) = (-1,0,0);
-    // yaxis = z x x = (0,0,-1)x(-1,0,0) = (0*0 - -1*0, -1*-1 - 0*0, 0*0 - 0*-1) = (0,1,0);
-    // rows: (x.x, y.x, z.x, 0) = (-1,0,0,0), (0,1,0,0), (x.z, y.z, z.z, 0) = (0,0,-1,0),
+    // zaxis = normalize(eye - at) = (0,0,-1); xaxis = (0,1,0)x(0,0,-1) = (1*-1 - 0*0, 0*0 - 0*-1, 0) =
+    // (-1,0,0); yaxis = z x x = (0,0,-1)x(-1,0,0) = (0*0 - -1*0, -1*-1 - 0*0, 0*0 - 0*-1) = (0,1,0); rows:
+    // (x.x, y.x, z.x, 0) = (-1,0,0,0), (0,1,0,0), (x.z, y.z, z.z, 0) = (0,0,-1,0),
     //       (-x.eye, -y.eye, -z.eye, 1) = (0, 0, -(-1*-4), 1) = (0,0,-4,1).
     const double4x4 v = look_at_rh({0, 0, -4}, {0, 0, 0}, {0, 1, 0});
     EXPECT_TRUE(RowsNear(v, {{-1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1, 0}, {0, 0, -4, 1}}, 1e-15));
@@ -316,7 +331,8 @@ TEST(HlslBuilders, PerspectiveFovRhEntriesByHand) {
     EXPECT_TRUE(RowsNear(p, {{0.5, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1.25, -1}, {0, 0, -2.5, 0}}, 1e-15));
 }
 
-// Why: D3D clip z is 0 at the near plane and w at the far plane, w = view depth; frustum edges at |x|,|y| = w.
+// Why: D3D clip z is 0 at the near plane and w at the far plane, w = view depth; frustum edges at |x|,|y| =
+// w.
 TEST(HlslBuilders, PerspectiveMapsNearToZeroAndFarToW) {
     const double4x4 lh = perspective_fov_lh(90 * kDeg, 2, 2, 10);
     // LH view z = 2: z = 2*1.25 - 2.5 = 0, w = 2. z = 10: 12.5 - 2.5 = 10 = w.
@@ -347,7 +363,7 @@ TEST(NormalMatrix, ShearByHandPinsTranspose) {
     const double4x4 world(double4(1, 0, 0, 0), double4(1, 1, 0, 0), double4(0, 0, 1, 0), double4(0, 0, 0, 1));
     const double4x4 wit = world_inverse_transpose(world);
     EXPECT_TRUE(RowsNear(wit, {{1, -1, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}, 1e-15));
-    const float3x3 n3(float4x4(wit));
+    const float3x3 n3{float4x4(wit)};
     EXPECT_TRUE(VecNear(mul(float3(1, 0, 0), n3), {1, -1, 0}, 0));
     EXPECT_TRUE(VecNear(mul(float3(0, 1, 0), n3), {0, 1, 0}, 0));
 }

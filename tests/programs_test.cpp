@@ -1,8 +1,9 @@
 // programs_test — the shipped vertex programs, called directly as functors, with their Globals filled
 // by softvs::make_globals from an ObjectState (as the pipeline does) or by hand. Expected colours are
 // worked out by hand in the comments next to them.
-#include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,16 @@
 #include "vertex_programs/lambert_wit.hpp"
 #include "vertex_programs/lambert_world.hpp"
 #include "vertex_programs/normals.hpp"
+
+// Readable failure messages for glm vectors (found by gtest through ADL).
+namespace glm {
+template <length_t N, typename T, qualifier Q>
+void PrintTo(const vec<N, T, Q>& v, std::ostream* os) {
+    *os << "(";
+    for (length_t i = 0; i < N; ++i) *os << (i ? ", " : "") << v[i];
+    *os << ")";
+}
+}  // namespace glm
 
 namespace softvs {
 namespace {
@@ -35,11 +46,17 @@ static_assert(VertexProgram<Normals>);
 // What a Globals/In struct declares, as requires-expressions (in a concept, so a missing member is
 // simply false rather than an error).
 template <typename G>
-concept DeclaresWIT = requires(G g) { g.g_WIT; };
+concept DeclaresWIT = requires(G g) {
+    g.g_WIT;
+};
 template <typename G>
-concept DeclaresWorld = requires(G g) { g.g_World; };
+concept DeclaresWorld = requires(G g) {
+    g.g_World;
+};
 template <typename In>
-concept ReadsNormal = requires(In in) { in.NORMAL; };
+concept ReadsNormal = requires(In in) {
+    in.NORMAL;
+};
 
 // Runs program P on one vertex with its globals filled from `s`, as the pipeline would.
 template <typename P>
@@ -107,7 +124,7 @@ TEST(HalfLambert, FactorAtMinusOneZeroOneIsZeroQuarterOne) {
 TEST(HalfLambert, DoesNotClampBeforeRemapping) {
     ObjectState s = factor_state();
     s.light_dir = kSlantLight;
-    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, 1});  // N.(-L) = 1*(-0.5) = -0.5
+    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, 1}).COLOR0;  // N.(-L) = 1*(-0.5) = -0.5
     EXPECT_EQ(c.r, 0.0625f);
     EXPECT_EQ(c.g, 0.0625f);
     EXPECT_EQ(c.b, 0.0625f);
@@ -120,7 +137,7 @@ TEST(HalfLambert, DoesNotClampBeforeRemapping) {
 TEST(Lambert, FullColourAtHalfCosineByHand) {
     ObjectState s = material_state();
     s.light_dir = kSlantLight;
-    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1});  // N.(-L) = 0.5
+    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1}).COLOR0;  // N.(-L) = 0.5
     // r = 0.05 + 0.2*0.8 + 1*0.8*0.5 = 0.05 + 0.16 + 0.40 = 0.61
     // g = 0.05 + 0.2*0.5 + 1*0.5*0.5 = 0.05 + 0.10 + 0.25 = 0.40
     // b = 0.05 + 0.2*0.3 + 1*0.3*0.5 = 0.05 + 0.06 + 0.15 = 0.26
@@ -130,7 +147,7 @@ TEST(Lambert, FullColourAtHalfCosineByHand) {
     EXPECT_FLOAT_EQ(c.b, 0.26f);
     EXPECT_EQ(c.a, 1.0f);
     // lambert_world is the same under the identity world.
-    const float4 w = run<LambertWorld>(s, kOrigin, {0, 0, -1});
+    const float4 w = run<LambertWorld>(s, kOrigin, {0, 0, -1}).COLOR0;
     EXPECT_FLOAT_EQ(w.r, 0.61f);
     EXPECT_FLOAT_EQ(w.g, 0.40f);
     EXPECT_FLOAT_EQ(w.b, 0.26f);
@@ -140,7 +157,7 @@ TEST(Lambert, FullColourAtHalfCosineByHand) {
 TEST(Lambert, FullColourSaturatesRedAtOne) {
     ObjectState s = material_state();
     s.light_dir = {0, 0, 1};
-    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1});  // N.(-L) = 1
+    const float4 c = run<LambertWit>(s, kOrigin, {0, 0, -1}).COLOR0;  // N.(-L) = 1
     // r = 0.05 + 0.16 + 0.8 = 1.01 -> 1; g = 0.05 + 0.10 + 0.5 = 0.65; b = 0.05 + 0.06 + 0.3 = 0.41.
     EXPECT_EQ(c.r, 1.0f);
     EXPECT_FLOAT_EQ(c.g, 0.65f);
@@ -151,7 +168,7 @@ TEST(Lambert, FullColourSaturatesRedAtOne) {
 TEST(HalfLambert, FullColourAtHalfCosineByHand) {
     ObjectState s = material_state();
     s.light_dir = kSlantLight;
-    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, -1});
+    const float4 c = run<HalfLambert>(s, kOrigin, {0, 0, -1}).COLOR0;
     // r = 0.05 + 0.16 + 0.8*0.5625 = 0.21 + 0.45 = 0.66
     // g = 0.05 + 0.10 + 0.5*0.5625 = 0.15 + 0.28125 = 0.43125
     // b = 0.05 + 0.06 + 0.3*0.5625 = 0.11 + 0.16875 = 0.27875
@@ -163,10 +180,10 @@ TEST(HalfLambert, FullColourAtHalfCosineByHand) {
 // Why: ambient_emissive reads no normal at all and gives emissive + La*Ma.
 TEST(AmbientEmissive, IgnoresNormalsAndGivesEmissivePlusAmbient) {
     static_assert(!ReadsNormal<AmbientEmissive::In>, "ambient_emissive must not declare NORMAL");
-    EXPECT_EQ(declared_inputs<AmbientEmissive::In>(), std::vector<std::string>{"POSITION"});
+    EXPECT_EQ(declared_inputs<AmbientEmissive::In>(), (std::vector<std::string>{"POSITION"}));
     ObjectState s = material_state();
     s.world = scaling(1, 0.4, 2);  // would change any normal-dependent term; must not matter here
-    const float4 c = run<AmbientEmissive>(s, kOrigin, {});
+    const float4 c = run<AmbientEmissive>(s, kOrigin, {}).COLOR0;
     // r = 0.05 + 0.2*0.8 = 0.21, g = 0.05 + 0.2*0.5 = 0.15, b = 0.05 + 0.2*0.3 = 0.11, a = 0 + 1*1 = 1.
     EXPECT_FLOAT_EQ(c.r, 0.21f);
     EXPECT_FLOAT_EQ(c.g, 0.15f);
@@ -180,7 +197,7 @@ TEST(AmbientEmissive, IgnoresNormalsAndGivesEmissivePlusAmbient) {
 TEST(NormalTransform, LambertWorldDiffersFromLambertWitUnderNonUniformScale) {
     ObjectState s = factor_state();
     s.world = mul(scaling(1, 0.4, 2), rotation_y(90 * kDeg));  // rotation_y(90°): (x,y,z) -> (z, y, -x)
-    s.light_dir = {0, -1, 0};                                   // -L = +Y
+    s.light_dir = {0, -1, 0};                                  // -L = +Y
     const float3 n(1, 1, 1);
     // Correct (g_WIT): n * S^-1 * R = (1, 2.5, 0.5) -> (0.5, 2.5, -1); N.(+Y) = 2.5/sqrt(7.5) = 0.9128709.
     // Wrong (World):   n * S * R    = (1, 0.4, 2)   -> (2, 0.4, -1);   N.(+Y) = 0.4/sqrt(5.16) = 0.1760902.
@@ -196,15 +213,18 @@ TEST(NormalTransform, LambertWorldEqualsLambertWitUnderRotationAndUniformScale) 
     ObjectState s = material_state();
     s.world = mul(scaling(3, 3, 3), rotation_axis({1, 2, 3}, 40 * kDeg));
     s.light_dir = glm::normalize(double3(-1, -2, 0.5));
-    const float3 normals[] = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {1, 1, 1}, {0.3f, -0.8f, 0.52f}, {-1, 2, -0.5f}};
+    // Each axis both ways, so at least three of these face the light whatever the rotation.
+    const float3 normals[] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0},
+                              {0, 1, 0}, {0, -1, 0}, {1, 1, 1}, {0.3f, -0.8f, 0.52f}};
     int lit = 0;
     for (const float3& n : normals) {
         const float4 a = run<LambertWit>(s, kOrigin, n).COLOR0;
         const float4 b = run<LambertWorld>(s, kOrigin, n).COLOR0;
-        for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[i], b[i], 1e-6) << "normal " << n.x << "," << n.y << "," << n.z;
+        for (int i = 0; i < 4; ++i)
+            EXPECT_NEAR(a[i], b[i], 1e-6) << "normal " << n.x << "," << n.y << "," << n.z;
         if (a.g > 0.15f + 1e-3f) ++lit;  // above emissive + ambient: the diffuse term took part
     }
-    EXPECT_GE(lit, 2);
+    EXPECT_GE(lit, 3);
 }
 
 // Why: translation never touches a normal: appending translation(100, -50, 7) leaves every colour as is.
@@ -262,9 +282,10 @@ TEST(Position, MakeGlobalsComposesWorldViewProjInOrder) {
     ObjectState s;
     s.world = translation(1, 2, 3);
     s.view = scaling(2, 2, 2);
-    s.proj = perspective_fov_lh(90 * kDeg, 2, 1, 9);  // rows (0.5,0,0,0), (0,1,0,0), (0,0,9/8,1), (0,0,-9/8,0)
-    // (1,1,1,1) -> world (2,3,4,1) -> view (4,6,8,1) -> proj (4*0.5, 6, 8*1.125 - 1.125, 8) = (2, 6, 7.875, 8).
-    // (View before World would give (2,2,2) + (1,2,3) = (3,4,5) -> (1.5, 4, 4.5, 5) instead.)
+    s.proj =
+        perspective_fov_lh(90 * kDeg, 2, 1, 9);  // rows (0.5,0,0,0), (0,1,0,0), (0,0,9/8,1), (0,0,-9/8,0)
+    // (1,1,1,1) -> world (2,3,4,1) -> view (4,6,8,1) -> proj (4*0.5, 6, 8*1.125 - 1.125, 8) = (2, 6, 7.875,
+    // 8). (View before World would give (2,2,2) + (1,2,3) = (3,4,5) -> (1.5, 4, 4.5, 5) instead.)
     const float4 p(1, 1, 1, 1);
     const float3 n(0, 0, 1);
     for (const float4& got : {run<AmbientEmissive>(s, p, n).SV_Position, run<LambertWit>(s, p, n).SV_Position,
@@ -279,7 +300,8 @@ TEST(Position, MakeGlobalsComposesWorldViewProjInOrder) {
 
 // ---- what make_globals fills ------------------------------------------------------------------------
 
-// Why: a program gets only the globals it declares, so g_WIT (an inverse) is never computed for ambient_emissive.
+// Why: a program gets only the globals it declares, so g_WIT (an inverse) is never computed for
+// ambient_emissive.
 TEST(Globals, AmbientEmissiveDeclaresNoWit) {
     static_assert(!DeclaresWIT<AmbientEmissive::Globals>, "ambient_emissive must not declare g_WIT");
     static_assert(!DeclaresWIT<LambertWorld::Globals>, "lambert_world uses g_World, not g_WIT");
