@@ -125,8 +125,7 @@ TEST(HlslLayout, TranslationLivesInFourthRowAndMemoryIsD3dxOrder) {
     EXPECT_EQ(q[15], 1.0);
 }
 
-// Why: the row-constructor helper used in these tests must agree with the memory layout (row i = floats
-// 4i..4i+3).
+// Why: the row-by-row matrix construction these tests use must match memory: row i = floats 4i..4i+3.
 TEST(HlslLayout, DistinctMatrixRowsAreContiguousFloats) {
     const float4x4 m = distinct_matrix();
     const float* p = &m[0][0];
@@ -331,8 +330,7 @@ TEST(HlslBuilders, PerspectiveFovRhEntriesByHand) {
     EXPECT_TRUE(RowsNear(p, {{0.5, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1.25, -1}, {0, 0, -2.5, 0}}, 1e-15));
 }
 
-// Why: D3D clip z is 0 at the near plane and w at the far plane, w = view depth; frustum edges at |x|,|y| =
-// w.
+// Why: D3D clip z is 0 at the near plane and w at the far plane (w = view depth); frustum edges at |x| = w.
 TEST(HlslBuilders, PerspectiveMapsNearToZeroAndFarToW) {
     const double4x4 lh = perspective_fov_lh(90 * kDeg, 2, 2, 10);
     // LH view z = 2: z = 2*1.25 - 2.5 = 0, w = 2. z = 10: 12.5 - 2.5 = 10 = w.
@@ -355,9 +353,9 @@ TEST(NormalMatrix, NonUniformScaleInvertsDiagonalAndIgnoresTranslation) {
     EXPECT_TRUE(RowsNear(wit, {{1, 0, 0, 0}, {0, 2.5, 0, 0}, {0, 0, 0.5, 0}, {0, 0, 0, 1}}, 1e-14));
 }
 
-// Why: a shear (x' = x + y) is not symmetric, so this pins the transpose: the x = c plane's normal (1,0,0)
-// must become (1,-1,0) — the sheared plane is X - Y = c — while y = c planes keep (0,1,0).
+// Why: a shear is not symmetric, so unlike a diagonal scale it catches a missing or doubled transpose.
 TEST(NormalMatrix, ShearByHandPinsTranspose) {
+    // Geometrically: the plane x = c becomes X - Y = c, normal (1,-1,0); planes y = c keep (0,1,0).
     // World rows (1,0,0), (1,1,0), (0,0,1): p * W = (x + y, y, z).
     // W^-1 rows (1,0,0), (-1,1,0), (0,0,1); (W^-1)^T rows (1,-1,0), (0,1,0), (0,0,1).
     const double4x4 world(double4(1, 0, 0, 0), double4(1, 1, 0, 0), double4(0, 0, 1, 0), double4(0, 0, 0, 1));

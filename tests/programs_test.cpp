@@ -244,9 +244,10 @@ TEST(NormalTransform, TranslationNeverChangesTheColour) {
     EXPECT_NEAR(run<Normals>(b, p, n).SV_Position.x - run<Normals>(a, p, n).SV_Position.x, 100.0, 1e-4);
 }
 
-// Why: a mirrored world (det < 0) must still give outward normals: the sphere's +X point moves to -X and
-// its normal must point to -X, i.e. no red in the `normals` view (N*0.5 + 0.5 = (0, 0.5, 0.5)).
+// Why: a mirrored world (det < 0) must still give outward normals, or mirrored objects light inside out.
 TEST(NormalTransform, MirroredWorldKeepsSphereNormalOutward) {
+    // Unit sphere, vertex (1,0,0) with normal (1,0,0): mirrored, it is at (-1,0,0), so the outward normal
+    // is (-1,0,0) and the `normals` view shows N*0.5 + 0.5 = (0, 0.5, 0.5): no red.
     ObjectState s;
     s.world = scaling(-1, 1, 1);
     const Normals::Out o = run<Normals>(s, {1, 0, 0, 1}, {1, 0, 0});
@@ -300,8 +301,7 @@ TEST(Position, MakeGlobalsComposesWorldViewProjInOrder) {
 
 // ---- what make_globals fills ------------------------------------------------------------------------
 
-// Why: a program gets only the globals it declares, so g_WIT (an inverse) is never computed for
-// ambient_emissive.
+// Why: a program gets only the globals it declares, so ambient_emissive never pays for g_WIT's inverse.
 TEST(Globals, AmbientEmissiveDeclaresNoWit) {
     static_assert(!DeclaresWIT<AmbientEmissive::Globals>, "ambient_emissive must not declare g_WIT");
     static_assert(!DeclaresWIT<LambertWorld::Globals>, "lambert_world uses g_World, not g_WIT");
@@ -321,9 +321,9 @@ TEST(Globals, LambertWitDeclaredGlobalsInListOrder) {
     EXPECT_EQ(declared_inputs<LambertWit::In>(), (std::vector<std::string>{"POSITION", "NORMAL"}));
 }
 
-// Why: make_globals fills each declared global from the state, rounded to float (g_WIT = diag(1, 2.5, 0.5)
-// for scale (1, 0.4, 2), light and material copied).
+// Why: make_globals must fill each declared global from the state, rounded to float, with the right value.
 TEST(Globals, MakeGlobalsFillsDeclaredValues) {
+    // g_WIT of scale (1, 0.4, 2) is diag(1, 2.5, 0.5), translation dropped; light and material are copied.
     ObjectState s = material_state();
     s.world = mul(scaling(1, 0.4, 2), translation(5, 6, 7));
     s.light_dir = {0, -1, 0};
