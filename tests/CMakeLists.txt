@@ -3,9 +3,6 @@ include(GoogleTest)
 
 # One gtest executable per area; every TEST becomes its own ctest test (gtest_discover_tests).
 function(softvs_test name)
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)  # TEMPORARY while tests are being written
-    return()
-  endif()
   add_executable(${name} ${name}.cpp ${ARGN})
   target_link_libraries(${name} PRIVATE softvs_scenes GTest::gtest_main ZLIB::ZLIB)
   target_compile_definitions(${name} PRIVATE
@@ -25,6 +22,4 @@ softvs_test(pipeline_test)
 softvs_test(golden_test)
 softvs_test(llvmpipe_parity_test)
 softvs_test(cli_test)
-if(TARGET cli_test)
-  add_dependencies(cli_test softvs)
-endif()
+add_dependencies(cli_test softvs)

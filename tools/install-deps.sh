@@ -1,0 +1,11 @@
+#!/bin/sh
+# Installs what softvs needs to build and test, from Debian 12's own packages (run as root).
+# The one list of dependencies: the README's two commands and CI all start here.
+set -e
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends \
+    g++ cmake make pkg-config git ca-certificates \
+    libopenimageio-dev openimageio-tools libtinygltf-dev libglm-dev nlohmann-json3-dev \
+    libgtest-dev libbenchmark-dev libcli11-dev zlib1g-dev >/dev/null
+echo "install-deps: done"
