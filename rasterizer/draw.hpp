@@ -52,8 +52,9 @@ void raster_bands(const std::vector<BinnedChunk<OutputLayout<Out>::varying_float
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[band]) {
                 const auto& t = chunk.triangles[i];
-                rasterize_rows<Out, kDepth, kBlend, kFormat>(t, std::max(y0, t.row_begin), std::min(y1, t.row_end),
-                                                             depth_write, target, per_worker[worker]);
+                rasterize_rows<Out, kDepth, kBlend, kFormat>(t, std::max(y0, t.row_begin),
+                                                             std::min(y1, t.row_end), depth_write, target,
+                                                             per_worker[worker]);
             }
     });
 }
@@ -62,8 +63,8 @@ void raster_bands(const std::vector<BinnedChunk<OutputLayout<Out>::varying_float
 // Draws `mesh` with `program`. Throws std::invalid_argument for a mesh the program cannot read or
 // whose indices are out of range; nothing is drawn then.
 template <VertexProgram P>
-PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state,
-                   RenderTarget& target, ThreadPool& pool) {
+PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
+                   const RasterState& state, RenderTarget& target, ThreadPool& pool) {
     using Out = typename P::Out;
     using Layout = OutputLayout<Out>;
     constexpr std::size_t N = Layout::floats, V = Layout::varying_floats;
@@ -105,9 +106,15 @@ PipelineStats draw(const P& program, const typename P::Globals& globals, const M
                     }
                     auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
                         switch (setup_triangle(p, q, r, vp, state.cull, t)) {
-                            case SetupResult::drawn: ++st.triangles_drawn, chunk.add(t); break;
-                            case SetupResult::culled: ++st.triangles_culled; break;
-                            case SetupResult::outside: ++st.triangles_outside; break;
+                            case SetupResult::drawn:
+                                ++st.triangles_drawn, chunk.add(t);
+                                break;
+                            case SetupResult::culled:
+                                ++st.triangles_culled;
+                                break;
+                            case SetupResult::outside:
+                                ++st.triangles_outside;
+                                break;
                         }
                     };
                     if ((ca | cb | cc) == 0) {
@@ -125,11 +132,11 @@ PipelineStats draw(const P& program, const typename P::Globals& globals, const M
     // 5 scanline, one instantiation per raster state (chosen once per draw, not per pixel).
     auto run = [&]<DepthTest kDepth, Blend kBlend>() {
         if (target.format() == ColorFormat::rgba32f)
-            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba32f>(chunks, state.depth_write, target, pool,
-                                                                            per_worker);
+            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba32f>(chunks, state.depth_write, target,
+                                                                            pool, per_worker);
         else
-            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba8>(chunks, state.depth_write, target, pool,
-                                                                          per_worker);
+            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba8>(chunks, state.depth_write, target,
+                                                                          pool, per_worker);
     };
     if (state.depth_test == DepthTest::less)
         state.blend == Blend::add ? run.template operator()<DepthTest::less, Blend::add>()

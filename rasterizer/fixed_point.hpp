@@ -22,8 +22,8 @@
 namespace softvs::fixed {
 
 inline constexpr int kSubpixelBits = 8;
-inline constexpr std::int64_t kOne = 1 << kSubpixelBits;  // one pixel, 256
-inline constexpr std::int64_t kHalf = kOne / 2;            // the pixel centre offset, 128
+inline constexpr std::int64_t kOne = 1 << kSubpixelBits;    // one pixel, 256
+inline constexpr std::int64_t kHalf = kOne / 2;             // the pixel centre offset, 128
 inline constexpr double kMaxWindowCoord = double(1 << 21);  // px, see above
 
 // floor(n / d) for d > 0, exact for negative n too (C++ division truncates toward zero).

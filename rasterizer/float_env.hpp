@@ -15,7 +15,7 @@ enum class Denormals { flush, keep };
 
 // Sets FTZ/DAZ (or clears them) for the current thread while in scope.
 class ScopedFloatEnvironment {
-public:
+  public:
     explicit ScopedFloatEnvironment(Denormals mode = Denormals::flush) : saved_(_mm_getcsr()) {
         constexpr unsigned kFlushToZero = 0x8000, kDenormalsAreZero = 0x0040, kRoundingMask = 0x6000;
         unsigned csr = saved_ & ~(kFlushToZero | kDenormalsAreZero | kRoundingMask);  // nearest-even
@@ -26,7 +26,7 @@ public:
     ScopedFloatEnvironment(const ScopedFloatEnvironment&) = delete;
     ScopedFloatEnvironment& operator=(const ScopedFloatEnvironment&) = delete;
 
-private:
+  private:
     unsigned saved_;
 };
 

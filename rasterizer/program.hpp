@@ -29,8 +29,9 @@ template <typename P>
 concept VertexProgram = requires(const P& p, const typename P::In& in, const typename P::Globals& g) {
     { p(in, g) } -> std::same_as<typename P::Out>;
     { P::name } -> std::convertible_to<std::string_view>;
-} && OutputSignature<typename P::Out> && std::is_aggregate_v<typename P::In> &&
-                        std::is_aggregate_v<typename P::Globals>;
+}
+&&OutputSignature<typename P::Out>&& std::is_aggregate_v<typename P::In>&&
+    std::is_aggregate_v<typename P::Globals>;
 
 // What the CPU side knows about one object when it draws it. Everything is double: matrices are
 // composed in double and rounded to float once, when they become a program's globals (as D3D9
@@ -45,20 +46,20 @@ struct ObjectState {
 
 // The globals softvs knows, each with how it is computed. One list serves both filling a program's
 // Globals and telling a user which of them a program reads (`softvs programs`).
-#define SOFTVS_GLOBALS(X)                                                                \
-    X(g_World, hlsl::float4x4(s.world))                                                  \
-    X(g_View, hlsl::float4x4(s.view))                                                    \
-    X(g_Proj, hlsl::float4x4(s.proj))                                                    \
-    X(g_WorldView, hlsl::float4x4(hlsl::mul(s.world, s.view)))                           \
-    X(g_ViewProj, hlsl::float4x4(hlsl::mul(s.view, s.proj)))                             \
-    X(g_WVP, hlsl::float4x4(hlsl::mul(hlsl::mul(s.world, s.view), s.proj)))             \
-    X(g_WIT, hlsl::float4x4(world_inverse_transpose(s.world)))                           \
-    X(g_LightDir, hlsl::float3(s.light_dir))                                             \
-    X(g_LightDiffuse, hlsl::float4(s.light_diffuse))                                     \
-    X(g_LightAmbient, hlsl::float4(s.light_ambient))                                     \
-    X(g_MatDiffuse, hlsl::float4(s.mat_diffuse))                                         \
-    X(g_MatAmbient, hlsl::float4(s.mat_ambient))                                         \
-    X(g_MatEmissive, hlsl::float4(s.mat_emissive))                                       \
+#define SOFTVS_GLOBALS(X)                                                   \
+    X(g_World, hlsl::float4x4(s.world))                                     \
+    X(g_View, hlsl::float4x4(s.view))                                       \
+    X(g_Proj, hlsl::float4x4(s.proj))                                       \
+    X(g_WorldView, hlsl::float4x4(hlsl::mul(s.world, s.view)))              \
+    X(g_ViewProj, hlsl::float4x4(hlsl::mul(s.view, s.proj)))                \
+    X(g_WVP, hlsl::float4x4(hlsl::mul(hlsl::mul(s.world, s.view), s.proj))) \
+    X(g_WIT, hlsl::float4x4(world_inverse_transpose(s.world)))              \
+    X(g_LightDir, hlsl::float3(s.light_dir))                                \
+    X(g_LightDiffuse, hlsl::float4(s.light_diffuse))                        \
+    X(g_LightAmbient, hlsl::float4(s.light_ambient))                        \
+    X(g_MatDiffuse, hlsl::float4(s.mat_diffuse))                            \
+    X(g_MatAmbient, hlsl::float4(s.mat_ambient))                            \
+    X(g_MatEmissive, hlsl::float4(s.mat_emissive))                          \
     X(g_EyePos, hlsl::float3(s.eye))
 
 template <typename G>
@@ -96,8 +97,9 @@ std::vector<std::string> declared_inputs() {
 template <typename In>
 void check_inputs(const Mesh& m) {
     auto need = [](bool present, const char* semantic) {
-        if (!present) throw std::invalid_argument(std::string("the program reads ") + semantic +
-                                                  " but the mesh has no such stream");
+        if (!present)
+            throw std::invalid_argument(std::string("the program reads ") + semantic +
+                                        " but the mesh has no such stream");
     };
     if constexpr (requires(In in) { in.NORMAL; }) need(!m.normals.empty(), "NORMAL");
     if constexpr (requires(In in) { in.COLOR0; }) need(!m.colors.empty(), "COLOR0");

@@ -53,13 +53,20 @@ inline constexpr int kClipPlaneCount = 7;
 inline double plane_distance(int p, const float* v, const GuardBand& g) {
     const double x = v[0], y = v[1], z = v[2], w = v[3];
     switch (p) {
-        case 0: return w - kMinW;
-        case 1: return z;
-        case 2: return w - z;
-        case 3: return x + g.gx * w;
-        case 4: return g.gx * w - x;
-        case 5: return y + g.gy * w;
-        default: return g.gy * w - y;
+        case 0:
+            return w - kMinW;
+        case 1:
+            return z;
+        case 2:
+            return w - z;
+        case 3:
+            return x + g.gx * w;
+        case 4:
+            return g.gx * w - x;
+        case 5:
+            return y + g.gy * w;
+        default:
+            return g.gy * w - y;
     }
 }
 
@@ -111,8 +118,7 @@ void clip_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVer
             const double s = (outv[3] > 0 && w_t > 0) ? t * outv[3] / w_t : t;
             ClipVertex<N>& r = dst->v[dst->count++];
             for (std::size_t k = 0; k < N; ++k) {
-                const double u =
-                    (k >= 4 && Layout::interpolation[k] == Interpolation::noperspective) ? s : t;
+                const double u = (k >= 4 && Layout::interpolation[k] == Interpolation::noperspective) ? s : t;
                 r[k] = float(in[k] + u * (double(outv[k]) - in[k]));
             }
         }

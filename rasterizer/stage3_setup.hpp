@@ -43,11 +43,11 @@ struct Viewport {
 // Everything the scanline stage needs about one triangle, oriented so that area2 > 0.
 template <std::size_t V>  // V = number of varying floats
 struct SetupTriangle {
-    std::int32_t X[3], Y[3];   // snapped window positions, 1/256 px
-    std::int64_t area2;        // > 0
+    std::int32_t X[3], Y[3];          // snapped window positions, 1/256 px
+    std::int64_t area2;               // > 0
     std::int32_t row_begin, row_end;  // pixel rows [begin, end) whose centres can be covered, clamped
-    float inv_area2;           // 1 / area2, for screen-linear weights
-    float kw[3];               // perspective weights: w_min / w_i, in (0, 1]
+    float inv_area2;                  // 1 / area2, for screen-linear weights
+    float kw[3];                      // perspective weights: w_min / w_i, in (0, 1]
     // Depth and varyings as vertex 0's value plus differences to vertices 1 and 2: interpolating
     // v0 + l1 (v1 - v0) + l2 (v2 - v0) reproduces a constant exactly (l0 v0 + l1 v1 + l2 v2 would
     // not: the weights' rounding makes 1 into 0.99999994), and vertex 0 is also the flat value.
@@ -73,16 +73,16 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height;
         const double zw = double(p[2]) * inv_w;
         // The negated comparisons also catch NaN.
-        if (!(std::fabs(xw) <= 2 * fixed::kMaxWindowCoord) || !(std::fabs(yw) <= 2 * fixed::kMaxWindowCoord) ||
-            !std::isfinite(zw) || !(p[3] > 0))
+        if (!(std::fabs(xw) <= 2 * fixed::kMaxWindowCoord) ||
+            !(std::fabs(yw) <= 2 * fixed::kMaxWindowCoord) || !std::isfinite(zw) || !(p[3] > 0))
             return SetupResult::outside;
         t.X[i] = std::int32_t(std::nearbyint(xw * fixed::kOne));
         t.Y[i] = std::int32_t(std::nearbyint(yw * fixed::kOne));
         z[i] = float(zw);
         w[i] = p[3];
     }
-    std::int64_t area2 = std::int64_t(t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) -
-                         std::int64_t(t.X[2] - t.X[0]) * (t.Y[1] - t.Y[0]);
+    std::int64_t area2 =
+        std::int64_t(t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) - std::int64_t(t.X[2] - t.X[0]) * (t.Y[1] - t.Y[0]);
     if (area2 == 0) return SetupResult::culled;
     const bool clockwise = area2 > 0;
     if ((cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise))

@@ -22,14 +22,15 @@ inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows;
 
 template <std::size_t V>
 struct BinnedChunk {
-    std::vector<SetupTriangle<V>> triangles;          // in submission order (clipped fans in order)
-    std::vector<std::vector<std::uint32_t>> bands;    // bands[b] = indices into `triangles`
+    std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
+    std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
 
     void add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return;  // covers no pixel row of the viewport
         const auto index = std::uint32_t(triangles.size());
         triangles.push_back(t);
-        for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b) bands[b].push_back(index);
+        for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b)
+            bands[b].push_back(index);
     }
 };
 

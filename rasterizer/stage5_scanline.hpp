@@ -126,9 +126,15 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             std::array<float, 4 + V> o;
             for (std::size_t k = 0; k < V; ++k) {
                 switch (Layout::interpolation[4 + k]) {
-                    case Interpolation::perspective: o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k]; break;
-                    case Interpolation::noperspective: o[4 + k] = t.a0[k] + s1 * t.da1[k] + s2 * t.da2[k]; break;
-                    case Interpolation::flat: o[4 + k] = t.a0[k]; break;
+                    case Interpolation::perspective:
+                        o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
+                        break;
+                    case Interpolation::noperspective:
+                        o[4 + k] = t.a0[k] + s1 * t.da1[k] + s2 * t.da2[k];
+                        break;
+                    case Interpolation::flat:
+                        o[4 + k] = t.a0[k];
+                        break;
                 }
             }
             o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as

@@ -8,13 +8,13 @@ namespace softvs {
 
 struct PipelineStats {
     std::uint64_t vertices_shaded = 0;
-    std::uint64_t triangles_in = 0;        // assembled from the index buffer
-    std::uint64_t triangles_clipped = 0;   // crossed a clip plane and were cut (not trivially in or out)
-    std::uint64_t triangles_outside = 0;   // entirely outside one clip plane, or non-finite: discarded
-    std::uint64_t triangles_culled = 0;    // back-facing, or zero area after snapping
-    std::uint64_t triangles_drawn = 0;     // sent to the scanline stage (after clipping, so may exceed in)
-    std::uint64_t fragments_tested = 0;    // pixel centres covered, depth-tested
-    std::uint64_t fragments_written = 0;   // passed the depth test and were written
+    std::uint64_t triangles_in = 0;       // assembled from the index buffer
+    std::uint64_t triangles_clipped = 0;  // crossed a clip plane and were cut (not trivially in or out)
+    std::uint64_t triangles_outside = 0;  // entirely outside one clip plane, or non-finite: discarded
+    std::uint64_t triangles_culled = 0;   // back-facing, or zero area after snapping
+    std::uint64_t triangles_drawn = 0;    // sent to the scanline stage (after clipping, so may exceed in)
+    std::uint64_t fragments_tested = 0;   // pixel centres covered, depth-tested
+    std::uint64_t fragments_written = 0;  // passed the depth test and were written
 
     PipelineStats& operator+=(const PipelineStats& o) {
         vertices_shaded += o.vertices_shaded;

@@ -24,7 +24,7 @@ inline std::uint8_t to_unorm8(float c) {
 }
 
 class RenderTarget {
-public:
+  public:
     // Limits checked before any allocation: each side at most kMaxSide (it keeps window coordinates
     // far inside the fixed-point range, see fixed_point.hpp), and at most kMaxPixels in all.
     static constexpr int kMaxSide = 32768;
@@ -48,7 +48,7 @@ public:
     // The colour at (x, y) as float RGBA, whatever the storage format.
     hlsl::float4 pixel(int x, int y) const;
 
-private:
+  private:
     int width_, height_;
     ColorFormat format_;
     std::vector<float> color_f32_;

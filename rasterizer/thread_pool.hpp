@@ -19,7 +19,7 @@
 namespace softvs {
 
 class ThreadPool {
-public:
+  public:
     // threads = total threads that run jobs, the caller included; 0 means all hardware threads.
     explicit ThreadPool(unsigned threads = 0, Denormals denormals = Denormals::flush);
     ~ThreadPool();
@@ -32,7 +32,7 @@ public:
     using Job = std::function<void(std::size_t index, unsigned worker)>;
     void parallel_for(std::size_t n, const Job& job);
 
-private:
+  private:
     void worker_loop(unsigned worker);
     void run_indices(unsigned worker);
 

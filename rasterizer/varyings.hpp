@@ -65,7 +65,7 @@ struct member_traits<nointerpolation<V>> {
 // A struct the pipeline can carry through clipping and interpolation: floats only, no padding.
 template <typename S>
 concept FloatSignature = std::is_aggregate_v<S> && std::is_trivially_copyable_v<S> &&
-                         std::is_standard_layout_v<S> && alignof(S) == alignof(float) &&
+                             std::is_standard_layout_v<S> && alignof(S) == alignof(float) &&
                          sizeof(S) % sizeof(float) == 0;
 
 template <FloatSignature S>
@@ -98,7 +98,7 @@ struct SignatureLayout {
 template <typename Out>
 concept OutputSignature = FloatSignature<Out> && requires(Out o) {
     { o.SV_Position } -> std::same_as<hlsl::float4&>;
-} && (offsetof(Out, SV_Position) == 0);
+} &&(offsetof(Out, SV_Position) == 0);
 
 template <OutputSignature Out>
 struct OutputLayout : SignatureLayout<Out> {

@@ -16,7 +16,9 @@ struct Builder {
         mesh.positions.emplace_back(p);
         mesh.normals.emplace_back(n);
     }
-    void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) { indices.insert(indices.end(), {a, b, c}); }
+    void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        indices.insert(indices.end(), {a, b, c});
+    }
     Mesh finish() {
         mesh.indices = std::move(indices);
         return std::move(mesh);
@@ -52,7 +54,8 @@ Mesh make_torus(int u, int v, double major_radius, double minor_radius) {
         for (int i = 0; i < u; ++i) {
             const double ph = 2 * pi * i / u, ps = 2 * pi * j / v;
             const double3 n(std::cos(ps) * std::cos(ph), std::sin(ps), std::cos(ps) * std::sin(ph));
-            m.vertex(double3((R + r * std::cos(ps)) * std::cos(ph), r * std::sin(ps), (R + r * std::cos(ps)) * std::sin(ph)),
+            m.vertex(double3((R + r * std::cos(ps)) * std::cos(ph), r * std::sin(ps),
+                             (R + r * std::cos(ps)) * std::sin(ph)),
                      n);
         }
     for (int j = 0; j < v; ++j)
@@ -70,13 +73,14 @@ Mesh make_cube(double size) {
     const double h = size / 2;
     // Each face: its normal n and two in-plane axes s, t with s x t = n, so corners in the order
     // (-s-t, +s-t, +s+t, -s+t) are counter-clockwise seen from outside.
-    const double3 faces[6][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-                                 {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-                                 {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+    const double3 faces[6][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+                                 {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+                                 {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
     for (const auto& f : faces) {
         const double3 n = f[0], s = f[1], t = f[2];
         const auto base = std::uint32_t(m.mesh.positions.size());
-        for (const auto& [a, b] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) m.vertex((n + a * s + b * t) * h, n);
+        for (const auto& [a, b] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}})
+            m.vertex((n + a * s + b * t) * h, n);
         m.triangle(base, base + 1, base + 2);
         m.triangle(base, base + 2, base + 3);
     }

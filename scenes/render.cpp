@@ -11,8 +11,8 @@ ObjectState object_state(const Scene& scene, const Object& object, int width, in
     ObjectState s;
     s.world = object.world;
     s.view = hlsl::look_at(c.eye, c.target, c.up, c.right_handed);
-    s.proj = hlsl::perspective_fov(c.fov_y_degrees * std::numbers::pi / 180.0, double(width) / height, c.z_near,
-                                   c.z_far, c.right_handed);
+    s.proj = hlsl::perspective_fov(c.fov_y_degrees * std::numbers::pi / 180.0, double(width) / height,
+                                   c.z_near, c.z_far, c.right_handed);
     s.eye = c.eye;
     s.light_dir = scene.light.direction;
     s.light_diffuse = hlsl::double4(scene.light.diffuse, 1.0);
@@ -45,8 +45,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
         RasterState raster;
         raster.cull = cull_mode(scene, object);
-        result.stats +=
-            program->draw(object_state(scene, object, width, height), *object.mesh, raster, result.target, pool);
+        result.stats += program->draw(object_state(scene, object, width, height), *object.mesh, raster,
+                                      result.target, pool);
     }
     return result;
 }

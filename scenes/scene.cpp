@@ -15,15 +15,16 @@
 namespace softvs::scenes {
 namespace {
 
-using nlohmann::json;
 using hlsl::double3;
 using hlsl::double4;
 using hlsl::double4x4;
+using nlohmann::json;
 
 // A JSON value together with where it is: every error names the file and the key path.
 class Node {
-public:
-    Node(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+  public:
+    Node(const json& j, std::string path, const std::string& file)
+        : j_(j), path_(std::move(path)), file_(file) {}
 
     [[noreturn]] void fail(const std::string& what) const {
         throw SceneError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
@@ -58,8 +59,9 @@ public:
     std::size_t array(std::size_t min_size, std::size_t max_size) const {
         if (!j_.is_array()) fail("expected an array, got " + std::string(j_.type_name()));
         if (j_.size() < min_size || j_.size() > max_size)
-            fail("expected " + (min_size == max_size ? std::to_string(min_size) : std::to_string(min_size) + " to " +
-                                                                                       std::to_string(max_size)) +
+            fail("expected " +
+                 (min_size == max_size ? std::to_string(min_size)
+                                       : std::to_string(min_size) + " to " + std::to_string(max_size)) +
                  " elements, got " + std::to_string(j_.size()));
         return j_.size();
     }
@@ -78,10 +80,12 @@ public:
     }
     int integer(int lo, int hi) const {
         if (!j_.is_number_integer())
-            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + j_.dump());
+            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                 j_.dump());
         const long long v = j_.get<long long>();
         if (v < lo || v > hi)
-            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + j_.dump());
+            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+                 j_.dump());
         return int(v);
     }
     std::string string() const {
@@ -108,7 +112,7 @@ public:
         return c;
     }
 
-private:
+  private:
     Node child(const char* key) const { return Node(j_.at(key), join(key), file_); }
     std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
@@ -136,13 +140,16 @@ std::shared_ptr<const Mesh> read_mesh(const Node& n) {
     if (type == "torus") {
         n.allow_only({"type", "segments", "major_radius", "minor_radius"});
         const auto [u, v] = segments(64, 32, 3);
-        const double R = n.has("major_radius") ? n.at("major_radius").number_in(1e-30, 1e30, "a radius > 0") : 1.0;
-        const double r = n.has("minor_radius") ? n.at("minor_radius").number_in(1e-30, 1e30, "a radius > 0") : 0.35;
+        const double R =
+            n.has("major_radius") ? n.at("major_radius").number_in(1e-30, 1e30, "a radius > 0") : 1.0;
+        const double r =
+            n.has("minor_radius") ? n.at("minor_radius").number_in(1e-30, 1e30, "a radius > 0") : 0.35;
         return std::make_shared<Mesh>(make_torus(u, v, R, r));
     }
     if (type == "cube") {
         n.allow_only({"type", "size"});
-        return std::make_shared<Mesh>(make_cube(n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size > 0") : 1.0));
+        return std::make_shared<Mesh>(
+            make_cube(n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size > 0") : 1.0));
     }
     n.allow_only({"type", "size", "segments"});
     const double size = n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size > 0") : 1.0;
@@ -223,7 +230,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         if (auto v = cam->get("eye")) s.camera.eye = v->vec3();
         if (auto v = cam->get("target")) s.camera.target = v->vec3();
         if (auto v = cam->get("up")) s.camera.up = v->vec3();
-        if (auto v = cam->get("fov_y_degrees")) s.camera.fov_y_degrees = v->number_in(1e-3, 179.999, "degrees in (0, 180)");
+        if (auto v = cam->get("fov_y_degrees"))
+            s.camera.fov_y_degrees = v->number_in(1e-3, 179.999, "degrees in (0, 180)");
         if (auto v = cam->get("near")) s.camera.z_near = v->number_in(1e-30, 1e30, "a distance > 0");
         if (auto v = cam->get("far")) s.camera.z_far = v->number_in(1e-30, 1e30, "a distance > 0");
         if (auto v = cam->get("handedness")) s.camera.right_handed = v->one_of({"right", "left"}) == "right";
@@ -238,7 +246,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         if (auto d = light->get("direction")) {
             const double3 v = d->vec3();
             const double len = std::sqrt(glm::dot(v, v));
-            if (!(len > 0) || !std::isfinite(len)) d->fail("the light direction must have a non-zero, finite length");
+            if (!(len > 0) || !std::isfinite(len))
+                d->fail("the light direction must have a non-zero, finite length");
             s.light.direction = v / len;
         }
         if (auto c = light->get("diffuse")) s.light.diffuse = c->colour();

@@ -22,7 +22,8 @@ struct CliRun {
 // Runs `softvs ARGS` through the shell, capturing stdout and stderr.
 CliRun softvs(const std::string& args) {
     static int counter = 0;
-    const fs::path base = output_dir() / ("cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    const fs::path base =
+        output_dir() / ("cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
     const std::string cmd = std::string(SOFTVS_BINARY) + " " + args + " >" + base.string() + ".out 2>" +
                             base.string() + ".err </dev/null";
     const int status = std::system(cmd.c_str());
@@ -32,7 +33,8 @@ CliRun softvs(const std::string& args) {
         s << in.rdbuf();
         return s.str();
     };
-    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base.string() + ".out"), slurp(base.string() + ".err")};
+    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base.string() + ".out"),
+             slurp(base.string() + ".err")};
     fs::remove(base.string() + ".out"), fs::remove(base.string() + ".err");
     return r;
 }
@@ -63,15 +65,16 @@ TEST(Cli, ProgramsListsEachProgramWithItsSignature) {
     // lambert_wit reads g_WIT; ambient_emissive declares no normal matrix and reads no NORMAL.
     const std::string wit = r.out.substr(r.out.find("lambert_wit —"));
     EXPECT_NE(wit.substr(0, wit.find("half_lambert")).find("g_WIT"), std::string::npos);
-    const std::string ae = r.out.substr(r.out.find("ambient_emissive"), r.out.find("lambert_world") - r.out.find("ambient_emissive"));
+    const std::string ae = r.out.substr(r.out.find("ambient_emissive"),
+                                        r.out.find("lambert_world") - r.out.find("ambient_emissive"));
     EXPECT_EQ(ae.find("g_WIT"), std::string::npos) << ae;
     EXPECT_EQ(ae.find("NORMAL"), std::string::npos) << ae;
 }
 
 TEST(Cli, RenderWritesPngWithStatsAndDepth) {
     const fs::path png = out_file("cli_sphere.png"), depth = out_file("cli_sphere_depth.exr");
-    const CliRun r = softvs("render " + scene("lpbench_sphere.json") + " -o " + png.string() + " --threads 2 --stats" +
-                         " --program half_lambert --depth-out " + depth.string());
+    const CliRun r = softvs("render " + scene("lpbench_sphere.json") + " -o " + png.string() +
+                            " --threads 2 --stats" + " --program half_lambert --depth-out " + depth.string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     EXPECT_NE(r.out.find("triangles in        3968"), std::string::npos) << r.out;
@@ -89,7 +92,8 @@ TEST(Cli, RenderWritesPngWithStatsAndDepth) {
 
 TEST(Cli, SizeOverrideAndFloatExr) {
     const fs::path exr = out_file("cli_small.exr");
-    const CliRun r = softvs("render " + scene("lesson_nonuniform_sphere.json") + " -o " + exr.string() + " --size 160x90");
+    const CliRun r =
+        softvs("render " + scene("lesson_nonuniform_sphere.json") + " -o " + exr.string() + " --size 160x90");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Image img = read_image(exr);
     EXPECT_EQ(img.width, 160);
@@ -98,8 +102,8 @@ TEST(Cli, SizeOverrideAndFloatExr) {
 
 // Each bad input: exit code 2, a message naming the file and what is wrong, and no output file.
 struct Bad {
-    const char* args;      // after "render"; OUT is replaced by the output path
-    const char* expect;    // a substring of the error message
+    const char* args;    // after "render"; OUT is replaced by the output path
+    const char* expect;  // a substring of the error message
 };
 class CliBadInput : public ::testing::TestWithParam<Bad> {};
 
@@ -118,27 +122,28 @@ TEST_P(CliBadInput, ExitsTwoWithAMessageAndWritesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Corpus, CliBadInput,
-    ::testing::Values(Bad{"BAD/truncated.json -o OUT", "truncated.json: not valid JSON: "},
-                      Bad{"BAD/unknown_key.json -o OUT", "objects[0].material.difuse: unknown key"},
-                      Bad{"BAD/wrong_type.json -o OUT", "image.width: expected an integer"},
-                      Bad{"BAD/unknown_program.json -o OUT", "objects[0].program: unknown program \"phong\""},
-                      Bad{"BAD/zero_light.json -o OUT", "light.direction: the light direction must have a non-zero"},
-                      Bad{"BAD/zero_size.json -o OUT", "image.width: expected an integer from 1"},
-                      Bad{"BAD/no_objects.json -o OUT", "missing required key \"objects\""},
-                      Bad{"BAD/bad_segments.json -o OUT", "objects[0].mesh.segments[0]: expected an integer from 3"},
-                      Bad{"BAD/near_after_far.json -o OUT", "camera: \"far\" must be greater than \"near\""},
-                      Bad{"BAD/unknown_mesh.json -o OUT", "objects[0].mesh.type: expected one of"},
-                      Bad{"BAD/matrix_and_scale.json -o OUT", "objects[0].transform: \"matrix\" replaces"},
-                      Bad{"BAD/negative_colour.json -o OUT", "objects[0].material.diffuse[1]: expected a colour"},
-                      Bad{"BAD/eye_is_target.json -o OUT", "camera: \"eye\" and \"target\" are the same point"},
-                      Bad{"BAD/missing_file.json -o OUT", "missing_file.json"},
-                      Bad{"BAD/unknown_key.json", "--output is required"},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 640by480", "--size"},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 0x480", "--size"},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --threads 0", "--threads"},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --program phong", "unknown program \"phong\""},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT.bmp", "unknown image extension"},
-                      Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --depth-out depth.png", "--depth-out"}));
+    ::testing::Values(
+        Bad{"BAD/truncated.json -o OUT", "truncated.json: not valid JSON: "},
+        Bad{"BAD/unknown_key.json -o OUT", "objects[0].material.difuse: unknown key"},
+        Bad{"BAD/wrong_type.json -o OUT", "image.width: expected an integer"},
+        Bad{"BAD/unknown_program.json -o OUT", "objects[0].program: unknown program \"phong\""},
+        Bad{"BAD/zero_light.json -o OUT", "light.direction: the light direction must have a non-zero"},
+        Bad{"BAD/zero_size.json -o OUT", "image.width: expected an integer from 1"},
+        Bad{"BAD/no_objects.json -o OUT", "missing required key \"objects\""},
+        Bad{"BAD/bad_segments.json -o OUT", "objects[0].mesh.segments[0]: expected an integer from 3"},
+        Bad{"BAD/near_after_far.json -o OUT", "camera: \"far\" must be greater than \"near\""},
+        Bad{"BAD/unknown_mesh.json -o OUT", "objects[0].mesh.type: expected one of"},
+        Bad{"BAD/matrix_and_scale.json -o OUT", "objects[0].transform: \"matrix\" replaces"},
+        Bad{"BAD/negative_colour.json -o OUT", "objects[0].material.diffuse[1]: expected a colour"},
+        Bad{"BAD/eye_is_target.json -o OUT", "camera: \"eye\" and \"target\" are the same point"},
+        Bad{"BAD/missing_file.json -o OUT", "missing_file.json"},
+        Bad{"BAD/unknown_key.json", "--output is required"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 640by480", "--size"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 0x480", "--size"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --threads 0", "--threads"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --program phong", "unknown program \"phong\""},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT.bmp", "unknown image extension"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --depth-out depth.png", "--depth-out"}));
 
 // A failed run leaves an existing output file exactly as it was.
 TEST(Cli, FailedRunDoesNotClobberExistingOutput) {
@@ -147,7 +152,8 @@ TEST(Cli, FailedRunDoesNotClobberExistingOutput) {
         std::ofstream f(out);
         f << "precious";
     }
-    const CliRun r = softvs("render " + (source_dir() / "tests/bad_input/unknown_key.json").string() + " -o " + out.string());
+    const CliRun r = softvs("render " + (source_dir() / "tests/bad_input/unknown_key.json").string() +
+                            " -o " + out.string());
     EXPECT_EQ(r.exit_code, 2);
     std::ifstream in(out);
     std::string content;

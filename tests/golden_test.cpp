@@ -71,14 +71,15 @@ TEST_P(Golden, MatchesReviewedImage) {
 
 INSTANTIATE_TEST_SUITE_P(
     Lesson, Golden,
-    ::testing::Values(Case{"lesson_three_programs", "lesson_three_programs.json", ""},
-                      Case{"lesson_nonuniform_sphere_lambert_world", "lesson_nonuniform_sphere.json", "lambert_world"},
-                      Case{"lesson_nonuniform_sphere_lambert_wit", "lesson_nonuniform_sphere.json", "lambert_wit"},
-                      Case{"lesson_nonuniform_sphere_half_lambert", "lesson_nonuniform_sphere.json", "half_lambert"},
-                      Case{"lesson_nonuniform_sphere_normals", "lesson_nonuniform_sphere.json", "normals"},
-                      Case{"lesson_nonuniform_sphere_ambient_emissive", "lesson_nonuniform_sphere.json",
-                           "ambient_emissive"},
-                      Case{"lpbench_torus_lambert_wit", "lpbench_torus.json", "lambert_wit"}),
+    ::testing::Values(
+        Case{"lesson_three_programs", "lesson_three_programs.json", ""},
+        Case{"lesson_nonuniform_sphere_lambert_world", "lesson_nonuniform_sphere.json", "lambert_world"},
+        Case{"lesson_nonuniform_sphere_lambert_wit", "lesson_nonuniform_sphere.json", "lambert_wit"},
+        Case{"lesson_nonuniform_sphere_half_lambert", "lesson_nonuniform_sphere.json", "half_lambert"},
+        Case{"lesson_nonuniform_sphere_normals", "lesson_nonuniform_sphere.json", "normals"},
+        Case{"lesson_nonuniform_sphere_ambient_emissive", "lesson_nonuniform_sphere.json",
+             "ambient_emissive"},
+        Case{"lpbench_torus_lambert_wit", "lpbench_torus.json", "lambert_wit"}),
     [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.golden); });
 
 // The lesson's three lighting programs must give visibly different images of the non-uniformly

@@ -36,20 +36,25 @@ class LlvmpipeParity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
     const std::filesystem::path ref_file =
-        shared_dir() / "anchors/llvmpipe/images" / ("sphere_640x480_" + std::string(GetParam().reference) + ".f32.gz");
+        shared_dir() / "anchors/llvmpipe/images" /
+        ("sphere_640x480_" + std::string(GetParam().reference) + ".f32.gz");
     if (!std::filesystem::exists(ref_file))
-        GTEST_SKIP() << "SKIPPED LOUDLY: " << ref_file << " is missing; set -DSOFTVS_SHARED_DIR to the shared/ folder";
+        GTEST_SKIP() << "SKIPPED LOUDLY: " << ref_file
+                     << " is missing; set -DSOFTVS_SHARED_DIR to the shared/ folder";
     const std::vector<float> ref = read_f32_gz(ref_file);
     constexpr int W = 640, H = 480;
     ASSERT_EQ(ref.size(), std::size_t(W) * H * 4) << ref_file;
 
     scenes::RenderOptions opt;
     opt.program = GetParam().program;
-    const scenes::RenderResult r = scenes::render(scenes::load_scene(source_dir() / "scenes/lpbench_sphere.json"), opt);
+    const scenes::RenderResult r =
+        scenes::render(scenes::load_scene(source_dir() / "scenes/lpbench_sphere.json"), opt);
     ASSERT_EQ(r.target.width(), W);
     ASSERT_EQ(r.target.height(), H);
 
-    auto ours = [&](int x, int y, int c) { return r.target.color_u8()[(std::size_t(y) * W + x) * 4 + c] / 255.0; };
+    auto ours = [&](int x, int y, int c) {
+        return r.target.color_u8()[(std::size_t(y) * W + x) * 4 + c] / 255.0;
+    };
     auto theirs = [&](int x, int y, int c) { return double(ref[(std::size_t(y) * W + x) * 4 + c]); };
     auto covered = [&](int x, int y) {
         if (x < 0 || y < 0 || x >= W || y >= H) return false;
@@ -75,9 +80,12 @@ TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
         }
     const double psnr = sq > 0 ? 10 * std::log10(1.0 / (sq / (3.0 * W * H))) : INFINITY;
     const double fraction = double(differing) / (double(W) * H);
-    std::printf("parity %-13s vs llvmpipe: %ld of %d px differ (%.4f%%), max %.2f/255, interior (%ld px) max %.2f/255, "
-                "PSNR %.1f dB\n",
-                GetParam().program, differing, W * H, 100 * fraction, max_all * 255, interior, max_interior * 255, psnr);
+    std::printf(
+        "parity %-13s vs llvmpipe: %ld of %d px differ (%.4f%%), max %.2f/255, interior (%ld px) max "
+        "%.2f/255, "
+        "PSNR %.1f dB\n",
+        GetParam().program, differing, W * H, 100 * fraction, max_all * 255, interior, max_interior * 255,
+        psnr);
     RecordProperty("differing_pixels", int(differing));
     EXPECT_GT(interior, 20000);
     EXPECT_LE(max_interior, 1.0 / 255 + 1e-6);
@@ -88,7 +96,9 @@ TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
 INSTANTIATE_TEST_SUITE_P(Lighting, LlvmpipeParity,
                          ::testing::Values(Case{"lambert_world", "wrong"}, Case{"lambert_wit", "wit"},
                                            Case{"half_lambert", "halflambert"}),
-                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.program); });
+                         [](const ::testing::TestParamInfo<Case>& p) {
+                             return std::string(p.param.program);
+                         });
 
 }  // namespace
 }  // namespace softvs::test

@@ -7,8 +7,8 @@
 
 #include "scenes/procedural.hpp"
 #include "scenes/render.hpp"
-#include "vertex_programs/registry.hpp"
 #include "test_util.hpp"
+#include "vertex_programs/registry.hpp"
 
 namespace softvs::test {
 namespace {
@@ -53,7 +53,8 @@ TEST(Determinism, ImageIsBitIdenticalForThreads1_2_3_8) {
             const std::uint64_t reference = render_hash(*scene, 1, format, &one);
             for (unsigned threads : {2u, 3u, 8u}) {
                 PipelineStats st;
-                EXPECT_EQ(render_hash(*scene, threads, format, &st), reference) << scene->source << " threads " << threads;
+                EXPECT_EQ(render_hash(*scene, threads, format, &st), reference)
+                    << scene->source << " threads " << threads;
                 EXPECT_EQ(st.fragments_written, one.fragments_written);
             }
             // ...and from run to run.
@@ -87,8 +88,10 @@ TEST(DepthTest, NearerWinsInEitherOrderAndTiesKeepTheFirst) {
     for (bool near_first : {true, false}) {
         Mesh m;
         m.indices = std::vector<std::uint32_t>{};
-        if (near_first) quad(0.25f, red, m), quad(0.75f, green, m);
-        else quad(0.75f, green, m), quad(0.25f, red, m);
+        if (near_first)
+            quad(0.25f, red, m), quad(0.75f, green, m);
+        else
+            quad(0.75f, green, m), quad(0.25f, red, m);
         RenderTarget t(16, 16, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 1});
         RasterState s;
@@ -97,7 +100,7 @@ TEST(DepthTest, NearerWinsInEitherOrderAndTiesKeepTheFirst) {
         EXPECT_EQ(t.pixel(8, 8), red);
         EXPECT_EQ(t.depth()[8 * 16 + 8], 0.25f);
         EXPECT_EQ(t.pixel(0, 0), float4(0, 0, 0, 1));  // outside both
-        EXPECT_EQ(t.depth()[0], 1.0f);                  // cleared to 1
+        EXPECT_EQ(t.depth()[0], 1.0f);                 // cleared to 1
     }
     Mesh tie;
     tie.indices = std::vector<std::uint32_t>{};
@@ -153,7 +156,8 @@ TEST(Culling, MirroredObjectShowsItsOutsideFaces) {
     };
     scenes::RenderOptions opt;
     opt.format = ColorFormat::rgba32f;
-    const scenes::RenderResult plain = scenes::render(load("1"), opt), mirror = scenes::render(load("-1"), opt);
+    const scenes::RenderResult plain = scenes::render(load("1"), opt),
+                               mirror = scenes::render(load("-1"), opt);
     EXPECT_EQ(plain.stats.triangles_culled, mirror.stats.triangles_culled);
     EXPECT_GT(mirror.stats.fragments_written, 400u);
     // The world normal's x flips sign under the mirror, so red becomes 1 - red at the mirrored pixel.
@@ -174,7 +178,8 @@ TEST(IndexBuffers, AllFormatsDrawTheSameAndShadeEachVertexOnce) {
     const auto& u32 = std::get<std::vector<std::uint32_t>>(sphere.indices);
     Mesh m16 = sphere, flat;
     m16.indices = std::vector<std::uint16_t>(u32.begin(), u32.end());
-    for (std::uint32_t i : u32) flat.positions.push_back(sphere.positions[i]), flat.normals.push_back(sphere.normals[i]);
+    for (std::uint32_t i : u32)
+        flat.positions.push_back(sphere.positions[i]), flat.normals.push_back(sphere.normals[i]);
 
     const programs::ProgramEntry* p = programs::find("lambert_wit");
     ASSERT_NE(p, nullptr);
@@ -218,7 +223,8 @@ TEST(Validation, BadMeshesAreRejectedBeforeDrawing) {
     ThreadPool pool(1);
     EXPECT_THROW(programs::find("lambert_wit")->draw(ObjectState{}, no_normals, RasterState{}, t, pool),
                  std::invalid_argument);
-    EXPECT_NO_THROW(programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, RasterState{}, t, pool));
+    EXPECT_NO_THROW(
+        programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, RasterState{}, t, pool));
 }
 
 // Outputs a product that is subnormal in float: 1e-20 * 1e-20 = 1e-40 (below FLT_MIN = 1.2e-38).

@@ -31,8 +31,10 @@ TEST(Coverage, JitteredGridCoversEveryPixelExactlyOnce) {
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 const float2 a = grid[j][i], b = grid[j][i + 1], c = grid[j + 1][i], d = grid[j + 1][i + 1];
-                if ((i + j) % 2) tris.insert(tris.end(), {a, b, d, a, d, c});
-                else tris.insert(tris.end(), {a, b, c, b, d, c});
+                if ((i + j) % 2)
+                    tris.insert(tris.end(), {a, b, d, a, d, c});
+                else
+                    tris.insert(tris.end(), {a, b, c, b, d, c});
             }
         RenderTarget t(kSize, kSize, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 0});
@@ -154,13 +156,15 @@ template <int kWhich>
 struct Select : WorldX {
     struct Out {
         float4 SV_Position;
-        std::conditional_t<kWhich == 0, float4, std::conditional_t<kWhich == 1, noperspective<float4>,
-                                                                    nointerpolation<float4>>>
+        std::conditional_t<kWhich == 0, float4,
+                           std::conditional_t<kWhich == 1, noperspective<float4>, nointerpolation<float4>>>
             COLOR0;
     };
     Out operator()(const In& in, const Globals& g) const {
         const WorldX::Out o = WorldX::operator()(in, g);
-        return {o.SV_Position, kWhich == 0 ? float4(o.COLOR0) : kWhich == 1 ? float4(o.SCREEN0) : float4(o.FLAT0)};
+        return {o.SV_Position, kWhich == 0   ? float4(o.COLOR0)
+                               : kWhich == 1 ? float4(o.SCREEN0)
+                                             : float4(o.FLAT0)};
     }
 };
 
@@ -188,7 +192,8 @@ TEST(Interpolation, PerspectiveCorrectMatchesRayPlaneIntersection) {
         draw(program, make_globals<typename decltype(program)::Globals>(s), plane, r, t, pool);
         return t;
     };
-    const RenderTarget perspective = render(Select<0>{}), screen = render(Select<1>{}), flat = render(Select<2>{});
+    const RenderTarget perspective = render(Select<0>{}), screen = render(Select<1>{}),
+                       flat = render(Select<2>{});
 
     double max_err_persp = 0, max_err_affine_as_persp = 0;
     long covered = 0;
@@ -201,7 +206,8 @@ TEST(Interpolation, PerspectiveCorrectMatchesRayPlaneIntersection) {
             const double t_hit = 1.5 / (1.0 - 0.5 * xn);  // z = t = 1.5 + 0.5 * (t * xn)
             const double expected = t_hit * xn;
             max_err_persp = std::max(max_err_persp, std::fabs(perspective.pixel(px, py).r - expected));
-            max_err_affine_as_persp = std::max(max_err_affine_as_persp, std::fabs(screen.pixel(px, py).r - expected));
+            max_err_affine_as_persp =
+                std::max(max_err_affine_as_persp, std::fabs(screen.pixel(px, py).r - expected));
         }
     EXPECT_GT(covered, kSize * kSize / 4);
     EXPECT_LT(max_err_persp, 2e-6) << "perspective-correct interpolation is off the analytic value";
@@ -256,7 +262,8 @@ TEST(Clipping, CameraInsideSphereCoversEveryPixelOnce) {
         RenderTarget t(kSize, kSize, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 0});
         ThreadPool pool(2);
-        const PipelineStats st = draw(WVP{}, make_globals<WVP::Globals>(s), sphere, counting_state(), t, pool);
+        const PipelineStats st =
+            draw(WVP{}, make_globals<WVP::Globals>(s), sphere, counting_state(), t, pool);
         EXPECT_GT(st.triangles_clipped, 0u);
         EXPECT_EQ(count_pixels_with(t, 1.0f), kSize * kSize) << "yaw " << yaw;
     }

@@ -57,7 +57,8 @@ inline RasterState counting_state() {
     return s;
 }
 
-inline PipelineStats draw_clip_space(const Mesh& m, RenderTarget& t, const RasterState& s, unsigned threads = 1) {
+inline PipelineStats draw_clip_space(const Mesh& m, RenderTarget& t, const RasterState& s,
+                                     unsigned threads = 1) {
     ThreadPool pool(threads);
     return draw(ClipSpaceColor{}, {}, m, s, t, pool);
 }

@@ -16,7 +16,8 @@ using OIIO::TypeDesc;
 
 std::string lower_extension(const fs::path& file) {
     std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
 }
 
@@ -24,7 +25,8 @@ std::string lower_extension(const fs::path& file) {
 template <typename Write>
 void write_atomically(const fs::path& file, const ImageSpec& spec, Write write) {
     const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir)) throw ImageError(file.string() + ": the directory " + dir.string() + " does not exist");
+    if (!fs::is_directory(dir))
+        throw ImageError(file.string() + ": the directory " + dir.string() + " does not exist");
     std::random_device rd;
     // Same extension, so that OpenImageIO picks the same format.
     std::string name = ".";  // (built step by step: GCC 12 warns falsely on "." + string, -Wrestrict)
@@ -55,7 +57,8 @@ void write_atomically(const fs::path& file, const ImageSpec& spec, Write write) 
 
 ColorFormat color_format_for(const fs::path& file) {
     const std::string ext = lower_extension(file);
-    if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg") return ColorFormat::rgba8;
+    if (ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg")
+        return ColorFormat::rgba8;
     if (ext == ".exr") return ColorFormat::rgba32f;
     throw ImageError(file.string() + ": unknown image extension \"" + ext +
                      "\"; softvs writes .png, .exr, .tif/.tiff, .jpg/.jpeg");
@@ -85,12 +88,14 @@ void write_color(const fs::path& file, const RenderTarget& target) {
 }
 
 void write_depth(const fs::path& file, const RenderTarget& target) {
-    if (lower_extension(file) != ".exr") throw ImageError(file.string() + ": depth is written as EXR; use a .exr name");
+    if (lower_extension(file) != ".exr")
+        throw ImageError(file.string() + ": depth is written as EXR; use a .exr name");
     ImageSpec spec(target.width(), target.height(), 1, TypeDesc::FLOAT);
     spec.channelnames = {"Z"};
     spec.attribute("compression", "zip");
-    write_atomically(file, spec,
-                     [&](ImageOutput& out) { return out.write_image(TypeDesc::FLOAT, target.depth().data()); });
+    write_atomically(file, spec, [&](ImageOutput& out) {
+        return out.write_image(TypeDesc::FLOAT, target.depth().data());
+    });
 }
 
 Image read_image(const fs::path& file) {

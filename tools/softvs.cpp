@@ -5,10 +5,10 @@
 //
 // Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors go to stderr, results
 // (statistics, listings) to stdout. An existing output file is replaced only by a complete image.
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <regex>
 
 #include <CLI/CLI.hpp>
 
@@ -29,18 +29,28 @@ struct RenderArgs {
     bool stats = false;
 };
 
+// "WxH" with two positive decimal integers and nothing else.
+bool parse_size(const std::string& s, int& w, int& h) {
+    const char* end = s.data() + s.size();
+    auto [p, ec] = std::from_chars(s.data(), end, w);
+    if (ec != std::errc() || p == end || *p != 'x') return false;
+    auto [q, ec2] = std::from_chars(p + 1, end, h);
+    return ec2 == std::errc() && q == end;
+}
+
 int run_render(const RenderArgs& a) {
     scenes::RenderOptions opt;
     if (!a.size.empty()) {
-        std::smatch m;
-        if (!std::regex_match(a.size, m, std::regex(R"((\d{1,6})x(\d{1,6}))")))
+        if (!parse_size(a.size, opt.width, opt.height))
             throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got \"" + a.size + "\"");
-        opt.width = std::stoi(m[1]), opt.height = std::stoi(m[2]);
-        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide || opt.height > RenderTarget::kMaxSide)
-            throw CLI::ValidationError("--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide));
+        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
+            opt.height > RenderTarget::kMaxSide)
+            throw CLI::ValidationError("--size",
+                                       "each side must be 1.." + std::to_string(RenderTarget::kMaxSide));
     }
     if (!a.program.empty() && !programs::find(a.program))
-        throw CLI::ValidationError("--program", "unknown program \"" + a.program + "\"; known: " + programs::names());
+        throw CLI::ValidationError("--program",
+                                   "unknown program \"" + a.program + "\"; known: " + programs::names());
     opt.program = a.program;
     opt.threads = a.threads;
     try {
@@ -54,7 +64,8 @@ int run_render(const RenderArgs& a) {
     const scenes::Scene scene = scenes::load_scene(a.scene);
     const auto t0 = std::chrono::steady_clock::now();
     const scenes::RenderResult r = scenes::render(scene, opt);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     write_color(a.output, r.target);
     if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
     if (a.stats) {
@@ -88,7 +99,9 @@ int main(int argc, char** argv) {
 
     RenderArgs ra;
     CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
-    render->add_option("scene", ra.scene, "scene file (JSON, see scenes/README.md)")->required()->check(CLI::ExistingFile);
+    render->add_option("scene", ra.scene, "scene file (JSON, see scenes/README.md)")
+        ->required()
+        ->check(CLI::ExistingFile);
     render->add_option("-o,--output", ra.output, "output image: .png, .exr (float), .tif, .jpg")->required();
     render->add_option("--size", ra.size, "image size WxH, overriding the scene's");
     render->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")

@@ -12,7 +12,8 @@ using namespace softvs::hlsl;
 
 struct LambertWorld {
     static constexpr const char* name = "lambert_world";
-    static constexpr const char* summary = "Lambert, normal by the world matrix (wrong under non-uniform scale)";
+    static constexpr const char* summary =
+        "Lambert, normal by the world matrix (wrong under non-uniform scale)";
 
     struct In {
         float4 POSITION;

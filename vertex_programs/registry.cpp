@@ -43,7 +43,8 @@ ProgramEntry entry() {
 
 const std::vector<ProgramEntry>& all() {
     static const std::vector<ProgramEntry> list = {entry<AmbientEmissive>(), entry<LambertWorld>(),
-                                                   entry<LambertWit>(), entry<HalfLambert>(), entry<Normals>()};
+                                                   entry<LambertWit>(), entry<HalfLambert>(),
+                                                   entry<Normals>()};
     return list;
 }
 

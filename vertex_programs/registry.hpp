@@ -20,6 +20,6 @@ struct ProgramEntry {
 
 const std::vector<ProgramEntry>& all();
 const ProgramEntry* find(std::string_view name);  // nullptr when unknown
-std::string names();                               // "a, b, c" for messages
+std::string names();                              // "a, b, c" for messages
 
 }  // namespace softvs::programs
