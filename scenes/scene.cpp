@@ -220,9 +220,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         if (auto w = img->get("width")) s.width = w->integer(1, RenderTarget::kMaxSide);
         if (auto h = img->get("height")) s.height = h->integer(1, RenderTarget::kMaxSide);
         if (auto b = img->get("background")) {
-            b->array(3, 4);
-            for (std::size_t i = 0; i < 4; ++i)
-                s.background[int(i)] = i < b->array(3, 4) ? b->element(i).number() : 1.0;
+            const std::size_t n = b->array(3, 4);  // RGB or RGBA; alpha defaults to 1
+            for (std::size_t i = 0; i < n; ++i) s.background[int(i)] = b->element(i).number();
         }
     }
     if (auto cam = top.get("camera")) {
