@@ -25,13 +25,19 @@
 
 namespace softvs {
 
+// COLOR0 is what reaches the colour buffer: as in D3D9's fixed-function pixel stage with no texture,
+// the interpolated diffuse colour is the pixel's colour.
+// clang-format off
 template <typename P>
-concept VertexProgram = requires(const P& p, const typename P::In& in, const typename P::Globals& g) {
-    { p(in, g) } -> std::same_as<typename P::Out>;
-    { P::name } -> std::convertible_to<std::string_view>;
-}
-&&OutputSignature<typename P::Out>&& std::is_aggregate_v<typename P::In>&&
-    std::is_aggregate_v<typename P::Globals>;
+concept VertexProgram =
+    std::is_aggregate_v<typename P::In> && std::is_aggregate_v<typename P::Globals> &&
+    OutputSignature<typename P::Out> &&
+    requires(const P& p, const typename P::In& in, const typename P::Globals& g, typename P::Out& out) {
+        { p(in, g) } -> std::same_as<typename P::Out>;
+        { P::name } -> std::convertible_to<std::string_view>;
+        hlsl::float4(out.COLOR0);
+    };
+// clang-format on
 
 // What the CPU side knows about one object when it draws it. Everything is double: matrices are
 // composed in double and rounded to float once, when they become a program's globals (as D3D9

@@ -95,10 +95,15 @@ struct SignatureLayout {
 };
 
 // An Out signature: SV_Position first, then varyings.
+// clang-format off
 template <typename Out>
-concept OutputSignature = FloatSignature<Out> && requires(Out o) {
-    { o.SV_Position } -> std::same_as<hlsl::float4&>;
-} &&(offsetof(Out, SV_Position) == 0);
+concept OutputSignature =
+    FloatSignature<Out> &&
+    requires(Out o) {
+        { o.SV_Position } -> std::same_as<hlsl::float4&>;
+    } &&
+    offsetof(Out, SV_Position) == 0;
+// clang-format on
 
 template <OutputSignature Out>
 struct OutputLayout : SignatureLayout<Out> {
