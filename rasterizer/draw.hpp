@@ -60,6 +60,15 @@ void raster_bands(const std::vector<BinnedChunk<OutputLayout<Out>::varying_float
 }
 }  // namespace detail
 
+// Clears the target band by band, each band by the thread that will own it while drawing (the
+// clear is a full pass over memory; on a 1080p target it costs more than a small scene's draws).
+inline void clear(RenderTarget& target, hlsl::float4 color, float depth, ThreadPool& pool) {
+    pool.parallel_for(std::size_t(band_count(target.height())), [&](std::size_t band, unsigned) {
+        const int y0 = int(band) * kBandRows;
+        target.clear_rows(y0, std::min(target.height(), y0 + kBandRows), color, depth);
+    });
+}
+
 // Draws `mesh` with `program`. Throws std::invalid_argument for a mesh the program cannot read or
 // whose indices are out of range; nothing is drawn then.
 template <VertexProgram P>
@@ -79,21 +88,23 @@ PipelineStats draw(const P& program, const typename P::Globals& globals, const M
     per_worker[0].vertices_shaded = shaded.size();
 
     // 2-4 assembly, clipping, setup, binning: in parallel over chunks of consecutive triangles.
-    constexpr std::size_t kChunk = 4096;
+    // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
+    // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
+    const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
     const Viewport vp{target.width(), target.height()};
     const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height);
-    std::vector<BinnedChunk<V>> chunks((triangles + kChunk - 1) / kChunk);
+    std::vector<BinnedChunk<V>> chunks((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats& st = per_worker[worker];
         BinnedChunk<V>& chunk = chunks[c];
         chunk.bands.resize(band_count(vp.height));
         std::visit(
             [&](const auto& ib) {
-                const std::size_t end = std::min(triangles, (c + 1) * kChunk);
+                const std::size_t end = std::min(triangles, (c + 1) * chunk_size);
                 SetupTriangle<V> t;
                 ClipPolygon<N> poly;
-                for (std::size_t tri = c * kChunk; tri < end; ++tri) {
+                for (std::size_t tri = c * chunk_size; tri < end; ++tri) {
                     ++st.triangles_in;
                     const auto& a = shaded[detail::index_at(ib, 3 * tri)];
                     const auto& b = shaded[detail::index_at(ib, 3 * tri + 1)];

@@ -7,6 +7,7 @@
 // varyings, contiguous, which is what clipping and setup read three at a time.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <vector>
 
@@ -19,12 +20,12 @@ namespace softvs {
 template <VertexProgram P>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool) {
-    constexpr std::size_t kChunk = 2048;
     const std::size_t n = mesh.vertex_count();
+    const std::size_t chunk_size = std::clamp<std::size_t>(n / (4 * pool.size()), 256, 4096);
     out.resize(n);
-    pool.parallel_for((n + kChunk - 1) / kChunk, [&](std::size_t chunk, unsigned) {
-        const std::size_t end = std::min(n, (chunk + 1) * kChunk);
-        for (std::size_t i = chunk * kChunk; i < end; ++i)
+    pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
+        const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
+        for (std::size_t i = chunk * chunk_size; i < end; ++i)
             out[i] = std::bit_cast<ClipVertex<OutputLayout<typename P::Out>::floats>>(
                 program(fetch_vertex<typename P::In>(mesh, i), globals));
     });

@@ -36,7 +36,8 @@ class RenderTarget {
     int height() const { return height_; }
     ColorFormat format() const { return format_; }
 
-    void clear(hlsl::float4 color, float depth = 1.0f);
+    void clear(hlsl::float4 color, float depth = 1.0f) { clear_rows(0, height_, color, depth); }
+    void clear_rows(int y0, int y1, hlsl::float4 color, float depth);  // rows [y0, y1)
 
     float* depth_row(int y) { return depth_.data() + std::size_t(y) * width_; }
     float* color_f32_row(int y) { return color_f32_.data() + std::size_t(y) * width_ * 4; }

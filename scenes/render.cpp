@@ -1,5 +1,7 @@
 #include "render.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <numbers>
 
 #include "vertex_programs/registry.hpp"
@@ -36,17 +38,32 @@ CullMode cull_mode(const Scene& scene, const Object& object) {
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     const int width = options.width > 0 ? options.width : scene.width;
     const int height = options.height > 0 ? options.height : scene.height;
-    RenderResult result{RenderTarget(width, height, options.format), {}};
-    result.target.clear(hlsl::float4(scene.background));
-    ThreadPool pool(options.threads, options.denormals);
+    // Resolve every program and the per-object state before touching the target.
+    struct Draw {
+        const programs::ProgramEntry* program;
+        ObjectState state;
+        RasterState raster;
+        const Mesh* mesh;
+    };
+    std::vector<Draw> draws;
     for (const Object& object : scene.objects) {
         const std::string& name = options.program.empty() ? object.program : options.program;
         const programs::ProgramEntry* program = programs::find(name);
         if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
         RasterState raster;
         raster.cull = cull_mode(scene, object);
-        result.stats += program->draw(object_state(scene, object, width, height), *object.mesh, raster,
-                                      result.target, pool);
+        draws.push_back({program, object_state(scene, object, width, height), raster, object.mesh.get()});
+    }
+
+    RenderResult result{RenderTarget(width, height, options.format), {}, {}};
+    ThreadPool pool(options.threads, options.denormals);
+    for (int frame = 0; frame < std::max(1, options.frames); ++frame) {
+        const auto t0 = std::chrono::steady_clock::now();
+        clear(result.target, hlsl::float4(scene.background), 1.0f, pool);
+        result.stats = {};
+        for (const Draw& d : draws) result.stats += d.program->draw(d.state, *d.mesh, d.raster, result.target, pool);
+        result.frame_ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     return result;
 }

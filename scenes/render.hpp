@@ -1,8 +1,8 @@
 // render.hpp — a whole scene through the pipeline: one draw per object, in order.
 #pragma once
 
-#include <optional>
 #include <string>
+#include <vector>
 
 #include "scene.hpp"
 
@@ -14,11 +14,13 @@ struct RenderOptions {
     std::string program;        // non-empty: draw every object with this program instead
     ColorFormat format = ColorFormat::rgba8;
     Denormals denormals = Denormals::flush;
+    int frames = 1;  // > 1: render the same frame again into the same target, to time warm frames
 };
 
 struct RenderResult {
     RenderTarget target;
-    PipelineStats stats;
+    PipelineStats stats;             // of the last frame
+    std::vector<double> frame_ms;    // each frame: clear + all draws, wall clock
 };
 
 // Throws SceneError for an unknown program, std::invalid_argument for a bad size or mesh.

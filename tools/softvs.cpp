@@ -5,8 +5,8 @@
 //
 // Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors go to stderr, results
 // (statistics, listings) to stdout. An existing output file is replaced only by a complete image.
+#include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -26,6 +26,7 @@ constexpr int kExitBadInput = 2;
 struct RenderArgs {
     std::string scene, output, size, program, depth_out;
     unsigned threads = 0;
+    int frames = 1;
     bool stats = false;
 };
 
@@ -53,6 +54,7 @@ int run_render(const RenderArgs& a) {
                                    "unknown program \"" + a.program + "\"; known: " + programs::names());
     opt.program = a.program;
     opt.threads = a.threads;
+    opt.frames = a.frames;
     try {
         opt.format = color_format_for(a.output);  // fails before any work for an unknown extension
     } catch (const ImageError& e) {
@@ -62,15 +64,22 @@ int run_render(const RenderArgs& a) {
         throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
 
     const scenes::Scene scene = scenes::load_scene(a.scene);
-    const auto t0 = std::chrono::steady_clock::now();
     const scenes::RenderResult r = scenes::render(scene, opt);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     write_color(a.output, r.target);
     if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
     if (a.stats) {
-        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
-                  << r.stats << "render ms           " << ms << "\n";
+        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n" << r.stats;
+        if (r.frame_ms.size() == 1) {
+            std::cout << "render ms           " << r.frame_ms[0] << "\n";
+        } else {  // the first frame is a warm-up (first touch of the buffers); the rest are timed
+            std::vector<double> ms(r.frame_ms.begin() + 1, r.frame_ms.end());
+            std::sort(ms.begin(), ms.end());
+            const std::size_t n = ms.size();
+            const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+            std::cout << "first frame ms      " << r.frame_ms[0] << "\n"
+                      << "frame ms median     " << median << " (min " << ms.front() << ", max " << ms.back()
+                      << ", " << n << " frames)\n";
+        }
     }
     return 0;
 }
@@ -108,7 +117,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1u, 256u));
     render->add_option("--program", ra.program, "draw every object with this vertex program");
     render->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
-    render->add_flag("--stats", ra.stats, "print pipeline statistics to stdout");
+    render->add_option("--frames", ra.frames, "render N times (1 warm-up + N-1 timed) and report the median frame time")
+        ->check(CLI::Range(1, 100000));
+    render->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
 
     app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
 
