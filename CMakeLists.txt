@@ -30,6 +30,7 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # its CMake config is broken on Debian 12
 find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
@@ -48,10 +49,13 @@ target_link_libraries(softvs_programs PUBLIC softvs_rasterizer)
 
 add_library(softvs_scenes
   scenes/procedural.cpp
+  scenes/camera.cpp
+  scenes/json_locate.cpp
+  scenes/gltf.cpp
   scenes/scene.cpp
   scenes/render.cpp
   tools/image_io.cpp)
-target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json PkgConfig::OIIO)
+target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::OIIO)
 
 add_executable(softvs tools/softvs.cpp)
 target_link_libraries(softvs PRIVATE softvs_scenes CLI11::CLI11)

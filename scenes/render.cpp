@@ -2,20 +2,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <numbers>
 
 #include "vertex_programs/registry.hpp"
 
 namespace softvs::scenes {
 
-ObjectState object_state(const Scene& scene, const Object& object, int width, int height) {
-    const Camera& c = scene.camera;
+ObjectState object_state(const Scene& scene, const Camera& camera, const Object& object, int width, int height) {
     ObjectState s;
     s.world = object.world;
-    s.view = hlsl::look_at(c.eye, c.target, c.up, c.right_handed);
-    s.proj = hlsl::perspective_fov(c.fov_y_degrees * std::numbers::pi / 180.0, double(width) / height,
-                                   c.z_near, c.z_far, c.right_handed);
-    s.eye = c.eye;
+    s.view = camera.view;
+    s.proj = projection(camera, double(width) / height);
+    s.eye = camera.eye;
     s.light_dir = scene.light.direction;
     s.light_diffuse = hlsl::double4(scene.light.diffuse, 1.0);
     s.light_ambient = hlsl::double4(scene.light.ambient, 1.0);
@@ -25,11 +22,11 @@ ObjectState object_state(const Scene& scene, const Object& object, int width, in
     return s;
 }
 
-CullMode cull_mode(const Scene& scene, const Object& object) {
-    if (scene.cull == Cull::none) return CullMode::none;
+CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& object) {
+    if (scene.cull == Cull::none || object.double_sided) return CullMode::none;
     // softvs meshes are counter-clockwise seen from outside in a right-handed world. A right-handed
     // camera shows them counter-clockwise on screen, a left-handed one mirrors them to clockwise.
-    const bool front_is_ccw = scene.camera.right_handed;
+    const bool front_is_ccw = camera.right_handed;
     const bool cull_ccw = (scene.cull == Cull::back) != front_is_ccw;
     const CullMode mode = cull_ccw ? CullMode::counter_clockwise : CullMode::clockwise;
     return glm::determinant(hlsl::double3x3(object.world)) < 0 ? mirrored(mode) : mode;
@@ -45,14 +42,15 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         RasterState raster;
         const Mesh* mesh;
     };
+    const Camera camera = choose_camera(scene, options.camera, double(width) / height);
     std::vector<Draw> draws;
     for (const Object& object : scene.objects) {
         const std::string& name = options.program.empty() ? object.program : options.program;
         const programs::ProgramEntry* program = programs::find(name);
         if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
         RasterState raster;
-        raster.cull = cull_mode(scene, object);
-        draws.push_back({program, object_state(scene, object, width, height), raster, object.mesh.get()});
+        raster.cull = cull_mode(scene, camera, object);
+        draws.push_back({program, object_state(scene, camera, object, width, height), raster, object.mesh.get()});
     }
 
     RenderResult result{RenderTarget(width, height, options.format), {}, {}};

@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -9,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gltf.hpp"
+#include "json_locate.hpp"
 #include "procedural.hpp"
 #include "vertex_programs/registry.hpp"
 
@@ -20,16 +24,27 @@ using hlsl::double4;
 using hlsl::double4x4;
 using nlohmann::json;
 
-// A JSON value together with where it is: every error names the file and the key path.
+// The file being read: its name for messages, and its text to find line and column in.
+struct Source {
+    std::string file;
+    std::string text;
+};
+
+// A JSON value together with where it is: every error names the file, the line and column, and the
+// key path ("scene.json:12:18: objects[0].material.difuse: unknown key; expected one of: ...").
 class Node {
   public:
-    Node(const json& j, std::string path, const std::string& file)
-        : j_(j), path_(std::move(path)), file_(file) {}
+    Node(const json& j, std::string path, std::vector<JsonStep> steps, const Source& src)
+        : j_(j), path_(std::move(path)), steps_(std::move(steps)), src_(src) {}
 
-    [[noreturn]] void fail(const std::string& what) const {
-        throw SceneError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
+    [[noreturn]] void fail(const std::string& what, bool at_key = false) const {
+        const TextPosition p = locate_json(src_.text, steps_, at_key);
+        const std::string where =
+            p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) : src_.file;
+        throw SceneError(where + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
     }
     const std::string& path() const { return path_; }
+    const Source& source() const { return src_; }
 
     bool has(const char* key) const { return j_.contains(key); }
     Node at(const char* key) const {
@@ -49,7 +64,7 @@ class Node {
             if (!known) {
                 std::string list;
                 for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-                Node(it.value(), join(it.key()), file_).fail("unknown key; expected one of: " + list);
+                child(it.key()).fail("unknown key; expected one of: " + list, true);
             }
         }
     }
@@ -65,7 +80,11 @@ class Node {
                  " elements, got " + std::to_string(j_.size()));
         return j_.size();
     }
-    Node element(std::size_t i) const { return Node(j_[i], path_ + "[" + std::to_string(i) + "]", file_); }
+    Node element(std::size_t i) const {
+        std::vector<JsonStep> steps = steps_;
+        steps.emplace_back(i);
+        return Node(j_[i], path_ + "[" + std::to_string(i) + "]", std::move(steps), src_);
+    }
 
     double number() const {
         if (!j_.is_number()) fail("expected a number, got " + std::string(j_.type_name()));
@@ -113,12 +132,16 @@ class Node {
     }
 
   private:
-    Node child(const char* key) const { return Node(j_.at(key), join(key), file_); }
-    std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+    Node child(const std::string& key) const {
+        std::vector<JsonStep> steps = steps_;
+        steps.emplace_back(key);
+        return Node(j_.at(key), path_.empty() ? key : path_ + "." + key, std::move(steps), src_);
+    }
 
     const json& j_;
     std::string path_;
-    const std::string& file_;
+    std::vector<JsonStep> steps_;
+    const Source& src_;
 };
 
 constexpr double kDegrees = std::numbers::pi / 180.0;
@@ -202,7 +225,45 @@ Material read_material(const Node& n) {
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& source) {
+
+namespace {
+
+constexpr const char* kCameraKeys[] = {"name", "eye", "target", "up", "fov_y_degrees", "near", "far", "handedness"};
+
+// A look-at camera (D3DXMatrixLookAtLH/RH with D3DXMatrixPerspectiveFovLH/RH).
+Camera read_camera(const Node& n, const std::string& default_name) {
+    n.allow_only({kCameraKeys[0], kCameraKeys[1], kCameraKeys[2], kCameraKeys[3], kCameraKeys[4], kCameraKeys[5],
+                  kCameraKeys[6], kCameraKeys[7]});
+    double3 eye{0, 0, -4}, target{0, 0, 0}, up{0, 1, 0};
+    double fov = 60, z_near = 0.1, z_far = 100;
+    bool right_handed = true;
+    const std::string name = n.has("name") ? n.at("name").string() : default_name;
+    if (auto v = n.get("eye")) eye = v->vec3();
+    if (auto v = n.get("target")) target = v->vec3();
+    if (auto v = n.get("up")) up = v->vec3();
+    if (auto v = n.get("fov_y_degrees")) fov = v->number_in(1e-3, 179.999, "degrees in (0, 180)");
+    if (auto v = n.get("near")) z_near = v->number_in(1e-30, 1e30, "a distance > 0");
+    if (auto v = n.get("far")) z_far = v->number_in(1e-30, 1e30, "a distance > 0");
+    if (auto v = n.get("handedness")) right_handed = v->one_of({"right", "left"}) == "right";
+    if (!(z_far > z_near)) n.fail("\"far\" must be greater than \"near\"");
+    const double3 view = target - eye;
+    if (!(glm::dot(view, view) > 0)) n.fail("\"eye\" and \"target\" are the same point");
+    const double3 side = glm::cross(up, view);
+    if (!(glm::dot(side, side) > 0)) n.fail("\"up\" is zero or parallel to the view direction");
+    return look_at_camera(name, eye, target, up, fov * kDegrees, z_near, z_far, right_handed);
+}
+
+// The light of a scene with no light of its own: from the upper left, in front (+Z), for models that
+// face +Z (glTF's convention) seen by the automatic camera.
+Light default_light() {
+    Light l;
+    l.direction = glm::normalize(double3(0.4, -1.0, -0.6));
+    return l;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
     json root;
     try {
         root = json::parse(text);
@@ -210,10 +271,11 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         // nlohmann's message already says "at line L, column C".
         throw SceneError(source + ": not valid JSON: " + e.what());
     }
+    const Source src{source, text};
+    const Node top(root, "", {}, src);
     Scene s;
     s.source = source;
-    const Node top(root, "", source);
-    top.allow_only({"image", "camera", "light", "cull", "objects", "comment"});
+    top.allow_only({"image", "camera", "cameras", "light", "cull", "objects", "comment"});
 
     if (auto img = top.get("image")) {
         img->allow_only({"width", "height", "background"});
@@ -223,30 +285,23 @@ Scene parse_scene(const std::string& text, const std::string& source) {
             const std::size_t n = b->array(3, 4);  // RGB or RGBA; alpha defaults to 1
             for (std::size_t i = 0; i < n; ++i) s.background[int(i)] = b->element(i).number();
         }
+        if (static_cast<long long>(s.width) * s.height > RenderTarget::kMaxPixels)
+            img->fail("width x height is more than " + std::to_string(RenderTarget::kMaxPixels) + " pixels");
     }
-    if (auto cam = top.get("camera")) {
-        cam->allow_only({"eye", "target", "up", "fov_y_degrees", "near", "far", "handedness"});
-        if (auto v = cam->get("eye")) s.camera.eye = v->vec3();
-        if (auto v = cam->get("target")) s.camera.target = v->vec3();
-        if (auto v = cam->get("up")) s.camera.up = v->vec3();
-        if (auto v = cam->get("fov_y_degrees"))
-            s.camera.fov_y_degrees = v->number_in(1e-3, 179.999, "degrees in (0, 180)");
-        if (auto v = cam->get("near")) s.camera.z_near = v->number_in(1e-30, 1e30, "a distance > 0");
-        if (auto v = cam->get("far")) s.camera.z_far = v->number_in(1e-30, 1e30, "a distance > 0");
-        if (auto v = cam->get("handedness")) s.camera.right_handed = v->one_of({"right", "left"}) == "right";
-        if (!(s.camera.z_far > s.camera.z_near)) cam->fail("\"far\" must be greater than \"near\"");
-        const double3 view = s.camera.target - s.camera.eye;
-        if (!(glm::dot(view, view) > 0)) cam->fail("\"eye\" and \"target\" are the same point");
-        const double3 side = glm::cross(s.camera.up, view);
-        if (!(glm::dot(side, side) > 0)) cam->fail("\"up\" is zero or parallel to the view direction");
+    if (top.has("camera") && top.has("cameras")) top.fail("give \"camera\" or \"cameras\", not both");
+    if (auto cam = top.get("camera")) s.cameras.push_back(read_camera(*cam, "camera"));
+    if (auto cams = top.get("cameras")) {
+        const std::size_t n = cams->array(1, 1024);
+        for (std::size_t i = 0; i < n; ++i) s.cameras.push_back(read_camera(cams->element(i), "camera " + std::to_string(i)));
     }
+    bool scene_has_light = false;
     if (auto light = top.get("light")) {
+        scene_has_light = true;
         light->allow_only({"direction", "diffuse", "ambient"});
         if (auto d = light->get("direction")) {
             const double3 v = d->vec3();
             const double len = std::sqrt(glm::dot(v, v));
-            if (!(len > 0) || !std::isfinite(len))
-                d->fail("the light direction must have a non-zero, finite length");
+            if (!(len > 0) || !std::isfinite(len)) d->fail("the light direction must have a non-zero, finite length");
             s.light.direction = v / len;
         }
         if (auto c = light->get("diffuse")) s.light.diffuse = c->colour();
@@ -259,29 +314,121 @@ Scene parse_scene(const std::string& text, const std::string& source) {
 
     const Node objects = top.at("objects");
     const std::size_t count = objects.array(1, 1 << 16);
+    std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
-        o.allow_only({"name", "mesh", "transform", "material", "program"});
-        Object obj;
-        obj.name = o.has("name") ? o.at("name").string() : "object " + std::to_string(i);
-        obj.mesh = read_mesh(o.at("mesh"));
-        if (auto t = o.get("transform")) obj.world = read_transform(*t);
-        if (auto m = o.get("material")) obj.material = read_material(*m);
-        obj.program = o.has("program") ? o.at("program").string() : "lambert_wit";
-        if (!programs::find(obj.program))
-            o.at("program").fail("unknown program \"" + obj.program + "\"; known: " + programs::names());
-        s.objects.push_back(std::move(obj));
+        o.allow_only({"name", "mesh", "gltf", "node", "scene", "transform", "material", "program"});
+        const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";
+        if (!programs::find(program))
+            o.at("program").fail("unknown program \"" + program + "\"; known: " + programs::names());
+        const double4x4 transform = o.has("transform") ? read_transform(o.at("transform")) : double4x4(1.0);
+        std::optional<Material> material;
+        if (auto m = o.get("material")) material = read_material(*m);
+        const std::string name = o.has("name") ? o.at("name").string() : "object " + std::to_string(i);
+
+        if (o.has("mesh") == o.has("gltf")) o.fail("give exactly one of \"mesh\" (procedural) and \"gltf\" (a file)");
+        if (o.has("mesh")) {
+            if (o.has("node") || o.has("scene")) o.fail("\"node\" and \"scene\" go with \"gltf\"");
+            Object obj;
+            obj.name = name;
+            obj.mesh = read_mesh(o.at("mesh"));
+            obj.world = transform;
+            if (material) obj.material = *material;
+            obj.program = program;
+            s.objects.push_back(std::move(obj));
+            continue;
+        }
+        // A glTF file (relative to the scene file): all of its scene, or one node and its children,
+        // placed by this object's transform (applied after the file's own node transforms).
+        const Node g = o.at("gltf");
+        const std::filesystem::path file = base_dir / g.string();
+        if (!std::filesystem::is_regular_file(file)) g.fail("no such file: " + file.string());
+        GltfOptions opt;
+        opt.program = program;
+        if (auto n = o.get("node")) opt.node = n->string();
+        if (auto sc = o.get("scene")) opt.scene = sc->integer(0, 1 << 20);
+        GltfContent content = load_gltf(file, opt);
+        if (content.objects.empty())
+            s.notes.push_back(source + ": " + o.path() + ": " + file.string() + " has no triangles to draw");
+        for (Object& obj : content.objects) {
+            obj.name = name + ": " + obj.name;
+            obj.world = transform * obj.world;  // glm: the object's transform applies last
+            if (material) obj.material = *material;
+            s.objects.push_back(std::move(obj));
+        }
+        for (Camera& c : content.cameras) {
+            c.name = name + ": " + c.name;
+            // The object's transform moves the model, and its cameras with it.
+            c.view = c.view * glm::inverse(transform);
+            c.eye = double3(transform * hlsl::double4(c.eye, 1.0));
+            s.cameras.push_back(std::move(c));
+        }
+        if (content.light && !gltf_light) {
+            gltf_light = content.light;
+            gltf_light->direction = glm::normalize(double3(transform * hlsl::double4(content.light->direction, 0.0)));
+        }
+        for (std::string& note : content.notes) s.notes.push_back(std::move(note));
+    }
+    if (!scene_has_light && gltf_light) {
+        gltf_light->ambient = s.light.ambient;
+        s.light = *gltf_light;
     }
     return s;
 }
 
-Scene load_scene(const std::filesystem::path& file) {
+Scene load_scene(const std::filesystem::path& file, int gltf_scene) {
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".gltf" || ext == ".glb") {
+        GltfOptions options;
+        options.scene = gltf_scene;
+        return scene_from_gltf(file, options);
+    }
+    if (gltf_scene >= 0) throw SceneError(file.string() + ": --gltf-scene applies to a .gltf/.glb file, not a scene file");
     std::ifstream in(file, std::ios::binary);
     if (!in) throw SceneError(file.string() + ": cannot open the scene file");
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) throw SceneError(file.string() + ": cannot read the scene file");
-    return parse_scene(text.str(), file.string());
+    return parse_scene(text.str(), file.string(), file.parent_path());
+}
+
+Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+    GltfContent content = load_gltf(file, options);
+    Scene s;
+    s.source = file.string();
+    s.background = {0.08, 0.08, 0.1, 1};
+    s.objects = std::move(content.objects);
+    s.cameras = std::move(content.cameras);
+    s.auto_camera_by_default = true;
+    s.light = content.light ? *content.light : default_light();
+    s.notes = std::move(content.notes);
+    if (s.objects.empty()) s.notes.push_back(file.string() + ": nothing to draw (no triangle primitives)");
+    return s;
+}
+
+Camera choose_camera(const Scene& scene, const std::string& choice, double aspect) {
+    if (choice.empty() || choice == "auto") {
+        if (choice.empty() && !scene.cameras.empty() && !scene.auto_camera_by_default) return scene.cameras[0];
+        return auto_camera(world_bounds(scene), kAutoCameraFrom, aspect);
+    }
+    for (const Camera& c : scene.cameras)
+        if (c.name == choice) return c;
+    std::size_t index = 0;
+    const auto [end, ec] = std::from_chars(choice.data(), choice.data() + choice.size(), index);
+    if (ec == std::errc() && end == choice.data() + choice.size() && index < scene.cameras.size())
+        return scene.cameras[index];
+    std::string list = "auto";
+    for (std::size_t i = 0; i < scene.cameras.size(); ++i)
+        list += ", " + std::to_string(i) + " \"" + scene.cameras[i].name + "\"";
+    throw SceneError(scene.source + ": no camera \"" + choice + "\"; there are: " + list);
+}
+
+Bounds world_bounds(const Scene& scene) {
+    Bounds b;
+    for (const Object& o : scene.objects)
+        for (const hlsl::float3& p : o.mesh->positions) b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
+    return b;
 }
 
 }  // namespace softvs::scenes

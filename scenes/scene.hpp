@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "camera.hpp"
 #include "rasterizer/draw.hpp"
 
 namespace softvs::scenes {
@@ -15,12 +16,6 @@ namespace softvs::scenes {
 // A bad scene file: the message names the file and the key path, and says what was expected.
 struct SceneError : std::runtime_error {
     using std::runtime_error::runtime_error;
-};
-
-struct Camera {
-    hlsl::double3 eye{0, 0, -4}, target{0, 0, 0}, up{0, 1, 0};
-    double fov_y_degrees = 60, z_near = 0.1, z_far = 100;
-    bool right_handed = true;  // glTF and lpbench are right-handed; D3DX offers both
 };
 
 struct Light {
@@ -33,28 +28,48 @@ struct Material {
 };
 
 struct Object {
-    std::string name;
+    std::string name;    // for messages and `softvs info`: where it came from
     std::shared_ptr<const Mesh> mesh;
     hlsl::double4x4 world{1.0};
     Material material;
     std::string program;
+    bool double_sided = false;  // glTF doubleSided: never culled
 };
 
 // Which faces are discarded: the back faces (default), the front faces, or none. Front faces are
-// the ones wound counter-clockwise seen from outside in a right-handed world (all softvs meshes).
+// the ones wound counter-clockwise seen from outside in a right-handed world (all softvs meshes,
+// and glTF's rule).
 enum class Cull { back, front, none };
 
 struct Scene {
     std::string source;  // the file it came from, for messages
     int width = 640, height = 480;
     hlsl::double4 background{0, 0, 0, 1};
-    Camera camera;
+    std::vector<Camera> cameras;  // empty, or not chosen for a bare glTF file: the automatic camera
+    bool auto_camera_by_default = false;  // a bare glTF file: its own cameras only with --camera
     Light light;
     Cull cull = Cull::back;
     std::vector<Object> objects;
+    std::vector<std::string> notes;  // things the user should know (skipped primitives, textures)
 };
 
-Scene load_scene(const std::filesystem::path& file);
-Scene parse_scene(const std::string& json_text, const std::string& source_name);
+// Loads a scene file (.json) or a glTF model (.gltf, .glb) as a scene of its own; `gltf_scene`
+// picks the glTF scene of a bare model (-1: its default scene).
+Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1);
+// `base_dir` resolves relative paths (glTF files) in the scene.
+Scene parse_scene(const std::string& json_text, const std::string& source_name,
+                  const std::filesystem::path& base_dir = ".");
+
+struct GltfOptions;
+// A glTF model as a scene of its own: its objects and cameras, its first directional light (or a
+// default one), and the automatic camera unless --camera picks one of its cameras.
+Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options);
+
+// The camera a render uses: `choice` is a camera name or index ("" = the scene's default).
+// Throws SceneError naming the cameras there are when `choice` matches none.
+Camera choose_camera(const Scene& scene, const std::string& choice, double aspect);
+
+// The world-space bounding box of everything the scene draws.
+Bounds world_bounds(const Scene& scene);
 
 }  // namespace softvs::scenes

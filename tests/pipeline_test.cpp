@@ -132,14 +132,19 @@ TEST(Culling, WindingAsSeenOnScreenAndTheMirrorFlip) {
     EXPECT_EQ(drawn(cw, CullMode::none), 1u);
 
     scenes::Scene scene;
-    scenes::Object plain, mirror;
+    scenes::Camera camera;  // right-handed by default
+    scenes::Object plain, mirror, double_sided;
     mirror.world = scaling(-1, 1, 1);
-    EXPECT_EQ(scenes::cull_mode(scene, plain), CullMode::clockwise);  // right-handed: CCW is front
-    EXPECT_EQ(scenes::cull_mode(scene, mirror), CullMode::counter_clockwise);
-    scene.camera.right_handed = false;
-    EXPECT_EQ(scenes::cull_mode(scene, plain), CullMode::counter_clockwise);  // D3D9's default
+    double_sided.double_sided = true;
+    EXPECT_EQ(scenes::cull_mode(scene, camera, plain), CullMode::clockwise);  // right-handed: CCW is front
+    EXPECT_EQ(scenes::cull_mode(scene, camera, mirror), CullMode::counter_clockwise);
+    EXPECT_EQ(scenes::cull_mode(scene, camera, double_sided), CullMode::none);
+    camera.right_handed = false;
+    EXPECT_EQ(scenes::cull_mode(scene, camera, plain), CullMode::counter_clockwise);  // D3D9's default
+    scene.cull = scenes::Cull::front;
+    EXPECT_EQ(scenes::cull_mode(scene, camera, plain), CullMode::clockwise);
     scene.cull = scenes::Cull::none;
-    EXPECT_EQ(scenes::cull_mode(scene, mirror), CullMode::none);
+    EXPECT_EQ(scenes::cull_mode(scene, camera, mirror), CullMode::none);
 }
 
 // A mirrored sphere keeps its outside faces: the same number of fragments as the plain one, and the

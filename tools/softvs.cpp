@@ -1,14 +1,18 @@
 // softvs — the command line.
 //
-//   softvs render SCENE.json -o OUT.png|OUT.exr [--size WxH] [--threads N] [--program NAME] [--stats]
-//   softvs programs
+//   softvs render SCENE.json|MODEL.gltf|MODEL.glb -o OUT.png|.exr|.tif|.jpg [options]
+//   softvs info SCENE [options]          what will be drawn, and how
+//   softvs programs                      each program with its In, Globals and Out
 //
-// Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors go to stderr, results
-// (statistics, listings) to stdout. An existing output file is replaced only by a complete image.
+// Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors and notes go to stderr,
+// results (statistics, listings) to stdout. An existing output file is replaced only by a complete
+// image.
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -23,12 +27,32 @@ using namespace softvs;
 constexpr int kExitRenderFailed = 1;
 constexpr int kExitBadInput = 2;
 
+// Options that render and info share: they decide what is drawn.
+struct SceneArgs {
+    std::string scene, size, program, camera;
+    int gltf_scene = -1;
+    bool quiet = false, verbose = false;
+};
+
 struct RenderArgs {
-    std::string scene, output, size, program, depth_out;
+    std::string output, depth_out;
     unsigned threads = 0;
     int frames = 1;
     bool stats = false;
 };
+
+void add_scene_options(CLI::App* cmd, SceneArgs& a) {
+    cmd->add_option("scene", a.scene, "scene file (.json, see scenes/README.md) or glTF model (.gltf, .glb)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--size", a.size, "image size WxH, overriding the scene's");
+    cmd->add_option("--program", a.program, "draw every object with this vertex program (see `softvs programs`)");
+    cmd->add_option("--camera", a.camera, "camera by name or index (see `softvs info`), or \"auto\"");
+    cmd->add_option("--gltf-scene", a.gltf_scene, "for a .gltf/.glb: which of its scenes (default: its default)")
+        ->check(CLI::Range(0, 1 << 20));
+    cmd->add_flag("-q,--quiet", a.quiet, "print no notes, only errors");
+    cmd->add_flag("-v,--verbose", a.verbose, "say what is loaded and which camera is used");
+}
 
 // "WxH" with two positive decimal integers and nothing else.
 bool parse_size(const std::string& s, int& w, int& h) {
@@ -39,22 +63,42 @@ bool parse_size(const std::string& s, int& w, int& h) {
     return ec2 == std::errc() && q == end;
 }
 
-int run_render(const RenderArgs& a) {
-    scenes::RenderOptions opt;
+// Loads the scene and fills the options both subcommands need; prints the notes unless quiet.
+scenes::Scene load(const SceneArgs& a, scenes::RenderOptions& opt) {
     if (!a.size.empty()) {
         if (!parse_size(a.size, opt.width, opt.height))
             throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got \"" + a.size + "\"");
         if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
-            opt.height > RenderTarget::kMaxSide)
-            throw CLI::ValidationError("--size",
-                                       "each side must be 1.." + std::to_string(RenderTarget::kMaxSide));
+            opt.height > RenderTarget::kMaxSide ||
+            static_cast<long long>(opt.width) * opt.height > RenderTarget::kMaxPixels)
+            throw CLI::ValidationError("--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) +
+                                                     ", at most " + std::to_string(RenderTarget::kMaxPixels) +
+                                                     " pixels in all");
     }
     if (!a.program.empty() && !programs::find(a.program))
         throw CLI::ValidationError("--program",
                                    "unknown program \"" + a.program + "\"; known: " + programs::names());
     opt.program = a.program;
-    opt.threads = a.threads;
-    opt.frames = a.frames;
+    opt.camera = a.camera;
+    scenes::Scene scene = scenes::load_scene(a.scene, a.gltf_scene);
+    if (!a.quiet)
+        for (const std::string& note : scene.notes) std::cerr << "softvs: note: " << note << "\n";
+    return scene;
+}
+
+std::string format_matrix_rows(const hlsl::double4x4& m, const std::string& indent) {
+    std::ostringstream s;
+    s << std::setprecision(6);
+    for (int r = 0; r < 4; ++r) {  // HLSL rows = glm columns
+        s << indent << "[";
+        for (int c = 0; c < 4; ++c) s << (c ? ", " : "") << std::setw(10) << m[r][c];
+        s << "]\n";
+    }
+    return s.str();
+}
+
+int run_render(const SceneArgs& sa, const RenderArgs& a) {
+    scenes::RenderOptions opt;
     try {
         opt.format = color_format_for(a.output);  // fails before any work for an unknown extension
     } catch (const ImageError& e) {
@@ -62,11 +106,19 @@ int run_render(const RenderArgs& a) {
     }
     if (!a.depth_out.empty() && std::filesystem::path(a.depth_out).extension() != ".exr")
         throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
-
-    const scenes::Scene scene = scenes::load_scene(a.scene);
+    opt.threads = a.threads;
+    opt.frames = a.frames;
+    const scenes::Scene scene = load(sa, opt);
+    const int width = opt.width > 0 ? opt.width : scene.width, height = opt.height > 0 ? opt.height : scene.height;
+    if (sa.verbose) {
+        const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
+        std::cerr << "softvs: " << scene.objects.size() << " objects, " << width << "x" << height << ", camera \""
+                  << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", " << cam.eye.z << ")\n";
+    }
     const scenes::RenderResult r = scenes::render(scene, opt);
     write_color(a.output, r.target);
     if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
+    if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
     if (a.stats) {
         std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n" << r.stats;
         if (r.frame_ms.size() == 1) {
@@ -81,6 +133,72 @@ int run_render(const RenderArgs& a) {
                       << ", " << n << " frames)\n";
         }
     }
+    return 0;
+}
+
+// What will be drawn: cameras, light, and per object its mesh, program, globals, world matrix,
+// mirror flag, cull mode and bounds. Nothing is rasterized.
+int run_info(const SceneArgs& sa) {
+    scenes::RenderOptions opt;
+    const scenes::Scene scene = load(sa, opt);
+    const int width = opt.width > 0 ? opt.width : scene.width, height = opt.height > 0 ? opt.height : scene.height;
+    const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
+    std::ostream& o = std::cout;
+    o << "scene      " << scene.source << "\n"
+      << "image      " << width << "x" << height << "\n"
+      << "cameras    " << scene.cameras.size() << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "")
+      << "\n";
+    for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
+        const scenes::Camera& c = scene.cameras[i];
+        o << "  [" << i << "] \"" << c.name << "\" " << (c.orthographic ? "orthographic" : "perspective") << ", eye ("
+          << c.eye.x << ", " << c.eye.y << ", " << c.eye.z << ")\n";
+    }
+    o << "using      \"" << cam.name << "\" (" << (cam.right_handed ? "right" : "left") << "-handed, "
+      << (cam.orthographic ? "orthographic" : "fov " + std::to_string(cam.fov_y * 180 / 3.141592653589793) + " deg")
+      << ", near " << cam.z_near << ", far " << cam.z_far << ")\n"
+      << "light      travels (" << scene.light.direction.x << ", " << scene.light.direction.y << ", "
+      << scene.light.direction.z << "), diffuse (" << scene.light.diffuse.r << ", " << scene.light.diffuse.g << ", "
+      << scene.light.diffuse.b << "), ambient (" << scene.light.ambient.r << ", " << scene.light.ambient.g << ", "
+      << scene.light.ambient.b << ")\n";
+    std::size_t triangles = 0;
+    int warnings = 0;
+    const scenes::Bounds all = scenes::world_bounds(scene);
+    o << "bounds     (" << all.min.x << ", " << all.min.y << ", " << all.min.z << ") .. (" << all.max.x << ", "
+      << all.max.y << ", " << all.max.z << ")\n"
+      << "objects    " << scene.objects.size() << "\n";
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const scenes::Object& ob = scene.objects[i];
+        const std::string& pname = opt.program.empty() ? ob.program : opt.program;
+        const programs::ProgramEntry* p = programs::find(pname);
+        const double det = glm::determinant(hlsl::double3x3(ob.world));
+        scenes::Bounds b;
+        for (const hlsl::float3& v : ob.mesh->positions)
+            b.add(hlsl::double3(ob.world * hlsl::double4(hlsl::double3(v), 1.0)));
+        const CullMode cull = scenes::cull_mode(scene, cam, ob);
+        triangles += ob.mesh->triangle_count();
+        std::string globals;
+        for (const std::string& g : p->globals) globals += (globals.empty() ? "" : " ") + g;
+        o << "  [" << i << "] " << ob.name << "\n"
+          << "      mesh      " << ob.mesh->triangle_count() << " triangles, " << ob.mesh->vertex_count()
+          << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals") << (ob.mesh->colors.empty() ? "" : ", colours")
+          << "\n"
+          << "      program   " << pname << (ob.mesh->colors.empty() ? "" : " (material colour times COLOR0)") << "\n"
+          << "      globals   " << globals << "\n"
+          << "      world     (HLSL rows; det " << det << (det < 0 ? ", mirrors: cull winding flipped" : "") << ")\n"
+          << format_matrix_rows(ob.world, "                ")
+          << "      cull      "
+          << (cull == CullMode::none ? "none" : cull == CullMode::clockwise ? "clockwise" : "counter-clockwise")
+          << (ob.double_sided ? " (double-sided)" : "") << "\n"
+          << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x << ", "
+          << b.max.y << ", " << b.max.z << ")\n";
+        if (!(std::fabs(det) > 0) || !std::isfinite(det)) {
+            ++warnings;
+            std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
+                      << ": the world matrix is singular (det " << det
+                      << "): g_WIT falls back to the cofactor matrix, the flattened surface's normal\n";
+        }
+    }
+    o << "triangles  " << triangles << "\n";
     return 0;
 }
 
@@ -106,20 +224,20 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("softvs ") + SOFTVS_VERSION);
     app.require_subcommand(1);
 
+    SceneArgs render_scene, info_scene;
     RenderArgs ra;
-    CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
-    render->add_option("scene", ra.scene, "scene file (JSON, see scenes/README.md)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    CLI::App* render = app.add_subcommand("render", "render a scene file or a glTF model to an image");
+    add_scene_options(render, render_scene);
     render->add_option("-o,--output", ra.output, "output image: .png, .exr (float), .tif, .jpg")->required();
-    render->add_option("--size", ra.size, "image size WxH, overriding the scene's");
     render->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")
         ->check(CLI::Range(1u, 256u));
-    render->add_option("--program", ra.program, "draw every object with this vertex program");
     render->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
-    render->add_option("--frames", ra.frames, "render N times (1 warm-up + N-1 timed) and report the median frame time")
+    render->add_option("--frames", ra.frames, "render N times (1 warm-up + N-1 timed), report the median frame time")
         ->check(CLI::Range(1, 100000));
     render->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
+
+    CLI::App* info = app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
+    add_scene_options(info, info_scene);
 
     app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
 
@@ -130,7 +248,8 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : kExitBadInput;
     }
     try {
-        if (render->parsed()) return run_render(ra);
+        if (render->parsed()) return run_render(render_scene, ra);
+        if (info->parsed()) return run_info(info_scene);
         return run_programs();
     } catch (const CLI::ValidationError& e) {
         std::cerr << "softvs: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include "lambert_wit.hpp"
 #include "lambert_world.hpp"
 #include "normals.hpp"
+#include "vertex_color.hpp"
 
 namespace softvs::programs {
 namespace {
@@ -35,7 +36,10 @@ ProgramEntry entry() {
             declared_globals<typename P::Globals>(),
             describe_outputs<typename P::Out>(),
             [](const ObjectState& s, const Mesh& m, const RasterState& r, RenderTarget& t, ThreadPool& pool) {
-                return softvs::draw(P{}, make_globals<typename P::Globals>(s), m, r, t, pool);
+                const auto globals = make_globals<typename P::Globals>(s);
+                if constexpr (!requires(typename P::In in) { in.COLOR0; })
+                    if (!m.colors.empty()) return softvs::draw(WithVertexColor<P>{}, globals, m, r, t, pool);
+                return softvs::draw(P{}, globals, m, r, t, pool);
             }};
 }
 

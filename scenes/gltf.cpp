@@ -1,0 +1,552 @@
+#include "gltf.hpp"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace softvs::scenes {
+namespace {
+
+namespace fs = std::filesystem;
+using hlsl::double3;
+using hlsl::double4;
+using hlsl::double4x4;
+
+// Every check names the file and the JSON path of what is wrong.
+class Checker {
+public:
+    explicit Checker(std::string file) : file_(std::move(file)) {}
+    [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+        throw SceneError(file_ + ": " + path + ": " + what);
+    }
+    const std::string& file() const { return file_; }
+
+private:
+    std::string file_;
+};
+
+std::string at(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+
+int component_size(int component_type) {
+    switch (component_type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
+    }
+}
+
+const char* component_name(int component_type) {
+    switch (component_type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+        default: return "an unknown component type";
+    }
+}
+
+int element_components(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        default: return 0;  // matrices: no vertex attribute softvs reads is one
+    }
+}
+
+// What a semantic may be stored as (glTF 2.0 §3.7.2.1, without KHR_mesh_quantization).
+struct Allowed {
+    std::vector<int> types;                  // TINYGLTF_TYPE_*
+    std::vector<int> components;             // TINYGLTF_COMPONENT_TYPE_*
+    bool integers_must_be_normalized = true;  // attributes: yes; indices: must NOT be
+};
+
+struct AccessorData {
+    std::size_t count = 0;
+    int components = 0;
+    std::vector<double> values;  // count * components, element by element
+    double at(std::size_t e, int c) const { return values[e * std::size_t(components) + std::size_t(c)]; }
+};
+
+// Checks that accessor `index` exists, fits in its buffer view and buffer, and is stored as allowed,
+// then decodes it (sparse substitutions applied). Integer components of a normalized accessor map to
+// [0, 1] (or [-1, 1] for signed types), as the spec says.
+AccessorData read_accessor(const tinygltf::Model& m, int index, const std::string& referrer, const Allowed& allowed,
+                           const Checker& check) {
+    if (index < 0 || std::size_t(index) >= m.accessors.size())
+        check.fail(referrer, "accessor " + std::to_string(index) + " does not exist (there are " +
+                                 std::to_string(m.accessors.size()) + ")");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    const std::string path = at("accessors", std::size_t(index));
+    const int ncomp = element_components(a.type);
+    const int csize = component_size(a.componentType);
+    if (std::find(allowed.types.begin(), allowed.types.end(), a.type) == allowed.types.end())
+        check.fail(path + ".type", "this element type is not allowed for " + referrer);
+    if (csize == 0 || std::find(allowed.components.begin(), allowed.components.end(), a.componentType) ==
+                          allowed.components.end())
+        check.fail(path + ".componentType", std::string(component_name(a.componentType)) +
+                                                " is not allowed for " + referrer);
+    const bool is_int = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
+    if (is_int && allowed.integers_must_be_normalized && !a.normalized)
+        check.fail(path + ".normalized", "integer components must be normalized for " + referrer);
+    if (is_int && !allowed.integers_must_be_normalized && a.normalized)
+        check.fail(path + ".normalized", "must not be true for " + referrer);
+    if (a.count == 0) check.fail(path + ".count", "must be at least 1");
+    if (a.count > (std::size_t(1) << 31)) check.fail(path + ".count", "is implausibly large");
+    const std::size_t element_size = std::size_t(ncomp) * std::size_t(csize);
+
+    auto decode = [&](const unsigned char* p) -> double {
+        switch (a.componentType) {
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+                float f;
+                std::memcpy(&f, p, 4);
+                return f;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : double(*p);
+            case TINYGLTF_COMPONENT_TYPE_BYTE: {
+                const auto v = static_cast<std::int8_t>(*p);
+                return a.normalized ? std::max(v / 127.0, -1.0) : double(v);
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                std::uint16_t v;
+                std::memcpy(&v, p, 2);
+                return a.normalized ? v / 65535.0 : double(v);
+            }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                std::int16_t v;
+                std::memcpy(&v, p, 2);
+                return a.normalized ? std::max(v / 32767.0, -1.0) : double(v);
+            }
+            default: {
+                std::uint32_t v;
+                std::memcpy(&v, p, 4);
+                return double(v);
+            }
+        }
+    };
+    // A buffer view, checked: returns its bytes and the stride of elements of `size` bytes in it.
+    auto view = [&](int bv_index, const std::string& who, std::size_t size, bool strided) {
+        if (bv_index < 0 || std::size_t(bv_index) >= m.bufferViews.size())
+            check.fail(who + ".bufferView", "buffer view " + std::to_string(bv_index) + " does not exist");
+        const tinygltf::BufferView& bv = m.bufferViews[std::size_t(bv_index)];
+        const std::string bv_path = at("bufferViews", std::size_t(bv_index));
+        if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
+            check.fail(bv_path + ".buffer", "buffer " + std::to_string(bv.buffer) + " does not exist");
+        const std::size_t buffer_size = m.buffers[std::size_t(bv.buffer)].data.size();
+        if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset)
+            check.fail(bv_path + ".byteLength", "bytes " + std::to_string(bv.byteOffset) + ".." +
+                                                    std::to_string(bv.byteOffset + bv.byteLength) + " run past the end of " +
+                                                    at("buffers", std::size_t(bv.buffer)) + " (" +
+                                                    std::to_string(buffer_size) + " bytes)");
+        std::size_t stride = size;
+        if (strided && bv.byteStride != 0) {
+            if (bv.byteStride < 4 || bv.byteStride > 252 || bv.byteStride % 4 != 0)
+                check.fail(bv_path + ".byteStride", std::to_string(bv.byteStride) +
+                                                        " is not a multiple of 4 from 4 to 252");
+            if (bv.byteStride < size)
+                check.fail(bv_path + ".byteStride", std::to_string(bv.byteStride) + " is smaller than one element of " +
+                                                        who + " (" + std::to_string(size) + " bytes)");
+            stride = bv.byteStride;
+        }
+        return std::pair{m.buffers[std::size_t(bv.buffer)].data.data() + bv.byteOffset, std::pair{stride, bv.byteLength}};
+    };
+
+    std::vector<double> values(a.count * std::size_t(ncomp), 0.0);  // no buffer view: zeros (spec)
+    if (a.bufferView >= 0) {
+        const auto [data, layout] = view(a.bufferView, path, element_size, true);
+        const auto [stride, length] = layout;
+        if (a.byteOffset > length || (a.count - 1) * stride + element_size > length - a.byteOffset)
+            check.fail(path + ".count", std::to_string(a.count) + " elements of " + std::to_string(element_size) +
+                                            " bytes at stride " + std::to_string(stride) + " from byteOffset " +
+                                            std::to_string(a.byteOffset) + " run past the end of " +
+                                            at("bufferViews", std::size_t(a.bufferView)) + " (" +
+                                            std::to_string(length) + " bytes)");
+        for (std::size_t e = 0; e < a.count; ++e)
+            for (int c = 0; c < ncomp; ++c)
+                values[e * std::size_t(ncomp) + std::size_t(c)] = decode(data + a.byteOffset + e * stride + std::size_t(c) * std::size_t(csize));
+    }
+    if (a.sparse.isSparse) {  // replace the listed elements
+        const auto& sp = a.sparse;
+        const std::string sp_path = path + ".sparse";
+        if (sp.count < 1 || std::size_t(sp.count) > a.count)
+            check.fail(sp_path + ".count", "must be from 1 to the accessor's count");
+        const int icomp = sp.indices.componentType;
+        if (icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            check.fail(sp_path + ".indices.componentType", "must be an unsigned integer type");
+        const std::size_t isize = std::size_t(component_size(icomp)), n = std::size_t(sp.count);
+        const auto [idata, ilayout] = view(sp.indices.bufferView, sp_path + ".indices", isize, false);
+        if (std::size_t(sp.indices.byteOffset) + n * isize > ilayout.second)
+            check.fail(sp_path + ".indices", "run past the end of their buffer view");
+        const auto [vdata, vlayout] = view(sp.values.bufferView, sp_path + ".values", element_size, false);
+        if (std::size_t(sp.values.byteOffset) + n * element_size > vlayout.second)
+            check.fail(sp_path + ".values", "run past the end of their buffer view");
+        for (std::size_t k = 0; k < n; ++k) {
+            std::uint32_t idx = 0;
+            std::memcpy(&idx, idata + sp.indices.byteOffset + k * isize, isize);  // little-endian
+            if (idx >= a.count)
+                check.fail(sp_path + ".indices", "index " + std::to_string(idx) + " is past the accessor's count");
+            for (int c = 0; c < ncomp; ++c)
+                values[idx * std::size_t(ncomp) + std::size_t(c)] =
+                    decode(vdata + sp.values.byteOffset + k * element_size + std::size_t(c) * std::size_t(csize));
+        }
+    }
+    return {a.count, ncomp, std::move(values)};
+}
+
+const char* mode_name(int mode) {
+    switch (mode) {
+        case TINYGLTF_MODE_POINTS: return "POINTS";
+        case TINYGLTF_MODE_LINE: return "LINES";
+        case TINYGLTF_MODE_LINE_LOOP: return "LINE_LOOP";
+        case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
+        case TINYGLTF_MODE_TRIANGLE_STRIP: return "TRIANGLE_STRIP";
+        case TINYGLTF_MODE_TRIANGLE_FAN: return "TRIANGLE_FAN";
+        default: return "unknown";
+    }
+}
+
+// One primitive as a softvs mesh. Without NORMAL, the triangles are split apart and each gets its
+// flat normal, normalize((b - a) x (c - a)) in double (the spec: "client implementations MUST
+// calculate flat normals"); a degenerate triangle gets (0, 0, 0), which lights as unlit.
+Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, const std::string& path,
+                    const Checker& check) {
+    const auto pos = prim.attributes.find("POSITION");
+    if (pos == prim.attributes.end()) check.fail(path + ".attributes", "has no POSITION");
+    const std::string attr_path = path + ".attributes.";
+    const Allowed float3_only{{TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}};
+    const Allowed colour_like{{TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
+    const Allowed texcoord_like{{TINYGLTF_TYPE_VEC2},
+                                {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
+    const AccessorData p = read_accessor(m, pos->second, attr_path + "POSITION", float3_only, check);
+    const std::size_t n = p.count;
+    Mesh mesh;
+    mesh.positions.resize(n);
+    for (std::size_t e = 0; e < n; ++e)
+        for (int c = 0; c < 3; ++c) {
+            mesh.positions[e][c] = float(p.at(e, c));
+            if (!std::isfinite(mesh.positions[e][c]))
+                check.fail(at("accessors", std::size_t(pos->second)),
+                           "POSITION element " + std::to_string(e) + " is not finite");
+        }
+    // Another attribute of the primitive, which must have as many elements as POSITION.
+    auto attribute = [&](const char* semantic, const Allowed& allowed) -> std::optional<AccessorData> {
+        const auto it = prim.attributes.find(semantic);
+        if (it == prim.attributes.end()) return std::nullopt;
+        AccessorData d = read_accessor(m, it->second, attr_path + semantic, allowed, check);
+        if (d.count != n)
+            check.fail(attr_path + semantic, "accessor " + std::to_string(it->second) + " has " +
+                                                 std::to_string(d.count) + " elements but POSITION has " +
+                                                 std::to_string(n));
+        return d;
+    };
+    if (const auto d = attribute("NORMAL", float3_only)) {
+        mesh.normals.resize(n);
+        for (std::size_t e = 0; e < n; ++e)
+            for (int c = 0; c < 3; ++c) mesh.normals[e][c] = float(d->at(e, c));
+    }
+    if (const auto d = attribute("COLOR_0", colour_like)) {
+        mesh.colors.assign(n, hlsl::float4(1.0f));  // VEC3 colours have alpha 1
+        for (std::size_t e = 0; e < n; ++e)
+            for (int c = 0; c < d->components; ++c) mesh.colors[e][c] = float(d->at(e, c));
+    }
+    if (const auto d = attribute("TEXCOORD_0", texcoord_like)) {
+        mesh.texcoords.resize(n);
+        for (std::size_t e = 0; e < n; ++e)
+            for (int c = 0; c < 2; ++c) mesh.texcoords[e][c] = float(d->at(e, c));
+    }
+
+    std::vector<std::uint32_t> indices;
+    if (prim.indices >= 0) {
+        const AccessorData d = read_accessor(m, prim.indices, path + ".indices",
+                                             {{TINYGLTF_TYPE_SCALAR},
+                                              {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                                              false},
+                                             check);
+        indices.resize(d.count);
+        for (std::size_t i = 0; i < d.count; ++i) {
+            indices[i] = std::uint32_t(d.at(i, 0));
+            if (indices[i] >= n)
+                check.fail(at("accessors", std::size_t(prim.indices)),
+                           "index " + std::to_string(i) + " is " + std::to_string(indices[i]) +
+                               ", past the last vertex " + std::to_string(n - 1) + " of " + attr_path + "POSITION");
+        }
+        if (indices.size() % 3 != 0)
+            check.fail(at("accessors", std::size_t(prim.indices)) + ".count",
+                       std::to_string(indices.size()) + " is not a multiple of 3 (mode TRIANGLES)");
+    } else if (n % 3 != 0) {
+        check.fail(at("accessors", std::size_t(pos->second)) + ".count",
+                   std::to_string(n) + " vertices without indices is not a multiple of 3 (mode TRIANGLES)");
+    }
+
+    if (mesh.normals.empty()) {  // flat normals: every triangle gets its own three vertices
+        Mesh flat;
+        const std::size_t corners = indices.empty() ? n : indices.size();
+        for (std::size_t k = 0; k < corners; k += 3) {
+            std::uint32_t v[3];
+            for (int j = 0; j < 3; ++j) v[j] = indices.empty() ? std::uint32_t(k + j) : indices[k + j];
+            const double3 a(mesh.positions[v[0]]), b(mesh.positions[v[1]]), c(mesh.positions[v[2]]);
+            const double3 cr = glm::cross(b - a, c - a);
+            const double len = glm::length(cr);
+            const hlsl::float3 normal = len > 0 ? hlsl::float3(cr / len) : hlsl::float3(0.0f);
+            for (std::uint32_t i : v) {
+                flat.positions.push_back(mesh.positions[i]);
+                flat.normals.push_back(normal);
+                if (!mesh.colors.empty()) flat.colors.push_back(mesh.colors[i]);
+                if (!mesh.texcoords.empty()) flat.texcoords.push_back(mesh.texcoords[i]);
+            }
+        }
+        return flat;  // non-indexed
+    }
+    if (!indices.empty()) {
+        if (n <= 65536)
+            mesh.indices = std::vector<std::uint16_t>(indices.begin(), indices.end());
+        else
+            mesh.indices = std::move(indices);
+    }
+    return mesh;
+}
+
+double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, const Checker& check) {
+    auto finite = [&](const std::vector<double>& v, const char* key) {
+        for (double x : v)
+            if (!std::isfinite(x)) check.fail(path + "." + key, "has a non-finite number");
+    };
+    if (!node.matrix.empty()) {
+        if (node.matrix.size() != 16) check.fail(path + ".matrix", "must have 16 numbers");
+        if (!node.translation.empty() || !node.rotation.empty() || !node.scale.empty())
+            check.fail(path, "has both \"matrix\" and TRS properties");
+        finite(node.matrix, "matrix");
+        return glm::make_mat4(node.matrix.data());  // column-major, as glm stores it
+    }
+    double4x4 t(1.0), r(1.0), s(1.0);
+    if (!node.translation.empty()) {
+        if (node.translation.size() != 3) check.fail(path + ".translation", "must have 3 numbers");
+        finite(node.translation, "translation");
+        t = glm::translate(double4x4(1.0), double3(node.translation[0], node.translation[1], node.translation[2]));
+    }
+    if (!node.rotation.empty()) {
+        if (node.rotation.size() != 4) check.fail(path + ".rotation", "must have 4 numbers (a quaternion)");
+        finite(node.rotation, "rotation");
+        glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);  // w, x, y, z
+        const double len = glm::length(q);
+        if (!(len > 0)) check.fail(path + ".rotation", "is a zero quaternion");
+        r = glm::mat4_cast(q / len);
+    }
+    if (!node.scale.empty()) {
+        if (node.scale.size() != 3) check.fail(path + ".scale", "must have 3 numbers");
+        finite(node.scale, "scale");
+        s = glm::scale(double4x4(1.0), double3(node.scale[0], node.scale[1], node.scale[2]));
+    }
+    return t * r * s;  // glTF: T * R * S, column vectors
+}
+
+// tinygltf decodes images by default; softvs does not texture, so it only counts them.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                void* user) {
+    ++*static_cast<int*>(user);
+    return true;
+}
+
+}  // namespace
+
+GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
+    const Checker check(file.string());
+    tinygltf::TinyGLTF loader;
+    int images = 0;
+    loader.SetImageLoader(skip_image, &images);
+    tinygltf::Model m;
+    std::string err, warn;
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (!fs::is_regular_file(file)) throw SceneError(file.string() + ": no such file");
+    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, file.string())
+                                  : loader.LoadASCIIFromFile(&m, &err, &warn, file.string());
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        throw SceneError(file.string() + ": not a valid glTF file: " + (err.empty() ? "tinygltf refused it" : err));
+    }
+    GltfContent out;
+    if (!warn.empty()) out.notes.push_back(file.string() + ": tinygltf: " + warn);
+    for (const std::string& required : m.extensionsRequired)
+        if (required != "KHR_lights_punctual")
+            check.fail("extensionsRequired", "softvs does not support the required extension " + required);
+    if (images > 0 || !m.textures.empty())
+        out.notes.push_back(file.string() + ": " + std::to_string(m.images.size()) +
+                            " image(s) not applied: textures are out of scope, materials use their factors");
+
+    int scene = options.scene >= 0 ? options.scene : (m.defaultScene >= 0 ? m.defaultScene : 0);
+    std::vector<int> roots;
+    if (m.scenes.empty()) {
+        if (options.scene > 0) check.fail("scenes", "the file has no scenes");
+        // No scene: the spec leaves it to the application; draw the nodes that are no node's child.
+        std::vector<bool> child(m.nodes.size(), false);
+        for (const auto& n : m.nodes)
+            for (int c : n.children)
+                if (c >= 0 && std::size_t(c) < m.nodes.size()) child[std::size_t(c)] = true;
+        for (std::size_t i = 0; i < m.nodes.size(); ++i)
+            if (!child[i]) roots.push_back(int(i));
+    } else {
+        if (std::size_t(scene) >= m.scenes.size())
+            check.fail("scenes", "scene " + std::to_string(scene) + " does not exist (there are " +
+                                     std::to_string(m.scenes.size()) + ")");
+        roots = m.scenes[std::size_t(scene)].nodes;
+    }
+
+    std::map<std::pair<int, int>, std::shared_ptr<const Mesh>> meshes;  // instanced meshes are shared
+    std::set<std::string> noted_modes;
+    std::vector<int> visiting;  // the current path from a root: a node on it twice is a cycle
+    std::set<int> seen;         // a node reached twice has two parents, which the spec forbids
+
+    auto visit = [&](auto&& self, int index, const double4x4& parent, const std::string& via) -> void {
+        if (index < 0 || std::size_t(index) >= m.nodes.size())
+            check.fail(via, "node " + std::to_string(index) + " does not exist");
+        const std::string path = at("nodes", std::size_t(index));
+        if (std::find(visiting.begin(), visiting.end(), index) != visiting.end())
+            check.fail(path + ".children", "the node hierarchy has a cycle through node " + std::to_string(index));
+        if (!seen.insert(index).second) check.fail(path, "is the child of two nodes (or listed twice)");
+        if (visiting.size() > 256) check.fail(path, "the node hierarchy is deeper than 256");
+        const tinygltf::Node& node = m.nodes[std::size_t(index)];
+        const double4x4 world = parent * local_matrix(node, path, check);
+        const std::string node_name = node.name.empty() ? path : "\"" + node.name + "\"";
+
+        if (node.mesh >= 0) {
+            if (std::size_t(node.mesh) >= m.meshes.size())
+                check.fail(path + ".mesh", "mesh " + std::to_string(node.mesh) + " does not exist");
+            const tinygltf::Mesh& mesh = m.meshes[std::size_t(node.mesh)];
+            for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+                const tinygltf::Primitive& prim = mesh.primitives[p];
+                const std::string ppath = at("meshes", std::size_t(node.mesh)) + "." + at("primitives", p);
+                const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+                if (mode != TINYGLTF_MODE_TRIANGLES) {
+                    if (noted_modes.insert(ppath).second)
+                        out.notes.push_back(file.string() + ": " + ppath + ": mode " + std::to_string(mode) + " (" +
+                                            mode_name(mode) + ") skipped: softvs draws triangle lists only");
+                    continue;
+                }
+                auto& cached = meshes[{node.mesh, int(p)}];
+                if (!cached) cached = std::make_shared<const Mesh>(read_primitive(m, prim, ppath, check));
+                Object o;
+                o.name = file.filename().string() + " " + node_name + " " + ppath;
+                o.mesh = cached;
+                o.world = world;
+                o.program = options.program;
+                Material mat;
+                mat.ambient = mat.diffuse = double3(1.0);  // the spec's default material is white
+                if (prim.material >= 0) {
+                    if (std::size_t(prim.material) >= m.materials.size())
+                        check.fail(ppath + ".material", "material " + std::to_string(prim.material) + " does not exist");
+                    const tinygltf::Material& gm = m.materials[std::size_t(prim.material)];
+                    const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
+                    if (bc.size() >= 3) mat.ambient = mat.diffuse = double3(bc[0], bc[1], bc[2]);
+                    if (gm.emissiveFactor.size() >= 3)
+                        mat.emissive = double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
+                    o.double_sided = gm.doubleSided;
+                }
+                o.material = mat;
+                out.objects.push_back(std::move(o));
+            }
+        }
+        if (node.camera >= 0) {
+            if (std::size_t(node.camera) >= m.cameras.size())
+                check.fail(path + ".camera", "camera " + std::to_string(node.camera) + " does not exist");
+            const tinygltf::Camera& gc = m.cameras[std::size_t(node.camera)];
+            const std::string cpath = at("cameras", std::size_t(node.camera));
+            Camera c;
+            c.name = !gc.name.empty() ? gc.name : !node.name.empty() ? node.name : cpath;
+            // The camera looks along its node's -Z with +Y up; scale in the node (Duck's camera sits
+            // under a 0.01 scale) is removed: a view matrix is a rotation and a translation.
+            double4x4 rigid = world;
+            for (int axis = 0; axis < 3; ++axis) {
+                const double len = glm::length(double3(rigid[axis]));
+                if (!(len > 0)) check.fail(path, "the camera node's world matrix is singular");
+                rigid[axis] /= len;
+            }
+            c.view = glm::inverse(rigid);
+            c.eye = double3(world[3]);
+            c.right_handed = true;
+            if (gc.type == "perspective") {
+                if (!(gc.perspective.yfov > 0) || !(gc.perspective.znear > 0))
+                    check.fail(cpath + ".perspective", "yfov and znear must be > 0");
+                c.fov_y = gc.perspective.yfov;
+                c.z_near = gc.perspective.znear;
+                c.z_far = gc.perspective.zfar > 0 ? gc.perspective.zfar : std::numeric_limits<double>::infinity();
+                if (!(c.z_far > c.z_near)) check.fail(cpath + ".perspective.zfar", "must be greater than znear");
+            } else if (gc.type == "orthographic") {
+                c.orthographic = true;
+                c.x_mag = gc.orthographic.xmag, c.y_mag = gc.orthographic.ymag;
+                c.z_near = gc.orthographic.znear, c.z_far = gc.orthographic.zfar;
+                if (c.x_mag == 0 || c.y_mag == 0) check.fail(cpath + ".orthographic", "xmag and ymag must not be 0");
+                if (!(c.z_far > c.z_near) || c.z_near < 0)
+                    check.fail(cpath + ".orthographic", "needs 0 <= znear < zfar");
+            } else {
+                check.fail(cpath + ".type", "\"" + gc.type + "\" is neither \"perspective\" nor \"orthographic\"");
+            }
+            out.cameras.push_back(c);
+        }
+        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end() && !out.light) {
+            const tinygltf::Value& ref = it->second.Get("light");
+            const int li = ref.IsNumber() ? ref.GetNumberAsInt() : -1;
+            if (li < 0 || std::size_t(li) >= m.lights.size())
+                check.fail(path + ".extensions.KHR_lights_punctual.light", "light does not exist");
+            const tinygltf::Light& gl = m.lights[std::size_t(li)];
+            if (gl.type == "directional") {
+                Light l;
+                const double3 d = double3(world * double4(0, 0, -1, 0));  // lights shine along their -Z
+                if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
+                l.direction = glm::normalize(d);
+                const double3 colour = gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
+                l.diffuse = colour * gl.intensity;
+                out.light = l;
+            } else {
+                out.notes.push_back(file.string() + ": " + path + ": " + gl.type +
+                                    " light ignored: the lesson's programs take one directional light");
+            }
+        }
+        visiting.push_back(index);
+        for (std::size_t c = 0; c < node.children.size(); ++c) self(self, node.children[c], world, path + "." + at("children", c));
+        visiting.pop_back();
+    };
+
+    if (!options.node.empty()) {
+        // One named node and its subtree, placed where the file places it.
+        int found = -1;
+        for (std::size_t i = 0; i < m.nodes.size(); ++i)
+            if (m.nodes[i].name == options.node) found = int(i);
+        if (found < 0) check.fail("nodes", "no node is named \"" + options.node + "\"");
+        // Its parents' transforms: walk up through the unique parent of each node.
+        std::vector<int> parent(m.nodes.size(), -1);
+        for (std::size_t i = 0; i < m.nodes.size(); ++i)
+            for (int c : m.nodes[i].children)
+                if (c >= 0 && std::size_t(c) < m.nodes.size()) parent[std::size_t(c)] = int(i);
+        double4x4 above(1.0);
+        int depth = 0;
+        for (int p = parent[std::size_t(found)]; p >= 0 && depth < 257; p = parent[std::size_t(p)], ++depth)
+            above = local_matrix(m.nodes[std::size_t(p)], at("nodes", std::size_t(p)), check) * above;
+        visit(visit, found, above, "nodes");
+    } else {
+        const std::string via = m.scenes.empty() ? "nodes" : at("scenes", std::size_t(scene)) + ".nodes";
+        for (int r : roots) visit(visit, r, double4x4(1.0), via);
+    }
+    return out;
+}
+
+}  // namespace softvs::scenes
