@@ -28,7 +28,8 @@ hlsl::double4x4 projection(const Camera& c, double aspect) {
     }
     if (std::isinf(zf)) {
         // The zf -> infinity limit of D3DXMatrixPerspectiveFov: z_clip / w = 1 - zn / depth.
-        const double y_scale = 1.0 / std::tan(c.fov_y / 2), x_scale = y_scale / aspect, s = c.right_handed ? -1.0 : 1.0;
+        const double y_scale = 1.0 / std::tan(c.fov_y / 2), x_scale = y_scale / aspect,
+                     s = c.right_handed ? -1.0 : 1.0;
         return hlsl::detail::from_rows({x_scale, 0, 0, 0}, {0, y_scale, 0, 0}, {0, 0, s, s}, {0, 0, -zn, 0});
     }
     return hlsl::perspective_fov(c.fov_y, aspect, zn, zf, c.right_handed);
@@ -37,7 +38,7 @@ hlsl::double4x4 projection(const Camera& c, double aspect) {
 Camera auto_camera(const Bounds& b, hlsl::double3 from, double aspect) {
     const hlsl::double3 centre = b.empty() ? hlsl::double3(0) : (b.min + b.max) * 0.5;
     double radius = b.empty() ? 1.0 : glm::length(b.max - b.min) * 0.5;
-    if (!(radius > 0)) radius = 1.0;  // a single point: frame a unit sphere around it
+    if (!(radius > 0)) radius = 1.0;          // a single point: frame a unit sphere around it
     const double fov_y = 0.7853981633974483;  // 45 degrees
     // The sphere fits the vertical fov at distance r / sin(fov_y / 2), the horizontal one at
     // r / sin(fov_x / 2); 5% margin.
@@ -47,8 +48,9 @@ Camera auto_camera(const Bounds& b, hlsl::double3 from, double aspect) {
     const hlsl::double3 eye = centre + dir * distance;
     // Up is +Y unless we look straight along it.
     const hlsl::double3 up = std::fabs(dir.y) > 0.999 ? hlsl::double3(0, 0, -1) : hlsl::double3(0, 1, 0);
-    Camera c = look_at_camera("auto", eye, centre, up, fov_y, std::max(distance - 1.5 * radius, distance * 1e-3),
-                              distance + 1.5 * radius, true);
+    Camera c =
+        look_at_camera("auto", eye, centre, up, fov_y, std::max(distance - 1.5 * radius, distance * 1e-3),
+                       distance + 1.5 * radius, true);
     return c;
 }
 

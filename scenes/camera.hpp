@@ -11,7 +11,7 @@ namespace softvs::scenes {
 
 struct Camera {
     std::string name;
-    hlsl::double4x4 view{1.0};  // world -> view
+    hlsl::double4x4 view{1.0};   // world -> view
     hlsl::double3 eye{0, 0, 0};  // its position in world space
     bool right_handed = true;    // the view space looks along -z (right) or +z (left)
     bool orthographic = false;

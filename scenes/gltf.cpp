@@ -21,57 +21,75 @@ using hlsl::double4x4;
 
 // Every check names the file and the JSON path of what is wrong.
 class Checker {
-public:
+  public:
     explicit Checker(std::string file) : file_(std::move(file)) {}
     [[noreturn]] void fail(const std::string& path, const std::string& what) const {
         throw SceneError(file_ + ": " + path + ": " + what);
     }
     const std::string& file() const { return file_; }
 
-private:
+  private:
     std::string file_;
 };
 
-std::string at(const char* array, std::size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
+std::string at(const char* array, std::size_t i) {
+    return std::string(array) + "[" + std::to_string(i) + "]";
+}
 
 int component_size(int component_type) {
     switch (component_type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
     }
 }
 
 const char* component_name(int component_type) {
     switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-        case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-        default: return "an unknown component type";
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+            return "BYTE";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return "UNSIGNED_BYTE";
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+            return "SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return "UNSIGNED_SHORT";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            return "UNSIGNED_INT";
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return "FLOAT";
+        default:
+            return "an unknown component type";
     }
 }
 
 int element_components(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        default: return 0;  // matrices: no vertex attribute softvs reads is one
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        default:
+            return 0;  // matrices: no vertex attribute softvs reads is one
     }
 }
 
 // What a semantic may be stored as (glTF 2.0 §3.7.2.1, without KHR_mesh_quantization).
 struct Allowed {
-    std::vector<int> types;                  // TINYGLTF_TYPE_*
-    std::vector<int> components;             // TINYGLTF_COMPONENT_TYPE_*
+    std::vector<int> types;                   // TINYGLTF_TYPE_*
+    std::vector<int> components;              // TINYGLTF_COMPONENT_TYPE_*
     bool integers_must_be_normalized = true;  // attributes: yes; indices: must NOT be
 };
 
@@ -85,8 +103,8 @@ struct AccessorData {
 // Checks that accessor `index` exists, fits in its buffer view and buffer, and is stored as allowed,
 // then decodes it (sparse substitutions applied). Integer components of a normalized accessor map to
 // [0, 1] (or [-1, 1] for signed types), as the spec says.
-AccessorData read_accessor(const tinygltf::Model& m, int index, const std::string& referrer, const Allowed& allowed,
-                           const Checker& check) {
+AccessorData read_accessor(const tinygltf::Model& m, int index, const std::string& referrer,
+                           const Allowed& allowed, const Checker& check) {
     if (index < 0 || std::size_t(index) >= m.accessors.size())
         check.fail(referrer, "accessor " + std::to_string(index) + " does not exist (there are " +
                                  std::to_string(m.accessors.size()) + ")");
@@ -98,8 +116,8 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         check.fail(path + ".type", "this element type is not allowed for " + referrer);
     if (csize == 0 || std::find(allowed.components.begin(), allowed.components.end(), a.componentType) ==
                           allowed.components.end())
-        check.fail(path + ".componentType", std::string(component_name(a.componentType)) +
-                                                " is not allowed for " + referrer);
+        check.fail(path + ".componentType",
+                   std::string(component_name(a.componentType)) + " is not allowed for " + referrer);
     const bool is_int = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
     if (is_int && allowed.integers_must_be_normalized && !a.normalized)
         check.fail(path + ".normalized", "integer components must be normalized for " + referrer);
@@ -116,7 +134,8 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
                 std::memcpy(&f, p, 4);
                 return f;
             }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : double(*p);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                return a.normalized ? *p / 255.0 : double(*p);
             case TINYGLTF_COMPONENT_TYPE_BYTE: {
                 const auto v = static_cast<std::int8_t>(*p);
                 return a.normalized ? std::max(v / 127.0, -1.0) : double(v);
@@ -149,20 +168,23 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         const std::size_t buffer_size = m.buffers[std::size_t(bv.buffer)].data.size();
         if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset)
             check.fail(bv_path + ".byteLength", "bytes " + std::to_string(bv.byteOffset) + ".." +
-                                                    std::to_string(bv.byteOffset + bv.byteLength) + " run past the end of " +
+                                                    std::to_string(bv.byteOffset + bv.byteLength) +
+                                                    " run past the end of " +
                                                     at("buffers", std::size_t(bv.buffer)) + " (" +
                                                     std::to_string(buffer_size) + " bytes)");
         std::size_t stride = size;
         if (strided && bv.byteStride != 0) {
             if (bv.byteStride < 4 || bv.byteStride > 252 || bv.byteStride % 4 != 0)
-                check.fail(bv_path + ".byteStride", std::to_string(bv.byteStride) +
-                                                        " is not a multiple of 4 from 4 to 252");
+                check.fail(bv_path + ".byteStride",
+                           std::to_string(bv.byteStride) + " is not a multiple of 4 from 4 to 252");
             if (bv.byteStride < size)
-                check.fail(bv_path + ".byteStride", std::to_string(bv.byteStride) + " is smaller than one element of " +
-                                                        who + " (" + std::to_string(size) + " bytes)");
+                check.fail(bv_path + ".byteStride", std::to_string(bv.byteStride) +
+                                                        " is smaller than one element of " + who + " (" +
+                                                        std::to_string(size) + " bytes)");
             stride = bv.byteStride;
         }
-        return std::pair{m.buffers[std::size_t(bv.buffer)].data.data() + bv.byteOffset, std::pair{stride, bv.byteLength}};
+        return std::pair{m.buffers[std::size_t(bv.buffer)].data.data() + bv.byteOffset,
+                         std::pair{stride, bv.byteLength}};
     };
 
     std::vector<double> values(a.count * std::size_t(ncomp), 0.0);  // no buffer view: zeros (spec)
@@ -170,14 +192,16 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         const auto [data, layout] = view(a.bufferView, path, element_size, true);
         const auto [stride, length] = layout;
         if (a.byteOffset > length || (a.count - 1) * stride + element_size > length - a.byteOffset)
-            check.fail(path + ".count", std::to_string(a.count) + " elements of " + std::to_string(element_size) +
-                                            " bytes at stride " + std::to_string(stride) + " from byteOffset " +
+            check.fail(path + ".count", std::to_string(a.count) + " elements of " +
+                                            std::to_string(element_size) + " bytes at stride " +
+                                            std::to_string(stride) + " from byteOffset " +
                                             std::to_string(a.byteOffset) + " run past the end of " +
                                             at("bufferViews", std::size_t(a.bufferView)) + " (" +
                                             std::to_string(length) + " bytes)");
         for (std::size_t e = 0; e < a.count; ++e)
             for (int c = 0; c < ncomp; ++c)
-                values[e * std::size_t(ncomp) + std::size_t(c)] = decode(data + a.byteOffset + e * stride + std::size_t(c) * std::size_t(csize));
+                values[e * std::size_t(ncomp) + std::size_t(c)] =
+                    decode(data + a.byteOffset + e * stride + std::size_t(c) * std::size_t(csize));
     }
     if (a.sparse.isSparse) {  // replace the listed elements
         const auto& sp = a.sparse;
@@ -185,8 +209,8 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         if (sp.count < 1 || std::size_t(sp.count) > a.count)
             check.fail(sp_path + ".count", "must be from 1 to the accessor's count");
         const int icomp = sp.indices.componentType;
-        if (icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-            icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        if (icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
             check.fail(sp_path + ".indices.componentType", "must be an unsigned integer type");
         const std::size_t isize = std::size_t(component_size(icomp)), n = std::size_t(sp.count);
         const auto [idata, ilayout] = view(sp.indices.bufferView, sp_path + ".indices", isize, false);
@@ -199,10 +223,11 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
             std::uint32_t idx = 0;
             std::memcpy(&idx, idata + sp.indices.byteOffset + k * isize, isize);  // little-endian
             if (idx >= a.count)
-                check.fail(sp_path + ".indices", "index " + std::to_string(idx) + " is past the accessor's count");
+                check.fail(sp_path + ".indices",
+                           "index " + std::to_string(idx) + " is past the accessor's count");
             for (int c = 0; c < ncomp; ++c)
-                values[idx * std::size_t(ncomp) + std::size_t(c)] =
-                    decode(vdata + sp.values.byteOffset + k * element_size + std::size_t(c) * std::size_t(csize));
+                values[idx * std::size_t(ncomp) + std::size_t(c)] = decode(
+                    vdata + sp.values.byteOffset + k * element_size + std::size_t(c) * std::size_t(csize));
         }
     }
     return {a.count, ncomp, std::move(values)};
@@ -210,13 +235,20 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
 
 const char* mode_name(int mode) {
     switch (mode) {
-        case TINYGLTF_MODE_POINTS: return "POINTS";
-        case TINYGLTF_MODE_LINE: return "LINES";
-        case TINYGLTF_MODE_LINE_LOOP: return "LINE_LOOP";
-        case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
-        case TINYGLTF_MODE_TRIANGLE_STRIP: return "TRIANGLE_STRIP";
-        case TINYGLTF_MODE_TRIANGLE_FAN: return "TRIANGLE_FAN";
-        default: return "unknown";
+        case TINYGLTF_MODE_POINTS:
+            return "POINTS";
+        case TINYGLTF_MODE_LINE:
+            return "LINES";
+        case TINYGLTF_MODE_LINE_LOOP:
+            return "LINE_LOOP";
+        case TINYGLTF_MODE_LINE_STRIP:
+            return "LINE_STRIP";
+        case TINYGLTF_MODE_TRIANGLE_STRIP:
+            return "TRIANGLE_STRIP";
+        case TINYGLTF_MODE_TRIANGLE_FAN:
+            return "TRIANGLE_FAN";
+        default:
+            return "unknown";
     }
 }
 
@@ -275,19 +307,21 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
 
     std::vector<std::uint32_t> indices;
     if (prim.indices >= 0) {
-        const AccessorData d = read_accessor(m, prim.indices, path + ".indices",
-                                             {{TINYGLTF_TYPE_SCALAR},
-                                              {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                                              false},
-                                             check);
+        const AccessorData d =
+            read_accessor(m, prim.indices, path + ".indices",
+                          {{TINYGLTF_TYPE_SCALAR},
+                           {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                           false},
+                          check);
         indices.resize(d.count);
         for (std::size_t i = 0; i < d.count; ++i) {
             indices[i] = std::uint32_t(d.at(i, 0));
             if (indices[i] >= n)
                 check.fail(at("accessors", std::size_t(prim.indices)),
                            "index " + std::to_string(i) + " is " + std::to_string(indices[i]) +
-                               ", past the last vertex " + std::to_string(n - 1) + " of " + attr_path + "POSITION");
+                               ", past the last vertex " + std::to_string(n - 1) + " of " + attr_path +
+                               "POSITION");
         }
         if (indices.size() % 3 != 0)
             check.fail(at("accessors", std::size_t(prim.indices)) + ".count",
@@ -341,7 +375,8 @@ double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, cons
     if (!node.translation.empty()) {
         if (node.translation.size() != 3) check.fail(path + ".translation", "must have 3 numbers");
         finite(node.translation, "translation");
-        t = glm::translate(double4x4(1.0), double3(node.translation[0], node.translation[1], node.translation[2]));
+        t = glm::translate(double4x4(1.0),
+                           double3(node.translation[0], node.translation[1], node.translation[2]));
     }
     if (!node.rotation.empty()) {
         if (node.rotation.size() != 4) check.fail(path + ".rotation", "must have 4 numbers (a quaternion)");
@@ -376,13 +411,15 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
     tinygltf::Model m;
     std::string err, warn;
     std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     if (!fs::is_regular_file(file)) throw SceneError(file.string() + ": no such file");
     const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, file.string())
                                   : loader.LoadASCIIFromFile(&m, &err, &warn, file.string());
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw SceneError(file.string() + ": not a valid glTF file: " + (err.empty() ? "tinygltf refused it" : err));
+        throw SceneError(file.string() +
+                         ": not a valid glTF file: " + (err.empty() ? "tinygltf refused it" : err));
     }
     GltfContent out;
     if (!warn.empty()) out.notes.push_back(file.string() + ": tinygltf: " + warn);
@@ -421,7 +458,8 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
             check.fail(via, "node " + std::to_string(index) + " does not exist");
         const std::string path = at("nodes", std::size_t(index));
         if (std::find(visiting.begin(), visiting.end(), index) != visiting.end())
-            check.fail(path + ".children", "the node hierarchy has a cycle through node " + std::to_string(index));
+            check.fail(path + ".children",
+                       "the node hierarchy has a cycle through node " + std::to_string(index));
         if (!seen.insert(index).second) check.fail(path, "is the child of two nodes (or listed twice)");
         if (visiting.size() > 256) check.fail(path, "the node hierarchy is deeper than 256");
         const tinygltf::Node& node = m.nodes[std::size_t(index)];
@@ -438,8 +476,9 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
                 if (mode != TINYGLTF_MODE_TRIANGLES) {
                     if (noted_modes.insert(ppath).second)
-                        out.notes.push_back(file.string() + ": " + ppath + ": mode " + std::to_string(mode) + " (" +
-                                            mode_name(mode) + ") skipped: softvs draws triangle lists only");
+                        out.notes.push_back(file.string() + ": " + ppath + ": mode " + std::to_string(mode) +
+                                            " (" + mode_name(mode) +
+                                            ") skipped: softvs draws triangle lists only");
                     continue;
                 }
                 auto& cached = meshes[{node.mesh, int(p)}];
@@ -453,12 +492,14 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 mat.ambient = mat.diffuse = double3(1.0);  // the spec's default material is white
                 if (prim.material >= 0) {
                     if (std::size_t(prim.material) >= m.materials.size())
-                        check.fail(ppath + ".material", "material " + std::to_string(prim.material) + " does not exist");
+                        check.fail(ppath + ".material",
+                                   "material " + std::to_string(prim.material) + " does not exist");
                     const tinygltf::Material& gm = m.materials[std::size_t(prim.material)];
                     const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
                     if (bc.size() >= 3) mat.ambient = mat.diffuse = double3(bc[0], bc[1], bc[2]);
                     if (gm.emissiveFactor.size() >= 3)
-                        mat.emissive = double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
+                        mat.emissive =
+                            double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
                     o.double_sided = gm.doubleSided;
                 }
                 o.material = mat;
@@ -488,21 +529,26 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                     check.fail(cpath + ".perspective", "yfov and znear must be > 0");
                 c.fov_y = gc.perspective.yfov;
                 c.z_near = gc.perspective.znear;
-                c.z_far = gc.perspective.zfar > 0 ? gc.perspective.zfar : std::numeric_limits<double>::infinity();
-                if (!(c.z_far > c.z_near)) check.fail(cpath + ".perspective.zfar", "must be greater than znear");
+                c.z_far =
+                    gc.perspective.zfar > 0 ? gc.perspective.zfar : std::numeric_limits<double>::infinity();
+                if (!(c.z_far > c.z_near))
+                    check.fail(cpath + ".perspective.zfar", "must be greater than znear");
             } else if (gc.type == "orthographic") {
                 c.orthographic = true;
                 c.x_mag = gc.orthographic.xmag, c.y_mag = gc.orthographic.ymag;
                 c.z_near = gc.orthographic.znear, c.z_far = gc.orthographic.zfar;
-                if (c.x_mag == 0 || c.y_mag == 0) check.fail(cpath + ".orthographic", "xmag and ymag must not be 0");
+                if (c.x_mag == 0 || c.y_mag == 0)
+                    check.fail(cpath + ".orthographic", "xmag and ymag must not be 0");
                 if (!(c.z_far > c.z_near) || c.z_near < 0)
                     check.fail(cpath + ".orthographic", "needs 0 <= znear < zfar");
             } else {
-                check.fail(cpath + ".type", "\"" + gc.type + "\" is neither \"perspective\" nor \"orthographic\"");
+                check.fail(cpath + ".type",
+                           "\"" + gc.type + "\" is neither \"perspective\" nor \"orthographic\"");
             }
             out.cameras.push_back(c);
         }
-        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end() && !out.light) {
+        if (auto it = node.extensions.find("KHR_lights_punctual");
+            it != node.extensions.end() && !out.light) {
             const tinygltf::Value& ref = it->second.Get("light");
             const int li = ref.IsNumber() ? ref.GetNumberAsInt() : -1;
             if (li < 0 || std::size_t(li) >= m.lights.size())
@@ -513,7 +559,8 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 const double3 d = double3(world * double4(0, 0, -1, 0));  // lights shine along their -Z
                 if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
                 l.direction = glm::normalize(d);
-                const double3 colour = gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
+                const double3 colour =
+                    gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
                 l.diffuse = colour * gl.intensity;
                 out.light = l;
             } else {
@@ -522,7 +569,8 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
             }
         }
         visiting.push_back(index);
-        for (std::size_t c = 0; c < node.children.size(); ++c) self(self, node.children[c], world, path + "." + at("children", c));
+        for (std::size_t c = 0; c < node.children.size(); ++c)
+            self(self, node.children[c], world, path + "." + at("children", c));
         visiting.pop_back();
     };
 

@@ -90,10 +90,12 @@ TextPosition locate_json(const std::string& text, const std::vector<JsonStep>& p
     w.ws();
     std::size_t offset = w.pos(), key_at = 0;
     for (std::size_t s = 0; s < path.size(); ++s) {
-        const bool ok = std::holds_alternative<std::string>(path[s]) ? w.key(std::get<std::string>(path[s]), key_at)
-                                                                     : w.element(std::get<std::size_t>(path[s]));
+        const bool ok = std::holds_alternative<std::string>(path[s])
+                            ? w.key(std::get<std::string>(path[s]), key_at)
+                            : w.element(std::get<std::size_t>(path[s]));
         if (!ok) return {};
-        offset = (at_key && s + 1 == path.size() && std::holds_alternative<std::string>(path[s])) ? key_at : w.pos();
+        offset = (at_key && s + 1 == path.size() && std::holds_alternative<std::string>(path[s])) ? key_at
+                                                                                                  : w.pos();
     }
     TextPosition p{1, 1};
     for (std::size_t i = 0; i < offset && i < text.size(); ++i) {

@@ -7,7 +7,8 @@
 
 namespace softvs::scenes {
 
-ObjectState object_state(const Scene& scene, const Camera& camera, const Object& object, int width, int height) {
+ObjectState object_state(const Scene& scene, const Camera& camera, const Object& object, int width,
+                         int height) {
     ObjectState s;
     s.world = object.world;
     s.view = camera.view;
@@ -50,7 +51,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
         RasterState raster;
         raster.cull = cull_mode(scene, camera, object);
-        draws.push_back({program, object_state(scene, camera, object, width, height), raster, object.mesh.get()});
+        draws.push_back(
+            {program, object_state(scene, camera, object, width, height), raster, object.mesh.get()});
     }
 
     RenderResult result{RenderTarget(width, height, options.format), {}, {}};
@@ -59,7 +61,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         const auto t0 = std::chrono::steady_clock::now();
         clear(result.target, hlsl::float4(scene.background), 1.0f, pool);
         result.stats = {};
-        for (const Draw& d : draws) result.stats += d.program->draw(d.state, *d.mesh, d.raster, result.target, pool);
+        for (const Draw& d : draws)
+            result.stats += d.program->draw(d.state, *d.mesh, d.raster, result.target, pool);
         result.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }

@@ -20,8 +20,8 @@ struct RenderOptions {
 
 struct RenderResult {
     RenderTarget target;
-    PipelineStats stats;             // of the last frame
-    std::vector<double> frame_ms;    // each frame: clear + all draws, wall clock
+    PipelineStats stats;           // of the last frame
+    std::vector<double> frame_ms;  // each frame: clear + all draws, wall clock
 };
 
 // Throws SceneError for an unknown program, std::invalid_argument for a bad size or mesh.
@@ -29,7 +29,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options);
 
 // The object's state as its program will see it: matrices from the scene's camera, composed in
 // double; the light and the material with alpha 1 (emissive alpha 0), as D3D9 samples set them.
-ObjectState object_state(const Scene& scene, const Camera& camera, const Object& object, int width, int height);
+ObjectState object_state(const Scene& scene, const Camera& camera, const Object& object, int width,
+                         int height);
 
 // Which on-screen winding to discard for this object: by the scene's cull mode and the camera's
 // handedness, flipped for a mirroring world matrix (det < 0); none for a double-sided glTF material.

@@ -40,7 +40,8 @@ class Node {
     [[noreturn]] void fail(const std::string& what, bool at_key = false) const {
         const TextPosition p = locate_json(src_.text, steps_, at_key);
         const std::string where =
-            p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) : src_.file;
+            p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column)
+                       : src_.file;
         throw SceneError(where + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
     }
     const std::string& path() const { return path_; }
@@ -225,15 +226,15 @@ Material read_material(const Node& n) {
 
 }  // namespace
 
-
 namespace {
 
-constexpr const char* kCameraKeys[] = {"name", "eye", "target", "up", "fov_y_degrees", "near", "far", "handedness"};
+constexpr const char* kCameraKeys[] = {"name",          "eye",  "target", "up",
+                                       "fov_y_degrees", "near", "far",    "handedness"};
 
 // A look-at camera (D3DXMatrixLookAtLH/RH with D3DXMatrixPerspectiveFovLH/RH).
 Camera read_camera(const Node& n, const std::string& default_name) {
-    n.allow_only({kCameraKeys[0], kCameraKeys[1], kCameraKeys[2], kCameraKeys[3], kCameraKeys[4], kCameraKeys[5],
-                  kCameraKeys[6], kCameraKeys[7]});
+    n.allow_only({kCameraKeys[0], kCameraKeys[1], kCameraKeys[2], kCameraKeys[3], kCameraKeys[4],
+                  kCameraKeys[5], kCameraKeys[6], kCameraKeys[7]});
     double3 eye{0, 0, -4}, target{0, 0, 0}, up{0, 1, 0};
     double fov = 60, z_near = 0.1, z_far = 100;
     bool right_handed = true;
@@ -292,7 +293,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (auto cam = top.get("camera")) s.cameras.push_back(read_camera(*cam, "camera"));
     if (auto cams = top.get("cameras")) {
         const std::size_t n = cams->array(1, 1024);
-        for (std::size_t i = 0; i < n; ++i) s.cameras.push_back(read_camera(cams->element(i), "camera " + std::to_string(i)));
+        for (std::size_t i = 0; i < n; ++i)
+            s.cameras.push_back(read_camera(cams->element(i), "camera " + std::to_string(i)));
     }
     bool scene_has_light = false;
     if (auto light = top.get("light")) {
@@ -301,7 +303,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         if (auto d = light->get("direction")) {
             const double3 v = d->vec3();
             const double len = std::sqrt(glm::dot(v, v));
-            if (!(len > 0) || !std::isfinite(len)) d->fail("the light direction must have a non-zero, finite length");
+            if (!(len > 0) || !std::isfinite(len))
+                d->fail("the light direction must have a non-zero, finite length");
             s.light.direction = v / len;
         }
         if (auto c = light->get("diffuse")) s.light.diffuse = c->colour();
@@ -326,7 +329,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         if (auto m = o.get("material")) material = read_material(*m);
         const std::string name = o.has("name") ? o.at("name").string() : "object " + std::to_string(i);
 
-        if (o.has("mesh") == o.has("gltf")) o.fail("give exactly one of \"mesh\" (procedural) and \"gltf\" (a file)");
+        if (o.has("mesh") == o.has("gltf"))
+            o.fail("give exactly one of \"mesh\" (procedural) and \"gltf\" (a file)");
         if (o.has("mesh")) {
             if (o.has("node") || o.has("scene")) o.fail("\"node\" and \"scene\" go with \"gltf\"");
             Object obj;
@@ -365,7 +369,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         }
         if (content.light && !gltf_light) {
             gltf_light = content.light;
-            gltf_light->direction = glm::normalize(double3(transform * hlsl::double4(content.light->direction, 0.0)));
+            gltf_light->direction =
+                glm::normalize(double3(transform * hlsl::double4(content.light->direction, 0.0)));
         }
         for (std::string& note : content.notes) s.notes.push_back(std::move(note));
     }
@@ -378,13 +383,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 
 Scene load_scene(const std::filesystem::path& file, int gltf_scene) {
     std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     if (ext == ".gltf" || ext == ".glb") {
         GltfOptions options;
         options.scene = gltf_scene;
         return scene_from_gltf(file, options);
     }
-    if (gltf_scene >= 0) throw SceneError(file.string() + ": --gltf-scene applies to a .gltf/.glb file, not a scene file");
+    if (gltf_scene >= 0)
+        throw SceneError(file.string() + ": --gltf-scene applies to a .gltf/.glb file, not a scene file");
     std::ifstream in(file, std::ios::binary);
     if (!in) throw SceneError(file.string() + ": cannot open the scene file");
     std::ostringstream text;
@@ -409,7 +416,8 @@ Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& opti
 
 Camera choose_camera(const Scene& scene, const std::string& choice, double aspect) {
     if (choice.empty() || choice == "auto") {
-        if (choice.empty() && !scene.cameras.empty() && !scene.auto_camera_by_default) return scene.cameras[0];
+        if (choice.empty() && !scene.cameras.empty() && !scene.auto_camera_by_default)
+            return scene.cameras[0];
         return auto_camera(world_bounds(scene), kAutoCameraFrom, aspect);
     }
     for (const Camera& c : scene.cameras)
@@ -427,7 +435,8 @@ Camera choose_camera(const Scene& scene, const std::string& choice, double aspec
 Bounds world_bounds(const Scene& scene) {
     Bounds b;
     for (const Object& o : scene.objects)
-        for (const hlsl::float3& p : o.mesh->positions) b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
+        for (const hlsl::float3& p : o.mesh->positions)
+            b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
     return b;
 }
 

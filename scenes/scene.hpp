@@ -28,7 +28,7 @@ struct Material {
 };
 
 struct Object {
-    std::string name;    // for messages and `softvs info`: where it came from
+    std::string name;  // for messages and `softvs info`: where it came from
     std::shared_ptr<const Mesh> mesh;
     hlsl::double4x4 world{1.0};
     Material material;
@@ -45,7 +45,7 @@ struct Scene {
     std::string source;  // the file it came from, for messages
     int width = 640, height = 480;
     hlsl::double4 background{0, 0, 0, 1};
-    std::vector<Camera> cameras;  // empty, or not chosen for a bare glTF file: the automatic camera
+    std::vector<Camera> cameras;          // empty, or not chosen for a bare glTF file: the automatic camera
     bool auto_camera_by_default = false;  // a bare glTF file: its own cameras only with --camera
     Light light;
     Cull cull = Cull::back;

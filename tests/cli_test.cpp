@@ -137,6 +137,45 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/negative_colour.json -o OUT", "objects[0].material.diffuse[1]: expected a colour"},
         Bad{"BAD/eye_is_target.json -o OUT", "camera: \"eye\" and \"target\" are the same point"},
         Bad{"BAD/missing_file.json -o OUT", "missing_file.json"},
+        Bad{"BAD/gltf_index_out_of_range.gltf -o OUT",
+            "gltf_index_out_of_range.gltf: accessors[2]: index 2 is 7"},
+        Bad{"BAD/gltf_bufferview_past_buffer.gltf -o OUT",
+            "bufferViews[0].byteLength: bytes 0..4000 run past the end of buffers[0]"},
+        Bad{"BAD/gltf_stride_too_small.gltf -o OUT",
+            "bufferViews[0].byteStride: 8 is smaller than one element"},
+        Bad{"BAD/gltf_stride_not_multiple_of_4.gltf -o OUT", "byteStride' must be the multiple of 4"},
+        Bad{"BAD/gltf_nan_position.gltf -o OUT", "accessors[0]: POSITION element 1 is not finite"},
+        Bad{"BAD/gltf_count_past_view.gltf -o OUT", "accessors[0].count: 30 elements"},
+        Bad{"BAD/gltf_no_position.gltf -o OUT", "meshes[0].primitives[0].attributes: has no POSITION"},
+        Bad{"BAD/gltf_position_not_float.gltf -o OUT",
+            "accessors[0].componentType: UNSIGNED_SHORT is not allowed"},
+        Bad{"BAD/gltf_missing_accessor.gltf -o OUT",
+            "gltf_missing_accessor.gltf: not a valid glTF file: primitive indices accessor out of bounds"},
+        Bad{"BAD/gltf_node_cycle.gltf -o OUT", "nodes[0].children: the node hierarchy has a cycle"},
+        Bad{"BAD/gltf_two_parents.gltf -o OUT", "nodes[0]: is the child of two nodes"},
+        Bad{"BAD/gltf_normal_count_mismatch.gltf -o OUT",
+            "attributes.NORMAL: accessor 1 has 2 elements but POSITION has 3"},
+        Bad{"BAD/gltf_indices_not_multiple_of_3.gltf -o OUT", "accessors[2].count: 4 is not a multiple of 3"},
+        Bad{"BAD/gltf_bad_camera.gltf -o OUT", "cameras[0].perspective: yfov and znear must be > 0"},
+        Bad{"BAD/gltf_required_extension.gltf -o OUT",
+            "extensionsRequired: softvs does not support the required extension KHR_draco"},
+        Bad{"BAD/gltf_zero_quaternion.gltf -o OUT", "nodes[0].rotation: is a zero quaternion"},
+        Bad{"BAD/gltf_missing_buffer_file.gltf -o OUT",
+            "gltf_missing_buffer_file.gltf: not a valid glTF file: File not found : no_such_file.bin"},
+        Bad{"BAD/gltf_index_normalized.gltf -o OUT", "accessors[2].normalized: must not be true"},
+        Bad{"BAD/gltf_missing_scene.gltf -o OUT", "scenes: scene 3 does not exist"},
+        Bad{"BAD/gltf_truncated.gltf -o OUT", "gltf_truncated.gltf: not a valid glTF file:"},
+        Bad{"BAD/gltf_garbage.glb -o OUT", "gltf_garbage.glb: not a valid glTF file: Invalid glTF binary"},
+        Bad{"BAD/scene_gltf_missing.json -o OUT",
+            "scene_gltf_missing.json:1:23: objects[0].gltf: no such file"},
+        Bad{"BAD/scene_mesh_and_gltf.json -o OUT", "objects[0]: give exactly one of \"mesh\""},
+        Bad{"BAD/scene_bad_gltf_inside.json -o OUT",
+            "gltf_index_out_of_range.gltf: accessors[2]: index 2 is 7"},
+        Bad{"BAD/scene_camera_and_cameras.json -o OUT", "give \"camera\" or \"cameras\", not both"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --camera 7", "no camera \"7\"; there are: auto, 0"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --gltf-scene 1",
+            "--gltf-scene applies to a .gltf/.glb"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 40000x2", "--size"},
         Bad{"BAD/unknown_key.json", "--output is required"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 640by480", "--size"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --size 0x480", "--size"},
@@ -144,6 +183,36 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --program phong", "unknown program \"phong\""},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT.bmp", "unknown image extension"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --depth-out depth.png", "--depth-out"}));
+
+TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
+    const CliRun r = softvs("info " + scene("lpbench_sphere.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("triangles  3968"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("g_WVP g_WIT g_LightDir"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("cull      clockwise"), std::string::npos) << r.out;
+    const std::string negative = (shared_dir() / "models/NegativeScaleTest/NegativeScaleTest.gltf").string();
+    if (!fs::exists(negative)) GTEST_SKIP() << "SKIPPED LOUDLY: " << negative << " is missing";
+    const CliRun m = softvs("info " + negative + " --program normals");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    EXPECT_NE(m.out.find("mirrors: cull winding flipped"), std::string::npos) << m.out;
+    EXPECT_NE(m.out.find("program   normals"), std::string::npos) << m.out;
+    EXPECT_NE(m.err.find("note: "), std::string::npos) << "the texture note should be on stderr";
+}
+
+// A glTF model needs no scene file; notes go to stderr unless --quiet; --verbose names the camera.
+TEST(Cli, RenderGltfDirectlyWithQuietAndVerbose) {
+    const std::string duck = (shared_dir() / "models/Duck/Duck.gltf").string();
+    if (!fs::exists(duck)) GTEST_SKIP() << "SKIPPED LOUDLY: " << duck << " is missing";
+    const fs::path png = out_file("cli_duck.png");
+    const CliRun v = softvs("render " + duck + " -o " + png.string() + " --verbose");
+    ASSERT_EQ(v.exit_code, 0) << v.err;
+    EXPECT_NE(v.err.find("camera \"auto\""), std::string::npos) << v.err;
+    EXPECT_NE(v.err.find("textures are out of scope"), std::string::npos) << v.err;
+    EXPECT_EQ(read_image(png).width, 640);
+    const CliRun q = softvs("render " + duck + " -o " + png.string() + " --quiet --camera 0");
+    ASSERT_EQ(q.exit_code, 0) << q.err;
+    EXPECT_TRUE(q.err.empty()) << q.err;
+}
 
 // A failed run leaves an existing output file exactly as it was.
 TEST(Cli, FailedRunDoesNotClobberExistingOutput) {

@@ -46,9 +46,11 @@ void add_scene_options(CLI::App* cmd, SceneArgs& a) {
         ->required()
         ->check(CLI::ExistingFile);
     cmd->add_option("--size", a.size, "image size WxH, overriding the scene's");
-    cmd->add_option("--program", a.program, "draw every object with this vertex program (see `softvs programs`)");
+    cmd->add_option("--program", a.program,
+                    "draw every object with this vertex program (see `softvs programs`)");
     cmd->add_option("--camera", a.camera, "camera by name or index (see `softvs info`), or \"auto\"");
-    cmd->add_option("--gltf-scene", a.gltf_scene, "for a .gltf/.glb: which of its scenes (default: its default)")
+    cmd->add_option("--gltf-scene", a.gltf_scene,
+                    "for a .gltf/.glb: which of its scenes (default: its default)")
         ->check(CLI::Range(0, 1 << 20));
     cmd->add_flag("-q,--quiet", a.quiet, "print no notes, only errors");
     cmd->add_flag("-v,--verbose", a.verbose, "say what is loaded and which camera is used");
@@ -71,9 +73,9 @@ scenes::Scene load(const SceneArgs& a, scenes::RenderOptions& opt) {
         if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
             opt.height > RenderTarget::kMaxSide ||
             static_cast<long long>(opt.width) * opt.height > RenderTarget::kMaxPixels)
-            throw CLI::ValidationError("--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) +
-                                                     ", at most " + std::to_string(RenderTarget::kMaxPixels) +
-                                                     " pixels in all");
+            throw CLI::ValidationError(
+                "--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) + ", at most " +
+                              std::to_string(RenderTarget::kMaxPixels) + " pixels in all");
     }
     if (!a.program.empty() && !programs::find(a.program))
         throw CLI::ValidationError("--program",
@@ -109,18 +111,21 @@ int run_render(const SceneArgs& sa, const RenderArgs& a) {
     opt.threads = a.threads;
     opt.frames = a.frames;
     const scenes::Scene scene = load(sa, opt);
-    const int width = opt.width > 0 ? opt.width : scene.width, height = opt.height > 0 ? opt.height : scene.height;
+    const int width = opt.width > 0 ? opt.width : scene.width,
+              height = opt.height > 0 ? opt.height : scene.height;
     if (sa.verbose) {
         const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
-        std::cerr << "softvs: " << scene.objects.size() << " objects, " << width << "x" << height << ", camera \""
-                  << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", " << cam.eye.z << ")\n";
+        std::cerr << "softvs: " << scene.objects.size() << " objects, " << width << "x" << height
+                  << ", camera \"" << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", "
+                  << cam.eye.z << ")\n";
     }
     const scenes::RenderResult r = scenes::render(scene, opt);
     write_color(a.output, r.target);
     if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
     if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
     if (a.stats) {
-        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n" << r.stats;
+        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
+                  << r.stats;
         if (r.frame_ms.size() == 1) {
             std::cout << "render ms           " << r.frame_ms[0] << "\n";
         } else {  // the first frame is a warm-up (first touch of the buffers); the rest are timed
@@ -141,30 +146,32 @@ int run_render(const SceneArgs& sa, const RenderArgs& a) {
 int run_info(const SceneArgs& sa) {
     scenes::RenderOptions opt;
     const scenes::Scene scene = load(sa, opt);
-    const int width = opt.width > 0 ? opt.width : scene.width, height = opt.height > 0 ? opt.height : scene.height;
+    const int width = opt.width > 0 ? opt.width : scene.width,
+              height = opt.height > 0 ? opt.height : scene.height;
     const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
     std::ostream& o = std::cout;
     o << "scene      " << scene.source << "\n"
       << "image      " << width << "x" << height << "\n"
-      << "cameras    " << scene.cameras.size() << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "")
-      << "\n";
+      << "cameras    " << scene.cameras.size()
+      << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "") << "\n";
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
         const scenes::Camera& c = scene.cameras[i];
-        o << "  [" << i << "] \"" << c.name << "\" " << (c.orthographic ? "orthographic" : "perspective") << ", eye ("
-          << c.eye.x << ", " << c.eye.y << ", " << c.eye.z << ")\n";
+        o << "  [" << i << "] \"" << c.name << "\" " << (c.orthographic ? "orthographic" : "perspective")
+          << ", eye (" << c.eye.x << ", " << c.eye.y << ", " << c.eye.z << ")\n";
     }
     o << "using      \"" << cam.name << "\" (" << (cam.right_handed ? "right" : "left") << "-handed, "
-      << (cam.orthographic ? "orthographic" : "fov " + std::to_string(cam.fov_y * 180 / 3.141592653589793) + " deg")
+      << (cam.orthographic ? "orthographic"
+                           : "fov " + std::to_string(cam.fov_y * 180 / 3.141592653589793) + " deg")
       << ", near " << cam.z_near << ", far " << cam.z_far << ")\n"
       << "light      travels (" << scene.light.direction.x << ", " << scene.light.direction.y << ", "
-      << scene.light.direction.z << "), diffuse (" << scene.light.diffuse.r << ", " << scene.light.diffuse.g << ", "
-      << scene.light.diffuse.b << "), ambient (" << scene.light.ambient.r << ", " << scene.light.ambient.g << ", "
-      << scene.light.ambient.b << ")\n";
+      << scene.light.direction.z << "), diffuse (" << scene.light.diffuse.r << ", " << scene.light.diffuse.g
+      << ", " << scene.light.diffuse.b << "), ambient (" << scene.light.ambient.r << ", "
+      << scene.light.ambient.g << ", " << scene.light.ambient.b << ")\n";
     std::size_t triangles = 0;
     int warnings = 0;
     const scenes::Bounds all = scenes::world_bounds(scene);
-    o << "bounds     (" << all.min.x << ", " << all.min.y << ", " << all.min.z << ") .. (" << all.max.x << ", "
-      << all.max.y << ", " << all.max.z << ")\n"
+    o << "bounds     (" << all.min.x << ", " << all.min.y << ", " << all.min.z << ") .. (" << all.max.x
+      << ", " << all.max.y << ", " << all.max.z << ")\n"
       << "objects    " << scene.objects.size() << "\n";
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const scenes::Object& ob = scene.objects[i];
@@ -180,17 +187,20 @@ int run_info(const SceneArgs& sa) {
         for (const std::string& g : p->globals) globals += (globals.empty() ? "" : " ") + g;
         o << "  [" << i << "] " << ob.name << "\n"
           << "      mesh      " << ob.mesh->triangle_count() << " triangles, " << ob.mesh->vertex_count()
-          << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals") << (ob.mesh->colors.empty() ? "" : ", colours")
+          << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals")
+          << (ob.mesh->colors.empty() ? "" : ", colours") << "\n"
+          << "      program   " << pname << (ob.mesh->colors.empty() ? "" : " (material colour times COLOR0)")
           << "\n"
-          << "      program   " << pname << (ob.mesh->colors.empty() ? "" : " (material colour times COLOR0)") << "\n"
           << "      globals   " << globals << "\n"
-          << "      world     (HLSL rows; det " << det << (det < 0 ? ", mirrors: cull winding flipped" : "") << ")\n"
-          << format_matrix_rows(ob.world, "                ")
-          << "      cull      "
-          << (cull == CullMode::none ? "none" : cull == CullMode::clockwise ? "clockwise" : "counter-clockwise")
+          << "      world     (HLSL rows; det " << det << (det < 0 ? ", mirrors: cull winding flipped" : "")
+          << ")\n"
+          << format_matrix_rows(ob.world, "                ") << "      cull      "
+          << (cull == CullMode::none        ? "none"
+              : cull == CullMode::clockwise ? "clockwise"
+                                            : "counter-clockwise")
           << (ob.double_sided ? " (double-sided)" : "") << "\n"
-          << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x << ", "
-          << b.max.y << ", " << b.max.z << ")\n";
+          << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x
+          << ", " << b.max.y << ", " << b.max.z << ")\n";
         if (!(std::fabs(det) > 0) || !std::isfinite(det)) {
             ++warnings;
             std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
@@ -232,11 +242,14 @@ int main(int argc, char** argv) {
     render->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")
         ->check(CLI::Range(1u, 256u));
     render->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
-    render->add_option("--frames", ra.frames, "render N times (1 warm-up + N-1 timed), report the median frame time")
+    render
+        ->add_option("--frames", ra.frames,
+                     "render N times (1 warm-up + N-1 timed), report the median frame time")
         ->check(CLI::Range(1, 100000));
     render->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
 
-    CLI::App* info = app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
+    CLI::App* info =
+        app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
     add_scene_options(info, info_scene);
 
     app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");

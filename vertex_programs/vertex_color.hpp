@@ -22,8 +22,10 @@ struct WithVertexColor {
 
     Out operator()(const In& in, const Globals& g) const {
         Globals per_vertex = g;
-        if constexpr (requires { per_vertex.g_MatDiffuse; }) per_vertex.g_MatDiffuse = g.g_MatDiffuse * in.COLOR0;
-        if constexpr (requires { per_vertex.g_MatAmbient; }) per_vertex.g_MatAmbient = g.g_MatAmbient * in.COLOR0;
+        if constexpr (requires { per_vertex.g_MatDiffuse; })
+            per_vertex.g_MatDiffuse = g.g_MatDiffuse * in.COLOR0;
+        if constexpr (requires { per_vertex.g_MatAmbient; })
+            per_vertex.g_MatAmbient = g.g_MatAmbient * in.COLOR0;
         return P{}(in, per_vertex);
     }
 };

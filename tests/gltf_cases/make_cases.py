@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""Writes the small glTF files the tests use: good ones into tests/gltf_cases/, broken ones into
+tests/bad_input/. Each file is a few lines of JSON with its buffer embedded as a base64 data URI, so
+what it contains (and what is wrong with it) can be read in the file itself.
+
+Run from anywhere: python3 tests/gltf_cases/make_cases.py   (the outputs are committed)."""
+import base64
+import json
+import math
+import os
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+BAD = os.path.join(HERE, "..", "bad_input")
+
+
+def pack(fmt, values):
+    return b"".join(struct.pack("<" + fmt, *v) if isinstance(v, (list, tuple)) else struct.pack("<" + fmt, v)
+                    for v in values)
+
+
+def data_uri(blob):
+    return "data:application/octet-stream;base64," + base64.b64encode(blob).decode()
+
+
+# A unit right triangle in the XY plane, facing +Z (counter-clockwise seen from +Z).
+TRI_POS = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
+TRI_NRM = [(0, 0, 1)] * 3
+
+
+def triangle_gltf(positions=TRI_POS, normals=TRI_NRM, indices=(0, 1, 2), index_type=5123, extra=None):
+    """A one-triangle glTF: bufferView 0 = positions, 1 = normals (if any), 2 = indices (if any)."""
+    pos = pack("fff", positions)
+    blob, views, accessors = b"", [], []
+
+    def add_view(data, **kw):
+        nonlocal blob
+        while len(blob) % 4:
+            blob += b"\0"
+        views.append(dict(buffer=0, byteOffset=len(blob), byteLength=len(data), **kw))
+        blob += data
+        return len(views) - 1
+
+    mins = [min(p[i] for p in positions) for i in range(3)]
+    maxs = [max(p[i] for p in positions) for i in range(3)]
+    accessors.append(dict(bufferView=add_view(pos), componentType=5126, count=len(positions), type="VEC3",
+                          min=mins, max=maxs))
+    attributes = {"POSITION": 0}
+    if normals:
+        accessors.append(dict(bufferView=add_view(pack("fff", normals)), componentType=5126, count=len(normals),
+                              type="VEC3"))
+        attributes["NORMAL"] = len(accessors) - 1
+    prim = {"attributes": attributes}
+    if indices is not None:
+        fmt = {5121: "B", 5123: "H", 5125: "I"}[index_type]
+        accessors.append(dict(bufferView=add_view(pack(fmt, indices)), componentType=index_type,
+                              count=len(indices), type="SCALAR"))
+        prim["indices"] = len(accessors) - 1
+    g = {
+        "asset": {"version": "2.0", "generator": "softvs tests/gltf_cases/make_cases.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [prim]}],
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": len(blob), "uri": data_uri(blob)}],
+    }
+    if extra:
+        extra(g)
+    return g
+
+
+def write(path, g):
+    with open(path, "w") as f:
+        json.dump(g, f, indent=1)
+        f.write("\n")
+
+
+def good_cases():
+    # Interleaved position + normal (byteStride 24), COLOR_0 as normalized u8 VEC4, u8 indices: a quad
+    # in the XY plane facing +Z, red on the left, green on the right.
+    quad_p = [(-1, -1, 0), (1, -1, 0), (1, 1, 0), (-1, 1, 0)]
+    inter = b"".join(struct.pack("<6f", *p, 0, 0, 1) for p in quad_p)
+    colours = pack("4B", [(255, 0, 0, 255), (0, 255, 0, 255), (0, 255, 0, 255), (255, 0, 0, 255)])
+    idx = pack("B", [0, 1, 2, 0, 2, 3]) + b"\0\0"
+    blob = inter + colours + idx
+    g = {
+        "asset": {"version": "2.0", "generator": "softvs tests/gltf_cases/make_cases.py"},
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "COLOR_0": 2}, "indices": 3,
+                                    "material": 0}]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}],
+        "accessors": [
+            {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+             "min": [-1, -1, 0], "max": [1, 1, 0]},
+            {"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 4, "type": "VEC3"},
+            {"bufferView": 1, "componentType": 5121, "normalized": True, "count": 4, "type": "VEC4"},
+            {"bufferView": 2, "componentType": 5121, "count": 6, "type": "SCALAR"},
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 96, "byteStride": 24},
+            {"buffer": 0, "byteOffset": 96, "byteLength": 16},
+            {"buffer": 0, "byteOffset": 112, "byteLength": 6},
+        ],
+        "buffers": [{"byteLength": len(blob), "uri": data_uri(blob)}],
+    }
+    write(os.path.join(HERE, "interleaved_u8_colours.gltf"), g)
+
+    # A sparse accessor: the base positions put vertex 2 at (5, 5, 0); the sparse part moves it to (0, 1, 0).
+    def sparse(g):
+        blob = base64.b64decode(g["buffers"][0]["uri"].split(",")[1])
+        g["accessors"][0]["bufferView"] = None
+        base = pack("fff", [(0, 0, 0), (1, 0, 0), (5, 5, 0)])
+        sp_idx, sp_val = pack("H", [2]) + b"\0\0", pack("fff", [(0, 1, 0)])
+        off = len(blob)
+        blob += base + sp_idx + sp_val
+        g["bufferViews"] += [{"buffer": 0, "byteOffset": off, "byteLength": 36},
+                             {"buffer": 0, "byteOffset": off + 36, "byteLength": 2},
+                             {"buffer": 0, "byteOffset": off + 40, "byteLength": 12}]
+        n = len(g["bufferViews"])
+        g["accessors"][0] = {"bufferView": n - 3, "componentType": 5126, "count": 3, "type": "VEC3",
+                             "min": [0, 0, 0], "max": [1, 1, 0],
+                             "sparse": {"count": 1, "indices": {"bufferView": n - 2, "componentType": 5123},
+                                        "values": {"bufferView": n - 1}}}
+        g["buffers"][0] = {"byteLength": len(blob), "uri": data_uri(blob)}
+    write(os.path.join(HERE, "sparse_positions.gltf"), triangle_gltf(extra=sparse))
+
+    # A directional KHR light travelling along -Y (node rotated -90 degrees about X), an orthographic
+    # and a perspective camera, and a LINES primitive that must be skipped with a note.
+    def lights_cameras(g):
+        s = math.sqrt(0.5)
+        g["extensionsUsed"] = ["KHR_lights_punctual"]
+        g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "color": [1, 0.5, 0.25],
+                                                                "intensity": 1}]}}
+        g["nodes"] += [
+            {"name": "sun", "rotation": [-s, 0, 0, s], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+            {"name": "ortho", "camera": 0, "translation": [0.3, 0.3, 2]},
+            {"name": "persp", "camera": 1, "translation": [0.3, 0.3, 3]},
+        ]
+        g["scenes"][0]["nodes"] += [1, 2, 3]
+        g["cameras"] = [{"name": "front ortho", "type": "orthographic",
+                         "orthographic": {"xmag": 0.8, "ymag": 0.8, "znear": 0.1, "zfar": 10}},
+                        {"name": "front persp", "type": "perspective",
+                         "perspective": {"yfov": 0.8, "znear": 0.1}}]
+        g["meshes"][0]["primitives"].append({"attributes": {"POSITION": 0}, "mode": 1})
+    write(os.path.join(HERE, "lights_cameras_lines.gltf"), triangle_gltf(extra=lights_cameras))
+
+    # The plain triangle as a binary .glb (12-byte header, a JSON chunk, a BIN chunk).
+    g = triangle_gltf()
+    blob = base64.b64decode(g["buffers"][0]["uri"].split(",")[1])
+    del g["buffers"][0]["uri"]
+    js = json.dumps(g).encode()
+    js += b" " * (-len(js) % 4)
+    blob += b"\0" * (-len(blob) % 4)
+    glb = struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(js) + 8 + len(blob))
+    glb += struct.pack("<II", len(js), 0x4E4F534A) + js + struct.pack("<II", len(blob), 0x004E4942) + blob
+    with open(os.path.join(HERE, "triangle.glb"), "wb") as f:
+        f.write(glb)
+
+
+def bad_cases():
+    def case(name, **kw):
+        write(os.path.join(BAD, name), triangle_gltf(**kw))
+
+    def edit(name, fn, **kw):
+        write(os.path.join(BAD, name), triangle_gltf(extra=fn, **kw))
+
+    case("gltf_index_out_of_range.gltf", indices=(0, 1, 7))
+    edit("gltf_bufferview_past_buffer.gltf", lambda g: g["bufferViews"][0].update(byteLength=4000))
+    edit("gltf_stride_too_small.gltf", lambda g: g["bufferViews"][0].update(byteStride=8))
+    edit("gltf_stride_not_multiple_of_4.gltf", lambda g: g["bufferViews"][0].update(byteStride=14))
+    case("gltf_nan_position.gltf", positions=[(0, 0, 0), (float("nan"), 0, 0), (0, 1, 0)])
+    edit("gltf_count_past_view.gltf", lambda g: g["accessors"][0].update(count=30))
+    edit("gltf_no_position.gltf", lambda g: g["meshes"][0]["primitives"][0]["attributes"].pop("POSITION"))
+    edit("gltf_position_not_float.gltf", lambda g: g["accessors"][0].update(componentType=5123))
+    edit("gltf_missing_accessor.gltf", lambda g: g["meshes"][0]["primitives"][0].update(indices=9))
+    edit("gltf_node_cycle.gltf", lambda g: g["nodes"].__setitem__(0, {"mesh": 0, "children": [0]}))
+    edit("gltf_two_parents.gltf", lambda g: (g["nodes"].extend([{"children": [0]}, {"children": [0]}]),
+                                             g["scenes"][0].update(nodes=[1, 2])))
+    case("gltf_normal_count_mismatch.gltf", normals=[(0, 0, 1)] * 2)
+    case("gltf_indices_not_multiple_of_3.gltf", indices=(0, 1, 2, 0))
+    edit("gltf_bad_camera.gltf", lambda g: (g.update(cameras=[{"type": "perspective",
+                                                               "perspective": {"yfov": 0, "znear": 0.1}}]),
+                                            g["nodes"][0].update(camera=0)))
+    edit("gltf_required_extension.gltf", lambda g: g.update(extensionsUsed=["KHR_draco_mesh_compression"],
+                                                            extensionsRequired=["KHR_draco_mesh_compression"]))
+    edit("gltf_zero_quaternion.gltf", lambda g: g["nodes"][0].update(rotation=[0, 0, 0, 0]))
+    edit("gltf_missing_buffer_file.gltf", lambda g: g["buffers"][0].update(uri="no_such_file.bin"))
+    edit("gltf_index_normalized.gltf", lambda g: g["accessors"][2].update(normalized=True))
+    edit("gltf_missing_scene.gltf", lambda g: g.update(scene=3))
+    with open(os.path.join(BAD, "gltf_truncated.gltf"), "w") as f:
+        f.write(json.dumps(triangle_gltf(), indent=1)[:300])
+    with open(os.path.join(BAD, "gltf_garbage.glb"), "wb") as f:
+        f.write(b"glTF\x02\x00\x00\x00\xff\xff\x00\x00not really a binary glTF")
+
+
+if __name__ == "__main__":
+    good_cases()
+    bad_cases()

@@ -1,0 +1,282 @@
+// gltf_test — glTF 2.0 models: all 13 shared models render, the spec's rules hold (flat normals,
+// mirrored nodes, hierarchies, interleaving, sparse accessors, vertex colours, cameras, lights), and
+// scene files place glTF content with paths relative to themselves.
+#include <cmath>
+
+#include "scenes/gltf.hpp"
+#include "scenes/render.hpp"
+#include "test_util.hpp"
+
+namespace softvs::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path model(const std::string& relative) { return shared_dir() / "models" / relative; }
+fs::path gltf_case(const std::string& name) { return source_dir() / "tests/gltf_cases" / name; }
+
+#define REQUIRE_SHARED_MODELS()                                   \
+    if (!fs::is_directory(shared_dir() / "models"))               \
+    GTEST_SKIP() << "SKIPPED LOUDLY: " << shared_dir() / "models" \
+                 << " is missing; set -DSOFTVS_SHARED_DIR to the shared/ folder"
+
+scenes::RenderResult render_float(const scenes::Scene& s, const std::string& program = "",
+                                  const std::string& camera = "") {
+    scenes::RenderOptions opt;
+    opt.format = ColorFormat::rgba32f;
+    opt.program = program;
+    opt.camera = camera;
+    return scenes::render(s, opt);
+}
+
+// Every pixel that is not the background, and a check that no channel is NaN or outside [0, 1].
+long covered_pixels(const scenes::Scene& s, const RenderTarget& t, bool& all_finite_in_range) {
+    long n = 0;
+    all_finite_in_range = true;
+    for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x) {
+            const float4 c = t.pixel(x, y);
+            for (int ch = 0; ch < 4; ++ch)
+                all_finite_in_range = all_finite_in_range && std::isfinite(c[ch]) && c[ch] >= 0 && c[ch] <= 1;
+            n += c != float4(s.background);
+        }
+    return n;
+}
+
+class SharedModel : public ::testing::TestWithParam<const char*> {};
+
+// Each model loads, renders without a NaN or an out-of-range colour, and covers a fair part of the
+// image (the automatic camera frames it).
+TEST_P(SharedModel, RendersAndFillsTheFrame) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model(GetParam()));
+    ASSERT_FALSE(s.objects.empty());
+    const scenes::RenderResult r = render_float(s);
+    bool sane = false;
+    const long covered = covered_pixels(s, r.target, sane);
+    EXPECT_TRUE(sane) << "NaN or out-of-range colour";
+    EXPECT_GT(covered, 640 * 480 / 50) << "the model covers under 2% of the frame";
+    EXPECT_GT(r.stats.fragments_written, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, SharedModel,
+                         ::testing::Values("Avocado/Avocado.gltf", "Box/Box.gltf",
+                                           "BoxInterleaved/BoxInterleaved.gltf", "Cameras/Cameras.gltf",
+                                           "CesiumMilkTruck/CesiumMilkTruck.gltf", "Duck/Duck.gltf",
+                                           "NegativeScaleTest/NegativeScaleTest.gltf",
+                                           "NonUniformScalingTest/NonUniformScalingTest.glTF",
+                                           "OrientationTest/OrientationTest.gltf",
+                                           "SimpleMeshes/SimpleMeshes.gltf", "ToyCar/ToyCar.gltf",
+                                           "Triangle/Triangle.gltf",
+                                           "TriangleWithoutIndices/TriangleWithoutIndices.gltf"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                             std::string n = fs::path(p.param).stem().string();
+                             return n;
+                         });
+
+// No NORMAL: the spec requires flat normals; the triangle lies in z = 0 and faces +Z.
+TEST(GltfSpec, TriangleWithoutNormalsGetsFlatNormals) {
+    REQUIRE_SHARED_MODELS();
+    for (const char* m : {"Triangle/Triangle.gltf", "TriangleWithoutIndices/TriangleWithoutIndices.gltf"}) {
+        const scenes::Scene s = scenes::load_scene(model(m));
+        ASSERT_EQ(s.objects.size(), 1u);
+        const Mesh& mesh = *s.objects[0].mesh;
+        ASSERT_EQ(mesh.normals.size(), 3u) << m;
+        for (const float3& n : mesh.normals) EXPECT_EQ(n, float3(0, 0, 1)) << m;
+    }
+    // Indexed and non-indexed describe the same triangle: the same image.
+    const auto a = render_float(scenes::load_scene(model("Triangle/Triangle.gltf")));
+    const auto b =
+        render_float(scenes::load_scene(model("TriangleWithoutIndices/TriangleWithoutIndices.gltf")));
+    EXPECT_EQ(image_hash(a.target), image_hash(b.target));
+}
+
+// Box and BoxInterleaved hold the same box, separately and interleaved (byteStride 24).
+TEST(GltfSpec, InterleavedBufferGivesTheSameImage) {
+    REQUIRE_SHARED_MODELS();
+    const auto a = render_float(scenes::load_scene(model("Box/Box.gltf")));
+    const auto b = render_float(scenes::load_scene(model("BoxInterleaved/BoxInterleaved.gltf")));
+    EXPECT_EQ(image_hash(a.target), image_hash(b.target));
+    EXPECT_GT(a.stats.fragments_written, 10000u);
+}
+
+// NonUniformScalingTest: a sphere under diag(0.5, 1, 2). Transforming its normals by World instead
+// of the inverse-transpose must visibly change the lighting.
+TEST(GltfSpec, NonUniformScalingDiffersBetweenWorldAndWit) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("NonUniformScalingTest/NonUniformScalingTest.glTF"));
+    const auto world = render_float(s, "lambert_world"), wit = render_float(s, "lambert_wit");
+    long differ = 0;
+    for (int y = 0; y < 480; ++y)
+        for (int x = 0; x < 640; ++x) {
+            const float4 d = glm::abs(world.target.pixel(x, y) - wit.target.pixel(x, y));
+            differ += std::max({d.r, d.g, d.b}) > 16.0f / 255;
+        }
+    EXPECT_GT(differ, 2000);
+}
+
+// NegativeScaleTest: each pair of spheres has one mirrored instance (det < 0) and one not. Seen
+// straight from the front, the mirrored one must be lit like its twin: same colours at the same
+// offsets from their centres. With inward normals (the classic bug) its lit side would be dark,
+// and with the winding not flipped its front faces would be culled.
+TEST(GltfSpec, MirroredInstancesAreLitLikeTheirTwins) {
+    REQUIRE_SHARED_MODELS();
+    const std::string json = R"({
+      "image": {"width": 800, "height": 800},
+      "camera": {"eye": [0, -1, 80], "target": [0, -1, 0], "up": [0, 1, 0], "fov_y_degrees": 9, "near": 10, "far": 200},
+      "light": {"direction": [-0.3, -0.5, -1], "diffuse": [1, 1, 1], "ambient": [0.1, 0.1, 0.1]},
+      "objects": [{"gltf": ")" +
+                             model("NegativeScaleTest/NegativeScaleTest.gltf").string() + R"("}]})";
+    const scenes::Scene s = scenes::parse_scene(json, "negative_scale", "/");
+    const scenes::RenderResult r = render_float(s);
+    const scenes::Camera cam = scenes::choose_camera(s, "", 1.0);
+    const double4x4 view_proj = hlsl::mul(cam.view, scenes::projection(cam, 1.0));
+    // The window position of an object's bounding-box centre.
+    auto centre_px = [&](const std::string& node) {
+        for (const scenes::Object& o : s.objects)
+            if (o.name.find("\"" + node + "\"") != std::string::npos) {
+                scenes::Bounds b;
+                for (const float3& p : o.mesh->positions) b.add(double3(o.world * double4(double3(p), 1.0)));
+                const double4 c = hlsl::mul(double4((b.min + b.max) * 0.5, 1.0), view_proj);
+                return std::pair{(c.x / c.w + 1) * 400, (1 - c.y / c.w) * 400};
+            }
+        ADD_FAILURE() << "no node " << node;
+        return std::pair{0.0, 0.0};
+    };
+    for (auto [plain, mirrored] :
+         {std::pair{"NotShiny1", "NotShinyMinus1"}, std::pair{"ShinyMinus1", "Shiny1"}}) {
+        const auto [ax, ay] = centre_px(plain);
+        const auto [bx, by] = centre_px(mirrored);
+        double sum = 0, worst = 0, brightest = 0;
+        int n = 0;
+        for (int dy = -25; dy <= 25; ++dy)
+            for (int dx = -25; dx <= 25; ++dx) {
+                if (dx * dx + dy * dy > 25 * 25) continue;
+                const float4 a = r.target.pixel(int(ax) + dx, int(ay) + dy),
+                             b = r.target.pixel(int(bx) + dx, int(by) + dy);
+                const double d = std::max({std::fabs(a.r - b.r), std::fabs(a.g - b.g), std::fabs(a.b - b.b)});
+                sum += d, worst = std::max(worst, d), brightest = std::max(brightest, double(a.r)), ++n;
+            }
+        EXPECT_GT(brightest, 0.5) << plain << ": the window missed the sphere";
+        EXPECT_LT(sum / n, 2.0 / 255) << plain << " vs " << mirrored;
+        EXPECT_LT(worst, 24.0 / 255) << plain << " vs " << mirrored;
+    }
+}
+
+// A scene file places a glTF model (path relative to the scene file), overrides its material and
+// program, and can take just one named node.
+TEST(GltfScene, ObjectsFromGltfFilesAndNodes) {
+    REQUIRE_SHARED_MODELS();
+    const fs::path base = shared_dir() / "models";
+    const scenes::Scene whole = scenes::parse_scene(
+        R"({"objects": [{"gltf": "NegativeScaleTest/NegativeScaleTest.gltf", "program": "normals"}]})",
+        "whole", base);
+    EXPECT_EQ(whole.objects.size(), 11u);
+    EXPECT_EQ(whole.objects[0].program, "normals");
+    const scenes::Scene one = scenes::parse_scene(
+        R"({"objects": [{"gltf": "NegativeScaleTest/NegativeScaleTest.gltf", "node": "Shiny Parent",
+                         "material": {"diffuse": [1, 0, 0]}, "transform": {"translate": [10, 0, 0]}}]})",
+        "one", base);
+    ASSERT_EQ(one.objects.size(), 2u);  // Shiny1 and ShinyMinus1
+    EXPECT_EQ(one.objects[0].material.diffuse, double3(1, 0, 0));
+    // The parent sits at (1, -3.5, 0); the object's transform moves everything by +10 in x.
+    const scenes::Bounds b = scenes::world_bounds(one);
+    EXPECT_NEAR((b.min.x + b.max.x) / 2, 12.0, 0.6);
+    EXPECT_THROW(scenes::parse_scene(
+                     R"({"objects": [{"gltf": "NegativeScaleTest/NegativeScaleTest.gltf", "node": "nope"}]})",
+                     "bad", base),
+                 scenes::SceneError);
+}
+
+// Interleaved position + normal, COLOR_0 as normalized u8, u8 indices: the quad is red on the left
+// (world -X) and green on the right, because baseColorFactor is multiplied by COLOR_0 per vertex.
+TEST(GltfFeatures, VertexColoursMultiplyTheMaterial) {
+    const scenes::Scene s = scenes::load_scene(gltf_case("interleaved_u8_colours.gltf"));
+    ASSERT_EQ(s.objects.size(), 1u);
+    ASSERT_EQ(s.objects[0].mesh->colors.size(), 4u);
+    EXPECT_EQ(s.objects[0].mesh->colors[0], float4(1, 0, 0, 1));
+    EXPECT_TRUE(std::holds_alternative<std::vector<std::uint16_t>>(s.objects[0].mesh->indices));
+    const scenes::Scene front = scenes::parse_scene(
+        R"({"image": {"width": 64, "height": 64}, "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+            "light": {"direction": [0, 0, -1]},
+            "objects": [{"gltf": "interleaved_u8_colours.gltf"}]})",
+        "front", source_dir() / "tests/gltf_cases");
+    const scenes::RenderResult r = render_float(front);
+    const float4 left = r.target.pixel(20, 32), right = r.target.pixel(44, 32);
+    EXPECT_GT(left.r, 0.5f);
+    EXPECT_LT(left.g, 0.3f);
+    EXPECT_GT(right.g, 0.5f);
+    EXPECT_LT(right.r, 0.3f);
+}
+
+// A sparse accessor moves vertex 2 from (5, 5, 0) to (0, 1, 0); the binary .glb holds the same
+// triangle: the two render alike.
+TEST(GltfFeatures, SparseAccessorAndBinaryGlb) {
+    const scenes::Scene sparse = scenes::load_scene(gltf_case("sparse_positions.gltf"));
+    ASSERT_EQ(sparse.objects.size(), 1u);
+    EXPECT_EQ(sparse.objects[0].mesh->positions[2], float3(0, 1, 0));
+    const scenes::Scene glb = scenes::load_scene(gltf_case("triangle.glb"));
+    EXPECT_EQ(image_hash(render_float(sparse).target), image_hash(render_float(glb).target));
+}
+
+// KHR_lights_punctual: the node is turned -90 degrees about X, so the light (which shines along its
+// -Z) travels along -Y; its colour times intensity is the diffuse. The LINES primitive is skipped
+// with a note; both cameras are listed and usable, and the orthographic one differs.
+TEST(GltfFeatures, LightsCamerasAndSkippedModes) {
+    const scenes::Scene s = scenes::load_scene(gltf_case("lights_cameras_lines.gltf"));
+    EXPECT_NEAR(s.light.direction.y, -1.0, 1e-12);
+    EXPECT_NEAR(s.light.direction.z, 0.0, 1e-12);
+    EXPECT_EQ(s.light.diffuse, double3(1, 0.5, 0.25));
+    ASSERT_EQ(s.objects.size(), 1u);
+    bool noted = false;
+    for (const std::string& n : s.notes) noted = noted || n.find("LINES") != std::string::npos;
+    EXPECT_TRUE(noted);
+    ASSERT_EQ(s.cameras.size(), 2u);
+    EXPECT_TRUE(s.cameras[0].orthographic);
+    EXPECT_EQ(s.cameras[1].name, "front persp");
+    EXPECT_TRUE(std::isinf(s.cameras[1].z_far));  // no zfar: an infinite projection
+    const auto ortho = render_float(s, "", "front ortho"), persp = render_float(s, "", "1");
+    EXPECT_GT(ortho.stats.fragments_written, 1000u);
+    EXPECT_GT(persp.stats.fragments_written, 1000u);
+    EXPECT_NE(ortho.stats.fragments_written, persp.stats.fragments_written);
+    EXPECT_THROW(render_float(s, "", "nope"), scenes::SceneError);
+}
+
+// Duck's camera sits under a node scaled by 0.01: the scale is removed from the view, and the duck is
+// in view.
+TEST(GltfFeatures, CameraUnderAScaledParent) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("Duck/Duck.gltf"));
+    ASSERT_EQ(s.cameras.size(), 1u);
+    const double3x3 r(s.cameras[0].view);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(glm::length(r[i]), 1.0, 1e-7);  // the file's quaternion is float
+    const auto img = render_float(s, "", "0");
+    EXPECT_GT(img.stats.fragments_written, 10000u);
+}
+
+// Errors in scene files carry line and column.
+TEST(SceneErrors, LineAndColumnOfTheOffendingKey) {
+    const std::string text =
+        "{\n  \"objects\": [\n    {\"mesh\": {\"type\": \"cube\"},\n     \"materiel\": {}}\n  ]\n}\n";
+    try {
+        scenes::parse_scene(text, "typo.json");
+        FAIL() << "no error";
+    } catch (const scenes::SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("typo.json:4:6: objects[0].materiel: unknown key"),
+                  std::string::npos)
+            << e.what();
+    }
+    const std::string text2 =
+        "{\"image\": {\"width\": 64,\n  \"height\": -3}, \"objects\": [{\"mesh\": {\"type\": \"cube\"}}]}";
+    try {
+        scenes::parse_scene(text2, "neg.json");
+        FAIL() << "no error";
+    } catch (const scenes::SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("neg.json:2:13: image.height: expected an integer from 1"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace softvs::test
