@@ -290,7 +290,16 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             img->fail("width x height is more than " + std::to_string(RenderTarget::kMaxPixels) + " pixels");
     }
     if (top.has("camera") && top.has("cameras")) top.fail("give \"camera\" or \"cameras\", not both");
-    if (auto cam = top.get("camera")) s.cameras.push_back(read_camera(*cam, "camera"));
+    if (auto cam = top.get("camera")) {
+        if (cam->has("frame_from")) {  // the automatic camera, from a chosen direction
+            cam->allow_only({"frame_from"});
+            s.auto_camera_from = cam->at("frame_from").vec3();
+            s.auto_camera_by_default = true;
+            if (!(glm::length(s.auto_camera_from) > 0)) cam->at("frame_from").fail("the direction has zero length");
+        } else {
+            s.cameras.push_back(read_camera(*cam, "camera"));
+        }
+    }
     if (auto cams = top.get("cameras")) {
         const std::size_t n = cams->array(1, 1024);
         for (std::size_t i = 0; i < n; ++i)
@@ -418,7 +427,7 @@ Camera choose_camera(const Scene& scene, const std::string& choice, double aspec
     if (choice.empty() || choice == "auto") {
         if (choice.empty() && !scene.cameras.empty() && !scene.auto_camera_by_default)
             return scene.cameras[0];
-        return auto_camera(world_bounds(scene), kAutoCameraFrom, aspect);
+        return auto_camera(world_bounds(scene), scene.auto_camera_from, aspect);
     }
     for (const Camera& c : scene.cameras)
         if (c.name == choice) return c;

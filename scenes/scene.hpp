@@ -47,6 +47,7 @@ struct Scene {
     hlsl::double4 background{0, 0, 0, 1};
     std::vector<Camera> cameras;          // empty, or not chosen for a bare glTF file: the automatic camera
     bool auto_camera_by_default = false;  // a bare glTF file: its own cameras only with --camera
+    hlsl::double3 auto_camera_from = kAutoCameraFrom;  // the direction the automatic camera looks from
     Light light;
     Cull cull = Cull::back;
     std::vector<Object> objects;
