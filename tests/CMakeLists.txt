@@ -24,3 +24,10 @@ softvs_test(llvmpipe_parity_test)
 softvs_test(gltf_test)
 softvs_test(cli_test)
 add_dependencies(cli_test softvs)
+
+# The JSON Schema of scene files against the shipped scenes and the bad-input corpus.
+# Debian's own python3, which has python3-jsonschema (not a pyenv or venv one found first on PATH).
+find_program(SOFTVS_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME SceneSchema COMMAND ${SOFTVS_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py
+         ${CMAKE_SOURCE_DIR} $<TARGET_FILE:softvs>)
+set_tests_properties(SceneSchema PROPERTIES LABELS schema)
