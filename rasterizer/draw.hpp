@@ -1,4 +1,4 @@
-// draw.hpp — one draw call through the whole pipeline:
+// draw.hpp — draw calls through the whole pipeline:
 //
 //   1 vertex stage   program(In, Globals) once per vertex, in parallel    (stage1_vertex.hpp)
 //   2 assembly/clip  triangles from indices, clipped in clip space        (stage2_clip.hpp)
@@ -6,11 +6,15 @@
 //   4 binning        set-up triangles into row bands, in order            (stage4_bin.hpp)
 //   5 scanline       one thread per band, triangles in submission order   (stage5_scanline.hpp)
 //
-// Stages 2-4 run in parallel over chunks of triangles, stage 5 over bands; the image is
-// bit-identical for any thread count because every band (hence every pixel) has one owner that
-// sees its triangles in submission order.
+// A Frame collects draws: Frame::draw runs stages 1-4 at once (in parallel over chunks of vertices
+// and of triangles), Frame::finish runs stage 5 for all of them together, in parallel over bands.
+// Deferring the scanline stage to the end of the frame is what makes it scale: one small object
+// touches a few bands, but a frame of many objects gives every band work. The image is bit-identical
+// for any thread count because every band (hence every pixel) has one owner that replays the
+// frame's triangles in submission order: draw by draw, chunk by chunk, triangle by triangle.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <variant>
 #include <vector>
@@ -34,32 +38,6 @@ struct RasterState {
     Blend blend = Blend::replace;
 };
 
-namespace detail {
-template <typename Indices>
-std::uint32_t index_at(const Indices& ib, std::size_t i) {
-    if constexpr (std::is_same_v<Indices, std::monostate>)
-        return std::uint32_t(i);
-    else
-        return ib[i];
-}
-
-template <OutputSignature Out, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
-void raster_bands(const std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>>& chunks, bool depth_write,
-                  RenderTarget& target, ThreadPool& pool, std::vector<PipelineStats>& per_worker) {
-    const int bands = band_count(target.height());
-    pool.parallel_for(std::size_t(bands), [&](std::size_t band, unsigned worker) {
-        const int y0 = int(band) * kBandRows, y1 = std::min(target.height(), y0 + kBandRows);
-        for (const auto& chunk : chunks)
-            for (std::uint32_t i : chunk.bands[band]) {
-                const auto& t = chunk.triangles[i];
-                rasterize_rows<Out, kDepth, kBlend, kFormat>(t, std::max(y0, t.row_begin),
-                                                             std::min(y1, t.row_end), depth_write, target,
-                                                             per_worker[worker]);
-            }
-    });
-}
-}  // namespace detail
-
 // Clears the target band by band, each band by the thread that will own it while drawing (the
 // clear is a full pass over memory; on a 1080p target it costs more than a small scene's draws).
 inline void clear(RenderTarget& target, hlsl::float4 color, float depth, ThreadPool& pool) {
@@ -69,36 +47,54 @@ inline void clear(RenderTarget& target, hlsl::float4 color, float depth, ThreadP
     });
 }
 
-// Draws `mesh` with `program`. Throws std::invalid_argument for a mesh the program cannot read or
-// whose indices are out of range; nothing is drawn then.
-template <VertexProgram P>
-PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
-                   const RasterState& state, RenderTarget& target, ThreadPool& pool) {
-    using Out = typename P::Out;
-    using Layout = OutputLayout<Out>;
-    constexpr std::size_t N = Layout::floats, V = Layout::varying_floats;
-    if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
-    check_inputs<typename P::In>(mesh);
+namespace detail {
+template <typename Indices>
+std::uint32_t index_at(const Indices& ib, std::size_t i) {
+    if constexpr (std::is_same_v<Indices, std::monostate>)
+        return std::uint32_t(i);
+    else
+        return ib[i];
+}
 
-    std::vector<PipelineStats> per_worker(pool.size());
+// One draw's set-up, binned triangles, waiting for the scanline stage. The raster state is a
+// template parameter: it is chosen once per draw, never tested per pixel.
+struct BinnedDraw {
+    virtual ~BinnedDraw() = default;
+    virtual void raster_band(int band, RenderTarget& target, PipelineStats& stats) const = 0;
+};
 
-    // 1 vertex stage
-    std::vector<ClipVertex<N>> shaded;
-    run_vertex_stage(program, globals, mesh, shaded, pool);
-    per_worker[0].vertices_shaded = shaded.size();
+template <OutputSignature Out, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
+struct BinnedDrawOf : BinnedDraw {
+    std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
+    std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
+    bool depth_write = true;
 
-    // 2-4 assembly, clipping, setup, binning: in parallel over chunks of consecutive triangles.
+    void raster_band(int band, RenderTarget& target, PipelineStats& stats) const override {
+        const int y0 = band * kBandRows, y1 = std::min(target.height(), y0 + kBandRows);
+        for (const auto& chunk : chunks)
+            for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
+                const auto& t = chunk.triangles[i];
+                rasterize_rows<Out, kDepth, kBlend, kFormat>(t, std::max(y0, t.row_begin), std::min(y1, t.row_end),
+                                                             depth_write, target, stats);
+            }
+    }
+};
+
+// Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
+template <typename Layout, std::size_t N, std::size_t V>
+void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, const RasterState& state,
+                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+                   std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
-    const Viewport vp{target.width(), target.height()};
     const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height);
-    std::vector<BinnedChunk<V>> chunks((triangles + chunk_size - 1) / chunk_size);
+    chunks.resize((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
-        PipelineStats& st = per_worker[worker];
+        PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
-        chunk.bands.resize(band_count(vp.height));
+        chunk.reset(band_count(vp.height));
         std::visit(
             [&](const auto& ib) {
                 const std::size_t end = std::min(triangles, (c + 1) * chunk_size);
@@ -117,15 +113,9 @@ PipelineStats draw(const P& program, const typename P::Globals& globals, const M
                     }
                     auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
                         switch (setup_triangle(p, q, r, vp, state.cull, t)) {
-                            case SetupResult::drawn:
-                                ++st.triangles_drawn, chunk.add(t);
-                                break;
-                            case SetupResult::culled:
-                                ++st.triangles_culled;
-                                break;
-                            case SetupResult::outside:
-                                ++st.triangles_outside;
-                                break;
+                            case SetupResult::drawn: ++st.triangles_drawn, chunk.add(t); break;
+                            case SetupResult::culled: ++st.triangles_culled; break;
+                            case SetupResult::outside: ++st.triangles_outside; break;
                         }
                     };
                     if ((ca | cb | cc) == 0) {
@@ -138,27 +128,91 @@ PipelineStats draw(const P& program, const typename P::Globals& globals, const M
                 }
             },
             mesh.indices);
+        per_worker[worker] += st;
     });
+}
+}  // namespace detail
 
-    // 5 scanline, one instantiation per raster state (chosen once per draw, not per pixel).
-    auto run = [&]<DepthTest kDepth, Blend kBlend>() {
-        if (target.format() == ColorFormat::rgba32f)
-            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba32f>(chunks, state.depth_write, target,
-                                                                            pool, per_worker);
+class Frame {
+public:
+    Frame(RenderTarget& target, ThreadPool& pool) : target_(target), pool_(pool), per_worker_(pool.size()) {}
+
+    // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
+    // program cannot read or whose indices are out of range; nothing of that draw is kept then.
+    template <VertexProgram P>
+    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state) {
+        using Out = typename P::Out;
+        using Layout = OutputLayout<Out>;
+        if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
+        check_inputs<typename P::In>(mesh);
+
+        auto bin = [&]<DepthTest kDepth, Blend kBlend, ColorFormat kFormat>() {
+            auto& d = next_draw<detail::BinnedDrawOf<Out, kDepth, kBlend, kFormat>>();
+            d.depth_write = state.depth_write;
+            run_vertex_stage(program, globals, mesh, d.shaded, pool_);
+            per_worker_[0].vertices_shaded += d.shaded.size();
+            detail::setup_and_bin<Layout>(d.shaded, mesh, state, Viewport{target_.width(), target_.height()}, pool_,
+                                          d.chunks, per_worker_);
+        };
+        auto by_format = [&]<DepthTest kDepth, Blend kBlend>() {
+            if (target_.format() == ColorFormat::rgba32f)
+                bin.template operator()<kDepth, kBlend, ColorFormat::rgba32f>();
+            else
+                bin.template operator()<kDepth, kBlend, ColorFormat::rgba8>();
+        };
+        if (state.depth_test == DepthTest::less)
+            state.blend == Blend::add ? by_format.template operator()<DepthTest::less, Blend::add>()
+                                      : by_format.template operator()<DepthTest::less, Blend::replace>();
         else
-            detail::raster_bands<Out, kDepth, kBlend, ColorFormat::rgba8>(chunks, state.depth_write, target,
-                                                                          pool, per_worker);
-    };
-    if (state.depth_test == DepthTest::less)
-        state.blend == Blend::add ? run.template operator()<DepthTest::less, Blend::add>()
-                                  : run.template operator()<DepthTest::less, Blend::replace>();
-    else
-        state.blend == Blend::add ? run.template operator()<DepthTest::always, Blend::add>()
-                                  : run.template operator()<DepthTest::always, Blend::replace>();
+            state.blend == Blend::add ? by_format.template operator()<DepthTest::always, Blend::add>()
+                                      : by_format.template operator()<DepthTest::always, Blend::replace>();
+    }
 
-    PipelineStats total;
-    for (const PipelineStats& s : per_worker) total += s;
-    return total;
+    // Stage 5 for every draw so far, in parallel over bands; returns what the frame did. The frame
+    // can then be used again (its buffers are kept, so the same draws again allocate nothing).
+    PipelineStats finish() {
+        pool_.parallel_for(std::size_t(band_count(target_.height())), [&](std::size_t band, unsigned worker) {
+            PipelineStats st;
+            for (std::size_t k = 0; k < used_; ++k) draws_[k]->raster_band(int(band), target_, st);
+            per_worker_[worker] += st;
+        });
+        used_ = 0;
+        PipelineStats total;
+        for (PipelineStats& s : per_worker_) total += s, s = {};
+        return total;
+    }
+
+private:
+    // The slot for the next draw: the previous frame's draw in that position when it has the same
+    // type (the same program and raster state), else a new one.
+    template <typename D>
+    D& next_draw() {
+        if (used_ < draws_.size())
+            if (auto* d = dynamic_cast<D*>(draws_[used_].get())) return ++used_, *d;
+        auto fresh = std::make_unique<D>();
+        D& d = *fresh;
+        if (used_ < draws_.size())
+            draws_[used_] = std::move(fresh);
+        else
+            draws_.push_back(std::move(fresh));
+        ++used_;
+        return d;
+    }
+
+    RenderTarget& target_;
+    ThreadPool& pool_;
+    std::vector<PipelineStats> per_worker_;
+    std::vector<std::unique_ptr<detail::BinnedDraw>> draws_;  // draws_[0, used_) belong to this frame
+    std::size_t used_ = 0;
+};
+
+// One draw on its own: a frame of one.
+template <VertexProgram P>
+PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state,
+                   RenderTarget& target, ThreadPool& pool) {
+    Frame frame(target, pool);
+    frame.draw(program, globals, mesh, state);
+    return frame.finish();
 }
 
 }  // namespace softvs

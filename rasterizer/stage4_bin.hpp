@@ -25,6 +25,14 @@ struct BinnedChunk {
     std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
     std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
 
+    // Empties the chunk for reuse, keeping its memory: a frame drawn again allocates nothing (and
+    // takes no page faults, which two threads would serialise on in the kernel).
+    void reset(int band_count) {
+        triangles.clear();
+        bands.resize(std::size_t(band_count));
+        for (auto& b : bands) b.clear();
+    }
+
     void add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return;  // covers no pixel row of the viewport
         const auto index = std::uint32_t(triangles.size());

@@ -88,6 +88,9 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             walkers[n_walkers++].start(t.X[b], t.Y[b], t.X[a], t.Y[a], left, row_begin);
     }
 
+    // Counted locally and added once: per-worker counters touched per pixel would share cache lines
+    // between threads (false sharing) and cost more than the pixels.
+    std::uint64_t tested = 0, written = 0;
     for (int row = row_begin; row < row_end; ++row) {
         std::int64_t x_begin = 0, x_end = width;
         for (int k = 0; k < n_walkers; ++k) {
@@ -109,7 +112,7 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
         }
         float* depth = target.depth_row(row);
         for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
-            ++stats.fragments_tested;
+            ++tested;
             // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
             const float e1 = float(e[1]), e2 = float(e[2]);
             const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
@@ -117,7 +120,7 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             if constexpr (kDepth == DepthTest::less)
                 if (!(z < depth[x])) continue;
             if (depth_write) depth[x] = z;
-            ++stats.fragments_written;
+            ++written;
 
             // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
             const float p0 = float(e[0]) * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
@@ -152,6 +155,8 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             }
         }
     }
+    stats.fragments_tested += tested;
+    stats.fragments_written += written;
 }
 
 }  // namespace softvs

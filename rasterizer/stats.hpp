@@ -6,7 +6,8 @@
 
 namespace softvs {
 
-struct PipelineStats {
+// alignas(64): one cache line per worker's copy, so that workers never write to a shared line.
+struct alignas(64) PipelineStats {
     std::uint64_t vertices_shaded = 0;
     std::uint64_t triangles_in = 0;       // assembled from the index buffer
     std::uint64_t triangles_clipped = 0;  // crossed a clip plane and were cut (not trivially in or out)

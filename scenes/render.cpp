@@ -57,12 +57,12 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
     RenderResult result{RenderTarget(width, height, options.format), {}, {}};
     ThreadPool pool(options.threads, options.denormals);
-    for (int frame = 0; frame < std::max(1, options.frames); ++frame) {
+    Frame frame(result.target, pool);  // all objects are rasterized together, band by band
+    for (int n = 0; n < std::max(1, options.frames); ++n) {
         const auto t0 = std::chrono::steady_clock::now();
         clear(result.target, hlsl::float4(scene.background), 1.0f, pool);
-        result.stats = {};
-        for (const Draw& d : draws)
-            result.stats += d.program->draw(d.state, *d.mesh, d.raster, result.target, pool);
+        for (const Draw& d : draws) d.program->add_to(frame, d.state, *d.mesh, d.raster);
+        result.stats = frame.finish();
         result.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }

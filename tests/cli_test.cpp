@@ -3,6 +3,7 @@
 // file and never clobbers an existing one.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -212,6 +213,39 @@ TEST(Cli, RenderGltfDirectlyWithQuietAndVerbose) {
     const CliRun q = softvs("render " + duck + " -o " + png.string() + " --quiet --camera 0");
     ASSERT_EQ(q.exit_code, 0) << q.err;
     EXPECT_TRUE(q.err.empty()) << q.err;
+}
+
+// Every shipped model scene renders through the real binary: exit 0, a float image with no NaN and
+// the model in view.
+class CliModelScene : public ::testing::TestWithParam<const char*> {};
+TEST_P(CliModelScene, RendersWithExitZeroAndNoNaN) {
+    if (!fs::is_directory(shared_dir() / "models")) GTEST_SKIP() << "SKIPPED LOUDLY: shared/models is missing";
+    const fs::path exr = out_file(std::string("cli_model_") + GetParam() + ".exr");
+    const CliRun r = softvs("render " + (source_dir() / "scenes/models" / (std::string(GetParam()) + ".json")).string() +
+                            " -o " + exr.string() + " --size 320x240 --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Image img = read_image(exr);
+    long covered = 0;
+    for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
+        for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(img.pixels[i + c])) << "NaN at pixel " << i / 4;
+        covered += img.pixels[i] != img.pixels[0] || img.pixels[i + 1] != img.pixels[1] || img.pixels[i + 2] != img.pixels[2];
+    }
+    EXPECT_GT(covered, 320 * 240 / 50);
+}
+INSTANTIATE_TEST_SUITE_P(Shipped, CliModelScene,
+                         ::testing::Values("avocado", "box", "box_interleaved", "cameras", "cesium_milk_truck", "duck",
+                                           "negative_scale_test", "non_uniform_scaling_test", "orientation_test",
+                                           "simple_meshes", "toy_car", "triangle", "triangle_without_indices"));
+
+TEST(Cli, TiffAndJpegOutputs) {
+    for (const char* ext : {".tif", ".jpg"}) {
+        const fs::path out = out_file(std::string("cli_format") + ext);
+        const CliRun r = softvs("render " + scene("lesson_nonuniform_sphere.json") + " -o " + out.string());
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const Image img = read_image(out);
+        EXPECT_EQ(img.width, 320);
+        EXPECT_EQ(img.channels, std::string(ext) == ".jpg" ? 3 : 4);
+    }
 }
 
 // A failed run leaves an existing output file exactly as it was.

@@ -35,11 +35,11 @@ ProgramEntry entry() {
             declared_inputs<typename P::In>(),
             declared_globals<typename P::Globals>(),
             describe_outputs<typename P::Out>(),
-            [](const ObjectState& s, const Mesh& m, const RasterState& r, RenderTarget& t, ThreadPool& pool) {
+            [](Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r) {
                 const auto globals = make_globals<typename P::Globals>(s);
                 if constexpr (!requires(typename P::In in) { in.COLOR0; })
-                    if (!m.colors.empty()) return softvs::draw(WithVertexColor<P>{}, globals, m, r, t, pool);
-                return softvs::draw(P{}, globals, m, r, t, pool);
+                    if (!m.colors.empty()) return frame.draw(WithVertexColor<P>{}, globals, m, r);
+                frame.draw(P{}, globals, m, r);
             }};
 }
 

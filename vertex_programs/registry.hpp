@@ -15,7 +15,16 @@ struct ProgramEntry {
     std::vector<std::string> inputs;   // the In semantics it reads
     std::vector<std::string> globals;  // the globals it declares (the only ones computed for it)
     std::vector<std::string> outputs;  // SV_Position and its varyings, with interpolation
-    PipelineStats (*draw)(const ObjectState&, const Mesh&, const RasterState&, RenderTarget&, ThreadPool&);
+    // Adds a draw of the mesh with this program to a frame (stages 1-4 now, 5 at Frame::finish).
+    void (*add_to)(Frame&, const ObjectState&, const Mesh&, const RasterState&);
+
+    // One draw on its own, rasterized at once.
+    PipelineStats draw(const ObjectState& s, const Mesh& m, const RasterState& r, RenderTarget& t,
+                       ThreadPool& pool) const {
+        Frame frame(t, pool);
+        add_to(frame, s, m, r);
+        return frame.finish();
+    }
 };
 
 const std::vector<ProgramEntry>& all();
