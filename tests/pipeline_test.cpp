@@ -62,6 +62,20 @@ TEST(Determinism, ImageIsBitIdenticalForThreads1_2_3_8) {
         }
 }
 
+// A frame drawn again into the same target, reusing the frame's buffers, gives the same bytes and
+// the same statistics.
+TEST(Determinism, RepeatedFramesReuseBuffersAndMatch) {
+    const scenes::Scene busy = scenes::parse_scene(kBusyScene, "busy");
+    scenes::RenderOptions one, three;
+    one.threads = three.threads = 2;
+    three.frames = 3;
+    const scenes::RenderResult a = scenes::render(busy, one), b = scenes::render(busy, three);
+    EXPECT_EQ(b.frame_ms.size(), 3u);
+    EXPECT_EQ(image_hash(a.target), image_hash(b.target));
+    EXPECT_EQ(a.stats.fragments_written, b.stats.fragments_written);
+    EXPECT_EQ(a.stats.triangles_drawn, b.stats.triangles_drawn);
+}
+
 TEST(Determinism, BusySceneExercisesClippingAndCulling) {
     const scenes::Scene busy = scenes::parse_scene(kBusyScene, "busy");
     PipelineStats st;

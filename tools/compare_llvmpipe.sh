@@ -13,7 +13,8 @@
 # What it does:
 #   * copies $SOFTVS_SHARED_DIR/anchors/llvmpipe to a temporary directory and builds lpbench there
 #     with `make` (the temporary directory is removed on exit);
-#   * configurations: sphere 640x480, sphere 1920x1080, torus 1920x1080 (64x32 segments, the scene of
+#   * configurations: sphere 640x480, sphere 1920x1080, torus 1920x1080 (64x32 segments), and grid8
+#     1920x1080 (1,032,192 triangles: 8x8 spheres of 128x64; softvs: scenes/stress_1m.json) (the scenes of
 #     anchors/llvmpipe/README.md), each with 1 thread and with all cores ($(nproc));
 #   * softvs:   build/bin/softvs render scenes/lpbench_<mesh>.json --stats --frames 31 --threads T --size WxH
 #               (1 warm-up + 30 timed frames; "frame ms median" line);
@@ -91,13 +92,15 @@ THREADS=(1)
 [ "$NPROC" -gt 1 ] && THREADS+=("$NPROC")
 CONFIGS=()                                    # "mesh size threads"
 for t in "${THREADS[@]}"; do
-  for ms in "sphere 640x480" "sphere 1920x1080" "torus 1920x1080"; do CONFIGS+=("$ms $t"); done
+  for ms in "sphere 640x480" "sphere 1920x1080" "torus 1920x1080" "grid8 1920x1080"; do CONFIGS+=("$ms $t"); done
 done
 
 # ---- one process each; print its median frame time in ms -----------------------------------
 run_softvs() {  # mesh size threads
-  local out
-  out="$("$SOFTVS" render "$REPO/scenes/lpbench_$1.json" -o "$tmp/x.png" --stats --frames 31 \
+  local out scene="$REPO/scenes/lpbench_$1.json" frames=31
+  # grid8: lpbench's 1M-triangle scene (64 spheres of 128x64) is softvs's scenes/stress_1m.json.
+  [ "$1" = grid8 ] && scene="$REPO/scenes/stress_1m.json" frames=11
+  out="$("$SOFTVS" render "$scene" -o "$tmp/x.png" --stats --frames "$frames" \
           --threads "$3" --size "$2" 2>"$tmp/err.log")" || {
     cat "$tmp/err.log" >&2; echo "error: softvs failed ($*)" >&2; return 1; }
   awk '/^frame ms median/ { print $4; found = 1 } END { exit !found }' <<<"$out" || {
@@ -108,7 +111,9 @@ run_llvmpipe() {  # mesh size threads
   local out
   local -a envs=(env -u LP_NUM_THREADS -u GALLIUM_DRIVER)
   [ "$3" = 1 ] && envs+=(LP_NUM_THREADS=0)
-  out="$("${envs[@]}" "$LPBENCH" --mesh "$1" --seg 64,32 --size "$2" --frames 30 --header \
+  local -a mesh=(--mesh "$1" --seg 64,32 --frames 30)
+  [ "$1" = grid8 ] && mesh=(--mesh sphere --seg 128,64 --grid 8 --frames 10)
+  out="$("${envs[@]}" "$LPBENCH" "${mesh[@]}" --size "$2" --header \
           2>"$tmp/err.log")" || {
     cat "$tmp/err.log" >&2; echo "error: lpbench failed ($*)" >&2; return 1; }
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "ms_per_frame_median") m = i;
