@@ -228,13 +228,9 @@ Material read_material(const Node& n) {
 
 namespace {
 
-constexpr const char* kCameraKeys[] = {"name",          "eye",  "target", "up",
-                                       "fov_y_degrees", "near", "far",    "handedness"};
-
 // A look-at camera (D3DXMatrixLookAtLH/RH with D3DXMatrixPerspectiveFovLH/RH).
 Camera read_camera(const Node& n, const std::string& default_name) {
-    n.allow_only({kCameraKeys[0], kCameraKeys[1], kCameraKeys[2], kCameraKeys[3], kCameraKeys[4],
-                  kCameraKeys[5], kCameraKeys[6], kCameraKeys[7]});
+    n.allow_only({"name", "eye", "target", "up", "fov_y_degrees", "near", "far", "handedness"});
     double3 eye{0, 0, -4}, target{0, 0, 0}, up{0, 1, 0};
     double fov = 60, z_near = 0.1, z_far = 100;
     bool right_handed = true;
