@@ -44,7 +44,13 @@ add_library(softvs_rasterizer
 target_include_directories(softvs_rasterizer PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(softvs_rasterizer PUBLIC glm::glm Threads::Threads softvs_flags)
 
-add_library(softvs_programs vertex_programs/registry.cpp)
+add_library(softvs_programs
+  vertex_programs/registry.cpp
+  vertex_programs/entry_ambient_emissive.cpp
+  vertex_programs/entry_lambert_world.cpp
+  vertex_programs/entry_lambert_wit.cpp
+  vertex_programs/entry_half_lambert.cpp
+  vertex_programs/entry_normals.cpp)
 target_link_libraries(softvs_programs PUBLIC softvs_rasterizer)
 
 add_library(softvs_scenes
@@ -66,3 +72,7 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# ---- benchmarks (Google Benchmark; not part of ctest) ----------------------------------------------
+find_package(benchmark REQUIRED)
+add_subdirectory(tests/bench)

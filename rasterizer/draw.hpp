@@ -14,12 +14,15 @@
 // frame's triangles in submission order: draw by draw, chunk by chunk, triangle by triangle.
 #pragma once
 
+#include <iterator>
 #include <memory>
+#include <utility>
 #include <stdexcept>
 #include <variant>
 #include <vector>
 
 #include "program.hpp"
+#include "raster_config.hpp"
 #include "stage1_vertex.hpp"
 #include "stage2_clip.hpp"
 #include "stage3_setup.hpp"
@@ -36,6 +39,8 @@ struct RasterState {
     DepthTest depth_test = DepthTest::less;
     bool depth_write = true;
     Blend blend = Blend::replace;
+    RasterConfig config;  // precision knobs; anything but the default needs Blend::replace
+    double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
 };
 
 // Clears the target band by band, each band by the thread that will own it while drawing (the
@@ -63,8 +68,11 @@ struct BinnedDraw {
     virtual void raster_band(int band, RenderTarget& target, PipelineStats& stats) const = 0;
 };
 
-template <OutputSignature Out, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
+template <VertexProgram P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
 struct BinnedDrawOf : BinnedDraw {
+    using Out = typename P::Out;
+    P program;                        // for its pixel stage, if it has one
+    typename P::Globals globals{};    // ditto
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
     std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
     bool depth_write = true;
@@ -74,14 +82,14 @@ struct BinnedDrawOf : BinnedDraw {
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
                 const auto& t = chunk.triangles[i];
-                rasterize_rows<Out, kDepth, kBlend, kFormat>(t, std::max(y0, t.row_begin), std::min(y1, t.row_end),
-                                                             depth_write, target, stats);
+                rasterize_rows<P, C, kDepth, kBlend, kFormat>(program, globals, t, std::max(y0, t.row_begin),
+                                                               std::min(y1, t.row_end), depth_write, target, stats);
             }
     }
 };
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
-template <typename Layout, std::size_t N, std::size_t V>
+template <typename Grid, typename Layout, std::size_t N, std::size_t V>
 void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, const RasterState& state,
                    const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
                    std::vector<PipelineStats>& per_worker) {
@@ -89,7 +97,7 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, c
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
-    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height);
+    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, Grid::guard_window);
     chunks.resize((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
@@ -112,7 +120,7 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, c
                         continue;
                     }
                     auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
-                        switch (setup_triangle(p, q, r, vp, state.cull, t)) {
+                        switch (setup_triangle<Grid>(p, q, r, vp, state.cull, t)) {
                             case SetupResult::drawn: ++st.triangles_drawn, chunk.add(t); break;
                             case SetupResult::culled: ++st.triangles_culled; break;
                             case SetupResult::outside: ++st.triangles_outside; break;
@@ -139,33 +147,69 @@ public:
 
     // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
     // program cannot read or whose indices are out of range; nothing of that draw is kept then.
-    template <VertexProgram P>
+    // kKnobs = false compiles only the default RasterConfig for P (less code, faster builds).
+    template <VertexProgram P, bool kKnobs = true>
     void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state) {
         using Out = typename P::Out;
         using Layout = OutputLayout<Out>;
         if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
         check_inputs<typename P::In>(mesh);
 
-        auto bin = [&]<DepthTest kDepth, Blend kBlend, ColorFormat kFormat>() {
-            auto& d = next_draw<detail::BinnedDrawOf<Out, kDepth, kBlend, kFormat>>();
+        auto bin = [&]<RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>() {
+            using Grid = fixed::Grid<C.subpixel_bits>;
+            Grid::check_viewport(target_.width(), target_.height());
+            auto& d = next_draw<detail::BinnedDrawOf<P, C, kDepth, kBlend, kFormat>>();
+            d.program = program;
+            d.globals = globals;
             d.depth_write = state.depth_write;
             run_vertex_stage(program, globals, mesh, d.shaded, pool_);
             per_worker_[0].vertices_shaded += d.shaded.size();
-            detail::setup_and_bin<Layout>(d.shaded, mesh, state, Viewport{target_.width(), target_.height()}, pool_,
-                                          d.chunks, per_worker_);
+            const Viewport vp{target_.width(), target_.height(), state.sample_dx, state.sample_dy};
+            detail::setup_and_bin<Grid, Layout>(d.shaded, mesh, state, vp, pool_, d.chunks, per_worker_);
         };
-        auto by_format = [&]<DepthTest kDepth, Blend kBlend>() {
+        // One instantiation per raster state and configuration, chosen here, once per draw.
+        auto by_format = [&]<RasterConfig C, DepthTest kDepth, Blend kBlend>() {
             if (target_.format() == ColorFormat::rgba32f)
-                bin.template operator()<kDepth, kBlend, ColorFormat::rgba32f>();
+                bin.template operator()<C, kDepth, kBlend, ColorFormat::rgba32f>();
             else
-                bin.template operator()<kDepth, kBlend, ColorFormat::rgba8>();
+                bin.template operator()<C, kDepth, kBlend, ColorFormat::rgba8>();
         };
-        if (state.depth_test == DepthTest::less)
-            state.blend == Blend::add ? by_format.template operator()<DepthTest::less, Blend::add>()
-                                      : by_format.template operator()<DepthTest::less, Blend::replace>();
-        else
-            state.blend == Blend::add ? by_format.template operator()<DepthTest::always, Blend::add>()
-                                      : by_format.template operator()<DepthTest::always, Blend::replace>();
+        auto by_depth = [&]<RasterConfig C, Blend kBlend>() {
+            switch (state.depth_test) {
+                case DepthTest::less: by_format.template operator()<C, DepthTest::less, kBlend>(); break;
+                case DepthTest::greater: by_format.template operator()<C, DepthTest::greater, kBlend>(); break;
+                case DepthTest::always: by_format.template operator()<C, DepthTest::always, kBlend>(); break;
+            }
+        };
+        constexpr RasterConfig kDefault{};
+        if (state.config == kDefault) {
+            if (state.blend == Blend::add)
+                by_depth.template operator()<kDefault, Blend::add>();
+            else
+                by_depth.template operator()<kDefault, Blend::replace>();
+            return;
+        }
+        // The knobs: compiled for the configurations the trade-off study uses, which draws into a
+        // float target with Blend::replace and a LESS or GREATER (reversed-Z) depth test.
+        const bool supported = kKnobs && state.blend == Blend::replace && target_.format() == ColorFormat::rgba32f &&
+                               state.depth_test != DepthTest::always;
+        bool found = false;
+        if constexpr (kKnobs) {
+            auto knob = [&]<std::size_t I>() {
+                if (!supported || found || state.config != kRasterConfigs[I]) return;
+                found = true;
+                if (state.depth_test == DepthTest::less)
+                    bin.template operator()<kRasterConfigs[I], DepthTest::less, Blend::replace, ColorFormat::rgba32f>();
+                else
+                    bin.template operator()<kRasterConfigs[I], DepthTest::greater, Blend::replace, ColorFormat::rgba32f>();
+            };
+            [&]<std::size_t... I>(std::index_sequence<I...>) {
+                (knob.template operator()<I>(), ...);
+            }(std::make_index_sequence<std::size(kRasterConfigs)>());
+        }
+        if (!found)
+            throw std::invalid_argument("raster configuration \"" + to_string(state.config) +
+                                        "\" is compiled for float targets, Blend::replace and LESS/GREATER depth only");
     }
 
     // Stage 5 for every draw so far, in parallel over bands; returns what the frame did. The frame

@@ -1,30 +1,30 @@
 // fixed_point.hpp — the fixed-point grid that setup snaps to, and why nothing overflows.
 //
-// Window coordinates are snapped to 1/256 pixel (8 subpixel bits, as D3D11 requires "exactly"),
-// held in int32, and all edge arithmetic is exact in int64.
+// Window coordinates are snapped to 1/2^B pixel, B subpixel bits: 8 by default (D3D11 requires
+// "exactly" 8), 4, 12 or 16 as a precision knob (RasterConfig). They are held in int32 and all
+// edge arithmetic is exact in int64.
 //
-// Bound, from the guard band (stage2_clip.hpp): after clipping, every vertex has
-//     |x_window|, |y_window| <= kMaxWindowCoord = 2^21 px,
-// and setup (stage3_setup.hpp) drops any triangle with a vertex past 2 * kMaxWindowCoord = 2^22 px
-// (a factor 2 of margin for the clipper's float rounding; NaN fails that test too). So, in fixed
-// point, |X|, |Y| <= 2^30, and with a pixel centre P inside the viewport (|P| <= 2^15 px = 2^23):
+// The bound: whatever B, a fixed-point coordinate stays within |X|, |Y| <= 2^30. The guard band
+// (stage2_clip.hpp) keeps clipped vertices within |x_window| <= guard_window = 2^(29-B) px, and setup
+// (stage3_setup.hpp) drops any triangle with a vertex past max_window = 2^(30-B) px (a factor 2 of
+// margin for the clipper's float rounding; NaN fails that test too). For B = 8 that is 2^21 and
+// 2^22 px. With a pixel centre P inside the viewport (|P| <= 2^15 px <= 2^30 in fixed point for
+// B <= 15; for B = 16 the image side is limited to 4096 px, so |P| <= 2^28):
 //   - edge vectors:   |X1 - X0| <= 2^31
-//   - edge function:  E(P) = ex*(Py - Y1) - ey*(Px - X1): each product <= 2^31 * (2^30 + 2^23)
-//                     < 2^61.01, so |E| < 2^62.01                                (< 2^63: no overflow)
+//   - edge function:  E(P) = ex*(Py - Y1) - ey*(Px - X1): each product < 2^31 * 2^30.01 = 2^61.01,
+//                     so |E| < 2^62.01                                          (< 2^63: no overflow)
 //   - twice the area: the same form, < 2^62.01
-//   - scanline DDA numerator N = (Xa - 128)*dy + (Ys - Ya)*dx < 2^61.01 + 2^61.01, its denominator
-//     256*dy <= 2^39, its per-row step 256*dx <= 2^39                            (< 2^63)
-// int32 holds |X| <= 2^30. A wider guard band or more subpixel bits must redo these sums.
+//   - scanline DDA numerator N = (Xa - half)*dy + (Ys - Ya)*dx < 2^61.01 + 2^61.01, its denominator
+//     2^B * dy <= 2^47, its per-row step 2^B * dx <= 2^47                       (< 2^63)
+// So more subpixel bits buy precision with range: the guard band is 2^13 = 8192 px at B = 16
+// against 2^21 px at B = 8, and an image side must stay below half of it (check_viewport).
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace softvs::fixed {
-
-inline constexpr int kSubpixelBits = 8;
-inline constexpr std::int64_t kOne = 1 << kSubpixelBits;    // one pixel, 256
-inline constexpr std::int64_t kHalf = kOne / 2;             // the pixel centre offset, 128
-inline constexpr double kMaxWindowCoord = double(1 << 21);  // px, see above
 
 // floor(n / d) for d > 0, exact for negative n too (C++ division truncates toward zero).
 constexpr std::int64_t floor_div(std::int64_t n, std::int64_t d) {
@@ -33,7 +33,25 @@ constexpr std::int64_t floor_div(std::int64_t n, std::int64_t d) {
 }
 constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) { return -floor_div(-n, d); }
 
-// The first pixel index whose centre (256*p + 128) is >= the fixed-point coordinate v.
-constexpr std::int64_t first_centre_at_or_after(std::int64_t v) { return ceil_div(v - kHalf, kOne); }
+template <int B>
+struct Grid {
+    static_assert(B >= 4 && B <= 16, "4 to 16 subpixel bits");
+    static constexpr int bits = B;
+    static constexpr std::int64_t one = std::int64_t(1) << B;  // one pixel
+    static constexpr std::int64_t half = one / 2;               // the pixel centre offset
+    static constexpr double guard_window = double(std::int64_t(1) << (29 - B));  // px, see above
+    static constexpr double max_window = 2 * guard_window;                        // px
+
+    // The first pixel index whose centre (one*p + half) is >= the fixed-point coordinate v.
+    static constexpr std::int64_t first_centre_at_or_after(std::int64_t v) { return ceil_div(v - half, one); }
+
+    // The guard band must be at least twice the image in each direction.
+    static void check_viewport(int width, int height) {
+        if (width > guard_window / 2 || height > guard_window / 2)
+            throw std::invalid_argument("an image side of " + std::to_string(width > height ? width : height) +
+                                        " px is too large for " + std::to_string(B) + " subpixel bits (at most " +
+                                        std::to_string(std::int64_t(guard_window / 2)) + " px)");
+    }
+};
 
 }  // namespace softvs::fixed

@@ -25,6 +25,14 @@ inline hlsl::double3x3 cofactor(const hlsl::double3x3& a) {
     return hlsl::double3x3(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1]));
 }
 
+// How g_WIT is computed: a precision knob (issue #4) and a teaching device.
+enum class NormalMatrix {
+    inverse_transpose_double,  // the reference: (A^-1)^T in double, rounded to float once
+    inverse_transpose_float,   // the same computed in float (what a float-only engine gets)
+    cofactor_sign,             // cof(A) * sign(det A): no division, defined for singular A
+    world,                     // the lesson's mistake: A itself (right only for rotation x uniform scale)
+};
+
 // The world inverse-transpose as a 4x4 whose upper 3x3 is (A^-1)^T and whose last row and column are
 // those of the identity (a normal has w = 0, so they never matter).
 inline hlsl::double4x4 world_inverse_transpose(const hlsl::double4x4& world) {
@@ -37,6 +45,29 @@ inline hlsl::double4x4 world_inverse_transpose(const hlsl::double4x4& world) {
         for (int r = 0; r < 3; ++r) finite = finite && std::isfinite(wit[c][r]);
     if (!finite) wit = cof * (det < 0 ? -1.0 : 1.0);
     return hlsl::double4x4(wit);
+}
+
+}  // namespace softvs
+
+namespace softvs {
+
+// g_WIT by the chosen method (the shader normalises after the transform, so a uniform factor such
+// as |det| does not matter; the sign does).
+inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix method) {
+    const hlsl::double3x3 a(world);
+    switch (method) {
+        case NormalMatrix::inverse_transpose_float: {
+            const glm::mat3 f(a);
+            return hlsl::double4x4(hlsl::double3x3(glm::transpose(glm::inverse(f))));
+        }
+        case NormalMatrix::cofactor_sign: {
+            const hlsl::double3x3 cof = cofactor(a);
+            const double det = glm::dot(a[0], cof[0]);
+            return hlsl::double4x4(cof * (det < 0 ? -1.0 : 1.0));
+        }
+        case NormalMatrix::world: return hlsl::double4x4(a);
+        default: return world_inverse_transpose(world);
+    }
 }
 
 }  // namespace softvs

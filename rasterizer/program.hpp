@@ -26,17 +26,21 @@
 namespace softvs {
 
 // COLOR0 is what reaches the colour buffer: as in D3D9's fixed-function pixel stage with no texture,
-// the interpolated diffuse colour is the pixel's colour.
+// the interpolated diffuse colour is the pixel's colour. A program may instead have a pixel stage,
+// `float4 pixel(const Out&, const Globals&) const`, run on the interpolated outputs (PerPixel<P>).
 // clang-format off
 template <typename P>
 concept VertexProgram =
     std::is_aggregate_v<typename P::In> && std::is_aggregate_v<typename P::Globals> &&
     OutputSignature<typename P::Out> &&
-    requires(const P& p, const typename P::In& in, const typename P::Globals& g, typename P::Out& out) {
+    requires(const P& p, const typename P::In& in, const typename P::Globals& g) {
         { p(in, g) } -> std::same_as<typename P::Out>;
         { P::name } -> std::convertible_to<std::string_view>;
-        hlsl::float4(out.COLOR0);
-    };
+    } &&
+    (requires(typename P::Out& out) { hlsl::float4(out.COLOR0); } ||
+     requires(const P& p, const typename P::Out& out, const typename P::Globals& g) {
+         { p.pixel(out, g) } -> std::convertible_to<hlsl::float4>;
+     });
 // clang-format on
 
 // What the CPU side knows about one object when it draws it. Everything is double: matrices are
@@ -48,6 +52,7 @@ struct ObjectState {
     hlsl::double4 light_diffuse{1, 1, 1, 1}, light_ambient{0, 0, 0, 1};
     hlsl::double4 mat_diffuse{1, 1, 1, 1}, mat_ambient{1, 1, 1, 1}, mat_emissive{0, 0, 0, 0};
     hlsl::double3 eye{0, 0, 0};  // camera position in world space
+    NormalMatrix normal_method = NormalMatrix::inverse_transpose_double;  // how g_WIT is computed
 };
 
 // The globals softvs knows, each with how it is computed. One list serves both filling a program's
@@ -59,7 +64,7 @@ struct ObjectState {
     X(g_WorldView, hlsl::float4x4(hlsl::mul(s.world, s.view)))              \
     X(g_ViewProj, hlsl::float4x4(hlsl::mul(s.view, s.proj)))                \
     X(g_WVP, hlsl::float4x4(hlsl::mul(hlsl::mul(s.world, s.view), s.proj))) \
-    X(g_WIT, hlsl::float4x4(world_inverse_transpose(s.world)))              \
+    X(g_WIT, hlsl::float4x4(normal_matrix(s.world, s.normal_method)))       \
     X(g_LightDir, hlsl::float3(s.light_dir))                                \
     X(g_LightDiffuse, hlsl::float4(s.light_diffuse))                        \
     X(g_LightAmbient, hlsl::float4(s.light_ambient))                        \

@@ -7,7 +7,7 @@
 //   |x| <= gx*w, |y| <= gy*w  — a guard band, not the viewport: triangles that leave the screen but
 //                   stay inside the band are not cut at all (the scanline stage clamps spans to the
 //                   viewport); the band only keeps window coordinates inside the fixed-point range
-//                   (fixed_point.hpp: |x_window| <= 2^21 px).
+//                   (fixed_point.hpp: |x_window| <= 2^(29 - subpixel bits) px).
 // Only the planes that some vertex is outside of are clipped against (a triangle fully inside
 // costs three outcode tests), and a triangle fully outside one plane is dropped.
 //
@@ -30,10 +30,12 @@ inline constexpr float kMinW = 1e-30f;  // a normal float; |x| <= gx*w keeps x/w
 
 struct GuardBand {
     float gx, gy;  // the band in NDC units: |x/w| <= gx
-    // The widest band that keeps |window coordinate| <= kMaxWindowCoord for a width x height viewport:
-    // x_window = (x/w + 1) * width/2 <= (1 + g) * width/2 <= kMaxWindowCoord when g = 2^21/width - 1.
-    static GuardBand for_viewport(int width, int height) {
-        return {float((1 << 21) / double(width) - 1.0), float((1 << 21) / double(height) - 1.0)};
+    // The widest band that keeps |window coordinate| <= limit (the grid's guard_window) for a
+    // width x height viewport: x_window = (x/w + 1) * width/2 <= (1 + g) * width/2 <= limit when
+    // g = limit/width - 1 (and limit >= 2*width, so that g >= 1: the band is never narrower than
+    // the screen).
+    static GuardBand for_viewport(int width, int height, double limit) {
+        return {float(limit / width - 1.0), float(limit / height - 1.0)};
     }
 };
 

@@ -5,7 +5,7 @@
 //   - Viewport: x_window = (x/w + 1) * width/2,  y_window = (1 - y/w) * height/2  (row 0 at the top).
 //     Pixel (px, py) has its centre at (px + 0.5, py + 0.5): the D3D10+/GL convention, not D3D9's
 //     integer centres (D3D9 content gets D3D9 placement with a -0.5 px viewport offset).
-//   - Snapping: to 1/256 px, round to nearest even (fixed_point.hpp). Culling and interpolation
+//   - Snapping: to 1/2^B px (B = 8 by default), round to nearest even (fixed_point.hpp). Culling and interpolation
 //     both use the snapped positions, as D3D11 §15.16 requires.
 //   - Winding is as the viewer sees the image. In y-down window coordinates, twice the signed area
 //     area2 = (X1-X0)(Y2-Y0) - (X2-X0)(Y1-Y0) is > 0 for a clockwise triangle.
@@ -38,6 +38,7 @@ inline CullMode mirrored(CullMode c) {
 
 struct Viewport {
     int width, height;
+    double sample_dx = 0, sample_dy = 0;  // where pixels are sampled, relative to their centres (supersampling)
 };
 
 // Everything the scanline stage needs about one triangle, oriented so that area2 > 0.
@@ -60,7 +61,7 @@ enum class SetupResult { drawn, culled, outside };
 // Sets up the triangle (a, b, c) of clip vertices. Returns `culled` for back faces and zero area,
 // `outside` for non-finite or out-of-range positions (impossible after clipping unless the program
 // wrote NaN/Inf), and `drawn` with `t` filled.
-template <std::size_t N>
+template <typename Grid, std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                            const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
     const ClipVertex<N>* v[3] = {&a, &b, &c};
@@ -69,15 +70,17 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     for (int i = 0; i < 3; ++i) {
         const ClipVertex<N>& p = *v[i];
         const double inv_w = 1.0 / double(p[3]);
-        const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width;
-        const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height;
+        // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
+        // the image at centre + offset.
+        const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width - vp.sample_dx;
+        const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
         const double zw = double(p[2]) * inv_w;
         // The negated comparisons also catch NaN.
-        if (!(std::fabs(xw) <= 2 * fixed::kMaxWindowCoord) ||
-            !(std::fabs(yw) <= 2 * fixed::kMaxWindowCoord) || !std::isfinite(zw) || !(p[3] > 0))
+        if (!(std::fabs(xw) <= Grid::max_window) ||
+            !(std::fabs(yw) <= Grid::max_window) || !std::isfinite(zw) || !(p[3] > 0))
             return SetupResult::outside;
-        t.X[i] = std::int32_t(std::nearbyint(xw * fixed::kOne));
-        t.Y[i] = std::int32_t(std::nearbyint(yw * fixed::kOne));
+        t.X[i] = std::int32_t(std::nearbyint(xw * Grid::one));
+        t.Y[i] = std::int32_t(std::nearbyint(yw * Grid::one));
         z[i] = float(zw);
         w[i] = p[3];
     }
@@ -107,8 +110,8 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     // or bottom vertex the span comes out empty by itself.
     const std::int32_t y_min = std::min({t.Y[0], t.Y[1], t.Y[2]});
     const std::int32_t y_max = std::max({t.Y[0], t.Y[1], t.Y[2]});
-    t.row_begin = std::int32_t(std::max<std::int64_t>(0, fixed::first_centre_at_or_after(y_min)));
-    t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, fixed::first_centre_at_or_after(y_max)));
+    t.row_begin = std::int32_t(std::max<std::int64_t>(0, Grid::first_centre_at_or_after(y_min)));
+    t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, Grid::first_centre_at_or_after(y_max)));
     return SetupResult::drawn;
 }
 

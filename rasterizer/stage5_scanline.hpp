@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "fixed_point.hpp"
+#include "raster_config.hpp"
 #include "stage3_setup.hpp"
 #include "stats.hpp"
 #include "target.hpp"
@@ -28,10 +29,11 @@
 
 namespace softvs {
 
-enum class DepthTest { less, always };
+enum class DepthTest { less, greater, always };  // greater: for reversed-Z
 enum class Blend { replace, add };  // add: for tests that count how often each pixel is written
 
 // One edge's span bound, ceil(N / D) with D > 0, advanced exactly from row to row.
+template <typename Grid>
 struct EdgeWalker {
     std::int64_t q, r;    // N = q*D + r, 0 <= r < D
     std::int64_t D;       // 256 * dy
@@ -42,10 +44,10 @@ struct EdgeWalker {
     void start(std::int64_t xa, std::int64_t ya, std::int64_t xb, std::int64_t yb, bool is_left,
                std::int64_t row) {
         const std::int64_t dx = xb - xa, dy = yb - ya;
-        D = fixed::kOne * dy, left = is_left;
-        const std::int64_t n = (xa - fixed::kHalf) * dy + (fixed::kOne * row + fixed::kHalf - ya) * dx;
+        D = Grid::one * dy, left = is_left;
+        const std::int64_t n = (xa - Grid::half) * dy + (Grid::one * row + Grid::half - ya) * dx;
         q = fixed::floor_div(n, D), r = n - q * D;
-        const std::int64_t step = fixed::kOne * dx;
+        const std::int64_t step = Grid::one * dx;
         sq = fixed::floor_div(step, D), sr = step - sq * D;
     }
     std::int64_t bound() const { return q + (r != 0); }  // ceil(N / D)
@@ -61,11 +63,24 @@ struct RasterOptions {
     Blend blend = Blend::replace;
 };
 
+// The colour a fragment writes: the program's pixel stage when it has one (PerPixel<P>), else the
+// interpolated COLOR0, as D3D9's fixed-function pixel stage passes the diffuse colour through.
+template <typename P>
+hlsl::float4 fragment_color(const P& program, const typename P::Out& frag, const typename P::Globals& globals) {
+    if constexpr (requires { program.pixel(frag, globals); })
+        return program.pixel(frag, globals);
+    else
+        return frag.COLOR0;
+}
+
 // Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
-// target. `Out` is the program's output signature: its COLOR0 member is written to the colour buffer.
-template <OutputSignature Out, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
-void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, int row_begin, int row_end,
+// target, with program P's outputs and, when it has one, its pixel stage.
+template <typename P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
+void rasterize_rows(const P& program, const typename P::Globals& globals,
+                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, int row_begin, int row_end,
                     bool depth_write, RenderTarget& target, PipelineStats& stats) {
+    using Out = typename P::Out;
+    using Grid = fixed::Grid<C.subpixel_bits>;
     using Layout = OutputLayout<Out>;
     constexpr std::size_t V = Layout::varying_floats;
     const int width = target.width();
@@ -73,7 +88,7 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
     // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
     // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
     std::int64_t ex[3], ey[3], ox[3], oy[3];
-    EdgeWalker walkers[3];
+    EdgeWalker<Grid> walkers[3];
     int n_walkers = 0;
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
@@ -104,11 +119,11 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
         if (x_begin >= x_end) continue;
 
         // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -256*ey.
-        const std::int64_t py = fixed::kOne * row + fixed::kHalf, px0 = fixed::kOne * x_begin + fixed::kHalf;
+        const std::int64_t py = Grid::one * row + Grid::half, px0 = Grid::one * x_begin + Grid::half;
         std::int64_t e[3], step[3];
         for (int i = 0; i < 3; ++i) {
             e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
-            step[i] = -fixed::kOne * ey[i];
+            step[i] = -Grid::one * ey[i];
         }
         float* depth = target.depth_row(row);
         for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
@@ -119,6 +134,8 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
             if constexpr (kDepth == DepthTest::less)
                 if (!(z < depth[x])) continue;
+            if constexpr (kDepth == DepthTest::greater)
+                if (!(z > depth[x])) continue;
             if (depth_write) depth[x] = z;
             ++written;
 
@@ -128,7 +145,11 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             const float q1 = p1 * inv_p, q2 = p2 * inv_p;
             std::array<float, 4 + V> o;
             for (std::size_t k = 0; k < V; ++k) {
-                switch (Layout::interpolation[4 + k]) {
+                // Affine (a knob): perspective varyings interpolated as if noperspective.
+                constexpr auto mode = [](Interpolation q) {
+                    return C.affine && q == Interpolation::perspective ? Interpolation::noperspective : q;
+                };
+                switch (mode(Layout::interpolation[4 + k])) {
                     case Interpolation::perspective:
                         o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
                         break;
@@ -142,7 +163,7 @@ void rasterize_rows(const SetupTriangle<OutputLayout<Out>::varying_floats>& t, i
             }
             o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
             const Out frag = std::bit_cast<Out>(o);  // a pixel shader would see it (w: unused)
-            const hlsl::float4 c = frag.COLOR0;
+            const hlsl::float4 c = fragment_color(program, frag, globals);
             if constexpr (kFormat == ColorFormat::rgba32f) {
                 float* dst = target.color_f32_row(row) + 4 * x;
                 for (int ch = 0; ch < 4; ++ch) dst[ch] = kBlend == Blend::add ? dst[ch] + c[ch] : c[ch];

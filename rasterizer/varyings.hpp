@@ -50,6 +50,11 @@ struct member_traits<glm::vec<N, float>> {
     static constexpr std::size_t floats = N;
     static constexpr Interpolation interp = Interpolation::perspective;
 };
+template <std::size_t N>
+struct member_traits<std::array<float, N>> {  // a block of floats, each interpolated perspective-correct
+    static constexpr std::size_t floats = N;
+    static constexpr Interpolation interp = Interpolation::perspective;
+};
 template <typename V>
 struct member_traits<noperspective<V>> {
     static constexpr std::size_t floats = member_traits<V>::floats;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "vertex_programs/registry.hpp"
 
@@ -33,9 +34,59 @@ CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& objec
     return glm::determinant(hlsl::double3x3(object.world)) < 0 ? mirrored(mode) : mode;
 }
 
+std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern) {
+    if (samples == 1) return {{0.0, 0.0}};
+    if (samples != 4 && samples != 16) throw std::invalid_argument("samples per pixel must be 1, 4 or 16");
+    std::vector<std::pair<double, double>> s;
+    if (pattern == SamplePattern::ordered) {
+        const int n = samples == 4 ? 2 : 4;  // an n x n grid of sample points, evenly spaced
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) s.emplace_back((i + 0.5) / n - 0.5, (j + 0.5) / n - 0.5);
+        return s;
+    }
+    // D3D11's standard sample patterns (in 1/16 px), rotated grids: no two samples share a row or a
+    // column, so near-horizontal and near-vertical edges get 4 or 16 coverage levels.
+    static constexpr int kRotated4[4][2] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
+    static constexpr int kRotated16[16][2] = {{1, 1},   {-1, -3}, {-3, 2},  {4, -1}, {-5, -2}, {2, 5},
+                                              {5, 3},   {3, -5},  {-2, 6},  {0, -7}, {-4, -6}, {-6, 4},
+                                              {-8, 0},  {7, -4},  {6, 7},   {-7, -8}};
+    for (int k = 0; k < samples; ++k) {
+        const int* o = samples == 4 ? kRotated4[k] : kRotated16[k];
+        s.emplace_back(o[0] / 16.0, o[1] / 16.0);
+    }
+    return s;
+}
+
+namespace {
+// Reversed-Z: z' = w - z, so depth is 1 at the near plane and 0 at the far one. Float depth then
+// spends its densest values (near 0) where perspective spends the fewest (far away).
+const hlsl::double4x4 kReverseZ =
+    hlsl::detail::from_rows({1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, -1, 0}, {0, 0, 1, 1});
+}  // namespace
+
+namespace {
+// The box filter: the mean of the samples, into the output's format; depth from the last sample.
+void resolve_box(const std::vector<float>& sum, float count, const RenderTarget& last, RenderTarget& out) {
+    const int w = out.width();
+    const float inv = 1.0f / count;
+    for (int y = 0; y < out.height(); ++y) {
+        const float* src = sum.data() + std::size_t(y) * w * 4;
+        if (out.format() == ColorFormat::rgba32f) {
+            float* dst = out.color_f32_row(y);
+            for (int i = 0; i < w * 4; ++i) dst[i] = src[i] * inv;
+        } else {
+            std::uint8_t* dst = out.color_u8_row(y);
+            for (int i = 0; i < w * 4; ++i) dst[i] = to_unorm8(src[i] * inv);
+        }
+    }
+    std::copy(last.depth().begin(), last.depth().end(), out.depth_row(0));
+}
+}  // namespace
+
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     const int width = options.width > 0 ? options.width : scene.width;
     const int height = options.height > 0 ? options.height : scene.height;
+    const Quality& q = options.quality;
     // Resolve every program and the per-object state before touching the target.
     struct Draw {
         const programs::ProgramEntry* program;
@@ -51,18 +102,40 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
         RasterState raster;
         raster.cull = cull_mode(scene, camera, object);
-        draws.push_back(
-            {program, object_state(scene, camera, object, width, height), raster, object.mesh.get()});
+        raster.config = q.raster;
+        if (q.reversed_z) raster.depth_test = DepthTest::greater;
+        ObjectState state = object_state(scene, camera, object, width, height);
+        state.normal_method = q.normal_matrix;
+        if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);
+        draws.push_back({program, state, raster, object.mesh.get()});
     }
+    const auto samples = sample_offsets(q.samples, q.pattern);
+    const float clear_depth = q.reversed_z ? 0.0f : 1.0f;
 
     RenderResult result{RenderTarget(width, height, options.format), {}, {}};
     ThreadPool pool(options.threads, options.denormals);
-    Frame frame(result.target, pool);  // all objects are rasterized together, band by band
+    // Supersampling renders the frame once per sample position into a float target and averages
+    // (a box filter), in sample order: deterministic, and each sample follows the exact raster rules.
+    std::optional<RenderTarget> sample_target;
+    if (samples.size() > 1) sample_target.emplace(width, height, ColorFormat::rgba32f);
+    RenderTarget& drawn = sample_target ? *sample_target : result.target;
+    Frame frame(drawn, pool);  // all objects are rasterized together, band by band
+    std::vector<float> sum;
     for (int n = 0; n < std::max(1, options.frames); ++n) {
         const auto t0 = std::chrono::steady_clock::now();
-        clear(result.target, hlsl::float4(scene.background), 1.0f, pool);
-        for (const Draw& d : draws) d.program->add_to(frame, d.state, *d.mesh, d.raster);
-        result.stats = frame.finish();
+        result.stats = {};
+        if (sample_target) sum.assign(drawn.color_f32().size(), 0.0f);
+        for (const auto& [dx, dy] : samples) {
+            clear(drawn, hlsl::float4(scene.background), clear_depth, pool);
+            for (Draw& d : draws) {
+                d.raster.sample_dx = dx, d.raster.sample_dy = dy;
+                d.program->add_to(frame, d.state, *d.mesh, d.raster, q.shading);
+            }
+            result.stats += frame.finish();
+            if (sample_target)
+                for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += drawn.color_f32()[i];
+        }
+        if (sample_target) resolve_box(sum, float(samples.size()), *sample_target, result.target);
         result.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }

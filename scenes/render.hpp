@@ -5,8 +5,25 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "vertex_programs/registry.hpp"
 
 namespace softvs::scenes {
+
+enum class SamplePattern { ordered, rotated };
+
+// The speed/accuracy knobs (issue #4), chosen per render. The defaults are the lesson's pipeline.
+struct Quality {
+    RasterConfig raster;  // subpixel bits (4, 8, 12, 16), affine interpolation
+    programs::Shading shading = programs::Shading::per_vertex;  // Gouraud, or the program per pixel
+    NormalMatrix normal_matrix = NormalMatrix::inverse_transpose_double;
+    int samples = 1;  // 1, 4 or 16 samples per pixel, resolved with a box filter
+    SamplePattern pattern = SamplePattern::ordered;
+    bool reversed_z = false;  // depth 1 at near, 0 at far, test GREATER, cleared to 0
+    bool operator==(const Quality&) const = default;
+};
+
+// The sample positions of a pattern, in pixels relative to the pixel centre.
+std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern);
 
 struct RenderOptions {
     int width = 0, height = 0;  // 0: the scene's own size
@@ -16,10 +33,11 @@ struct RenderOptions {
     ColorFormat format = ColorFormat::rgba8;
     Denormals denormals = Denormals::flush;
     int frames = 1;  // > 1: render the same frame again into the same target, to time warm frames
+    Quality quality;
 };
 
 struct RenderResult {
-    RenderTarget target;
+    RenderTarget target;  // the image (resolved, for supersampling; depth is the last sample's)
     PipelineStats stats;           // of the last frame
     std::vector<double> frame_ms;  // each frame: clear + all draws, wall clock
 };

@@ -10,19 +10,22 @@
 
 namespace softvs::programs {
 
+enum class Shading { per_vertex, per_pixel };
+
 struct ProgramEntry {
     std::string name, summary;
     std::vector<std::string> inputs;   // the In semantics it reads
     std::vector<std::string> globals;  // the globals it declares (the only ones computed for it)
     std::vector<std::string> outputs;  // SV_Position and its varyings, with interpolation
-    // Adds a draw of the mesh with this program to a frame (stages 1-4 now, 5 at Frame::finish).
-    void (*add_to)(Frame&, const ObjectState&, const Mesh&, const RasterState&);
+    // Adds a draw of the mesh with this program to a frame (stages 1-4 now, 5 at Frame::finish),
+    // lit per vertex (Gouraud, the lesson) or per pixel (the program run on interpolated inputs).
+    void (*add_to)(Frame&, const ObjectState&, const Mesh&, const RasterState&, Shading);
 
     // One draw on its own, rasterized at once.
-    PipelineStats draw(const ObjectState& s, const Mesh& m, const RasterState& r, RenderTarget& t,
-                       ThreadPool& pool) const {
+    PipelineStats draw(const ObjectState& s, const Mesh& m, const RasterState& r, RenderTarget& t, ThreadPool& pool,
+                       Shading shading = Shading::per_vertex) const {
         Frame frame(t, pool);
-        add_to(frame, s, m, r);
+        add_to(frame, s, m, r, shading);
         return frame.finish();
     }
 };

@@ -1,0 +1,6 @@
+#include "half_lambert.hpp"
+#include "registry_entry.hpp"
+
+namespace softvs::programs {
+ProgramEntry half_lambert_entry() { return entry<HalfLambert>(); }
+}  // namespace softvs::programs

@@ -1,0 +1,6 @@
+#include "lambert_wit.hpp"
+#include "registry_entry.hpp"
+
+namespace softvs::programs {
+ProgramEntry lambert_wit_entry() { return entry<LambertWit>(); }
+}  // namespace softvs::programs

@@ -1,0 +1,6 @@
+#include "lambert_world.hpp"
+#include "registry_entry.hpp"
+
+namespace softvs::programs {
+ProgramEntry lambert_world_entry() { return entry<LambertWorld>(); }
+}  // namespace softvs::programs

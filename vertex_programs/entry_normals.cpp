@@ -1,0 +1,6 @@
+#include "normals.hpp"
+#include "registry_entry.hpp"
+
+namespace softvs::programs {
+ProgramEntry normals_entry() { return entry<Normals>(); }
+}  // namespace softvs::programs
