@@ -14,12 +14,14 @@
 //     noperspective, from vertex 0 (the provoking vertex) if flat.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <utility>
 
 #include "fixed_point.hpp"
+#include "rounding.hpp"
 #include "stage2_clip.hpp"
 
 namespace softvs {
@@ -79,8 +81,8 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         if (!(std::fabs(xw) <= Grid::max_window) ||
             !(std::fabs(yw) <= Grid::max_window) || !std::isfinite(zw) || !(p[3] > 0))
             return SetupResult::outside;
-        t.X[i] = std::int32_t(std::nearbyint(xw * Grid::one));
-        t.Y[i] = std::int32_t(std::nearbyint(yw * Grid::one));
+        t.X[i] = std::int32_t(round_to_int(xw * double(Grid::one)));
+        t.Y[i] = std::int32_t(round_to_int(yw * double(Grid::one)));
         z[i] = float(zw);
         w[i] = p[3];
     }

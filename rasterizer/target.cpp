@@ -18,7 +18,7 @@ RenderTarget::RenderTarget(int width, int height, ColorFormat format)
         color_f32_.resize(n * 4);
     else
         color_u8_.resize(n * 4);
-    depth_.resize(n);
+    depth_.assign(n, 1.0f);
 }
 
 void RenderTarget::clear_rows(int y0, int y1, hlsl::float4 color, float depth) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hlsl.hpp"
+#include "rounding.hpp"
 
 namespace softvs {
 
@@ -19,8 +20,7 @@ enum class ColorFormat { rgba32f, rgba8 };
 
 inline std::uint8_t to_unorm8(float c) {
     // saturate first (NaN -> 0), then round half to even in the current (nearest) rounding mode.
-    c = hlsl::saturate(c);
-    return static_cast<std::uint8_t>(std::nearbyint(c * 255.0f));
+    return static_cast<std::uint8_t>(round_to_int(hlsl::saturate(c) * 255.0f));
 }
 
 class RenderTarget {
@@ -30,6 +30,7 @@ class RenderTarget {
     static constexpr int kMaxSide = 32768;
     static constexpr long long kMaxPixels = 1ll << 27;  // 128 Mpx: 2.5 GiB as float colour + depth
 
+    // A new target is cleared: colour (0, 0, 0, 0), depth 1.
     RenderTarget(int width, int height, ColorFormat format);
 
     int width() const { return width_; }

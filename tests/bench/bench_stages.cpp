@@ -1,0 +1,392 @@
+// bench_stages.cpp — Google Benchmark microbenchmarks of the pipeline, one stage at a time, then the
+// whole frame. The workload is the lpbench scene (scenes/lpbench_sphere.json): a UV sphere drawn
+// with lambert_wit, world = S(1, 0.4, 2) * R(30 deg about (1,1,0)), camera at (0,0,-4), RH, 60 deg fov.
+//
+//   BM_VertexStage    stage 1: run_vertex_stage of LambertWit over the sphere.       items = vertices
+//   BM_ClipTrivial    stage 2: the three outcodes of each sphere triangle, all inside (the common
+//                     case: what every triangle pays), read through the index buffer. items = triangles
+//   BM_ClipNear       stage 2: clip_triangle of hand-made triangles with one vertex behind the near
+//                     plane (two inside, one with z < 0: a quad out).             items = triangles
+//   BM_Setup          stage 3: setup_triangle of the shaded sphere's triangles, 640x480, CullMode::
+//                     clockwise (the lpbench cull: about half are back faces).      items = triangles
+//   BM_Bin            stage 4: BinnedChunk::add of the set-up (drawn) triangles, reset every
+//                     iteration.                                                    items = triangles
+//   BM_Raster         stage 5: rasterize_rows of the set-up sphere triangles into a 640x480 RGBA8
+//                     target, depth LESS; the depth clear is not timed (paused once per iteration,
+//                     see BM_Clear for its cost).  items = fragments written; "triangles" = triangles/s
+//   BM_RasterFill     stage 5 at full speed: a screen-filling quad (two triangles) at 1920x1080 RGBA8,
+//                     depth LESS: interpolation + depth test + colour write per pixel. items = pixels
+//   BM_Clear          RenderTarget::clear_rows of a whole 1920x1080 RGBA8 target, one thread.
+//                     items = pixels, bytes = 8 per pixel (4 colour + 4 depth)
+//   BM_Write          write_color of a 640x480 RGBA8 frame to a PNG in /tmp; includes OpenImageIO's
+//                     PNG (zlib) compression and the atomic rename.                 items = pixels
+//   BM_FrameEndToEnd  the whole lpbench sphere frame through Frame: clear, draw, finish, at 640x480
+//                     and 1920x1080 with ThreadPool(1) and ThreadPool(2); wall-clock time.
+//                     items = triangles submitted; "fragments" = fragments written/s
+//
+// Stage benchmarks run on one thread, with the float environment every pipeline thread runs in
+// (ScopedFloatEnvironment: FTZ/DAZ), and with their inputs computed once, outside the timing.
+//
+// Build and run (Release; the build directory is configured by CMake as usual):
+//   cmake --build build --target bench_stages -j2
+//   build/bin/bench_stages --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// One stage only: --benchmark_filter=BM_Raster
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "rasterizer/draw.hpp"
+#include "rasterizer/float_env.hpp"
+#include "rasterizer/hlsl.hpp"
+#include "rasterizer/program.hpp"
+#include "rasterizer/raster_config.hpp"
+#include "rasterizer/stage1_vertex.hpp"
+#include "rasterizer/stage2_clip.hpp"
+#include "rasterizer/stage3_setup.hpp"
+#include "rasterizer/stage4_bin.hpp"
+#include "rasterizer/stage5_scanline.hpp"
+#include "rasterizer/target.hpp"
+#include "rasterizer/thread_pool.hpp"
+#include "scenes/procedural.hpp"
+#include "tools/image_io.hpp"
+#include "vertex_programs/lambert_wit.hpp"
+
+namespace {
+
+using namespace softvs;
+using Program = programs::LambertWit;
+using Out = Program::Out;
+using Layout = OutputLayout<Out>;
+using Vertex = ClipVertex<Layout::floats>;               // x, y, z, w, COLOR0
+using Triangle = SetupTriangle<Layout::varying_floats>;  // what setup hands to binning and scanline
+
+constexpr int kWidth = 640, kHeight = 480;       // the lpbench image
+constexpr CullMode kCull = CullMode::clockwise;  // lpbench's "back" with a right-handed camera
+const hlsl::float4 kBackground{0, 0, 0, 1};
+
+// ---- the stage entry points ------------------------------------------------------------------------
+// The only place that names the stages' template parameters (rasterizer/raster_config.hpp): these
+// benchmarks measure the default configuration.
+constexpr RasterConfig kConfig{};  // 8 subpixel bits, perspective-correct: D3D11's rules
+using Grid = fixed::Grid<kConfig.subpixel_bits>;
+
+GuardBand guard_band(int width, int height) {
+    return GuardBand::for_viewport(width, height, Grid::guard_window);
+}
+SetupResult setup(const Vertex& a, const Vertex& b, const Vertex& c, const Viewport& vp, CullMode cull,
+                  Triangle& t) {
+    return setup_triangle<Grid>(a, b, c, vp, cull, t);
+}
+template <DepthTest kDepth>
+void raster_all(const std::vector<Triangle>& triangles, RenderTarget& target, PipelineStats& stats) {
+    const Program program;
+    const Program::Globals globals{};  // read only by a pixel stage, which LambertWit does not have
+    for (const Triangle& t : triangles)
+        rasterize_rows<Program, kConfig, kDepth, Blend::replace, ColorFormat::rgba8>(
+            program, globals, t, t.row_begin, t.row_end, true, target, stats);
+}
+
+// The lpbench object's state for a width x height image (the aspect ratio follows the image).
+ObjectState lpbench_state(int width, int height) {
+    constexpr double kDegree = std::numbers::pi / 180;
+    ObjectState s;
+    s.world = hlsl::mul(hlsl::scaling(1, 0.4, 2), hlsl::rotation_axis({1, 1, 0}, 30 * kDegree));
+    s.view = hlsl::look_at_rh({0, 0, -4}, {0, 0, 0}, {0, 1, 0});
+    s.proj = hlsl::perspective_fov_rh(60 * kDegree, double(width) / height, 0.1, 100);
+    s.eye = {0, 0, -4};
+    s.light_dir = glm::normalize(hlsl::double3(-1, -1, 1));
+    s.light_diffuse = {1, 1, 1, 1};
+    s.light_ambient = {0.2, 0.2, 0.2, 1};
+    s.mat_diffuse = s.mat_ambient = {0.8, 0.5, 0.3, 1};
+    s.mat_emissive = {0.05, 0.05, 0.05, 0};
+    return s;
+}
+
+// The sphere u x v after each stage at 640x480, computed once per size and kept for the whole run.
+struct SphereData {
+    Mesh mesh;
+    Program::Globals globals;
+    std::vector<std::uint32_t> indices;                // 3 per triangle, whatever the index type
+    std::vector<Vertex> shaded;                        // stage 1's output
+    std::vector<std::array<std::uint32_t, 3>> inside;  // triangles with all three outcodes 0
+    std::vector<Triangle> drawn;                       // stage 3's output (not culled), in order
+};
+
+const SphereData& sphere(int u, int v) {
+    static std::map<std::pair<int, int>, std::unique_ptr<SphereData>> cache;
+    auto& slot = cache[{u, v}];
+    if (slot) return *slot;
+    slot = std::make_unique<SphereData>();
+    SphereData& d = *slot;
+    d.mesh = scenes::make_uv_sphere(u, v);
+    d.globals = make_globals<Program::Globals>(lpbench_state(kWidth, kHeight));
+    std::visit(
+        [&](const auto& ib) {
+            for (std::size_t i = 0; i < d.mesh.index_count(); ++i)
+                d.indices.push_back(detail::index_at(ib, i));
+        },
+        d.mesh.indices);
+    ThreadPool pool(1);
+    run_vertex_stage(Program{}, d.globals, d.mesh, d.shaded, pool);
+
+    ScopedFloatEnvironment env(Denormals::flush);
+    const GuardBand guard = guard_band(kWidth, kHeight);
+    Triangle t;
+    for (std::size_t i = 0; i + 2 < d.indices.size(); i += 3) {
+        const std::array<std::uint32_t, 3> tri = {d.indices[i], d.indices[i + 1], d.indices[i + 2]};
+        if (outcode(d.shaded[tri[0]].data(), guard) | outcode(d.shaded[tri[1]].data(), guard) |
+            outcode(d.shaded[tri[2]].data(), guard))
+            continue;
+        d.inside.push_back(tri);
+        if (setup(d.shaded[tri[0]], d.shaded[tri[1]], d.shaded[tri[2]], {kWidth, kHeight}, kCull, t) ==
+            SetupResult::drawn)
+            d.drawn.push_back(t);
+    }
+    return d;
+}
+
+const SphereData& sphere_for(const benchmark::State& state) {
+    return sphere(int(state.range(0)), int(state.range(1)));
+}
+
+void sphere_args(benchmark::internal::Benchmark* b) {
+    b->ArgNames({"u", "v"})->Args({64, 32})->Args({256, 128})->Unit(benchmark::kMicrosecond);
+}
+
+// ---- stage 1: vertex stage -------------------------------------------------------------------------
+
+void BM_VertexStage(benchmark::State& state) {
+    const SphereData& d = sphere_for(state);
+    ThreadPool pool(1);
+    std::vector<Vertex> out;
+    for (auto _ : state) {
+        run_vertex_stage(Program{}, d.globals, d.mesh, out, pool);
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(d.mesh.vertex_count()));
+}
+BENCHMARK(BM_VertexStage)->Apply(sphere_args);
+
+// ---- stage 2: clipping -----------------------------------------------------------------------------
+
+void BM_ClipTrivial(benchmark::State& state) {
+    const SphereData& d = sphere_for(state);
+    if (d.inside.size() * 3 != d.indices.size())
+        return state.SkipWithError("some sphere triangle needs clipping");
+    ScopedFloatEnvironment env(Denormals::flush);
+    const GuardBand guard = guard_band(kWidth, kHeight);
+    for (auto _ : state) {
+        std::uint32_t any = 0;
+        for (std::size_t i = 0; i < d.indices.size(); i += 3) {
+            const std::uint32_t ca = outcode(d.shaded[d.indices[i]].data(), guard);
+            const std::uint32_t cb = outcode(d.shaded[d.indices[i + 1]].data(), guard);
+            const std::uint32_t cc = outcode(d.shaded[d.indices[i + 2]].data(), guard);
+            any |= (ca & cb & cc) | ca | cb | cc;  // both tests the pipeline makes
+        }
+        benchmark::DoNotOptimize(any);
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(d.indices.size() / 3));
+}
+BENCHMARK(BM_ClipTrivial)->Apply(sphere_args);
+
+void BM_ClipNear(benchmark::State& state) {
+    // A fixed set of varied triangles (not one triangle again and again): two vertices inside the
+    // view volume, the third behind the near plane (z < 0 < w).
+    constexpr int kCount = 1024;
+    std::vector<std::array<Vertex, 3>> triangles;
+    std::uint32_t seed = 12345;
+    auto uniform = [&] {  // in [0, 1)
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / float(1u << 24);
+    };
+    for (int i = 0; i < kCount; ++i) {
+        const float w0 = 1 + uniform(), w1 = 1 + uniform(), w2 = 0.5f + uniform();
+        triangles.push_back(
+            {Vertex{(uniform() - 0.5f) * w0, (uniform() - 0.5f) * w0, 0.5f * w0, w0, 1, 0, 0, 1},
+             Vertex{(uniform() - 0.5f) * w1, (uniform() - 0.5f) * w1, 0.5f * w1, w1, 0, 1, 0, 1},
+             Vertex{(uniform() - 0.5f) * w2, (uniform() - 0.5f) * w2, -0.1f - uniform(), w2, 0, 0, 1, 1}});
+    }
+    ScopedFloatEnvironment env(Denormals::flush);
+    const GuardBand guard = guard_band(kWidth, kHeight);
+    std::vector<std::uint32_t> planes;
+    for (const auto& t : triangles) {
+        planes.push_back(outcode(t[0].data(), guard) | outcode(t[1].data(), guard) |
+                         outcode(t[2].data(), guard));
+        if (planes.back() != kPlaneNear) return state.SkipWithError("a hand-made triangle is not near-only");
+    }
+    ClipPolygon<Layout::floats> poly;
+    std::int64_t vertices_out = 0;
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < triangles.size(); ++i) {
+            const auto& t = triangles[i];
+            clip_triangle<Layout>(t[0], t[1], t[2], planes[i], guard, poly);
+            vertices_out += poly.count;
+            benchmark::DoNotOptimize(poly);
+        }
+    }
+    if (vertices_out != state.iterations() * kCount * 4) state.SkipWithError("clipping did not give quads");
+    state.SetItemsProcessed(state.iterations() * kCount);
+}
+BENCHMARK(BM_ClipNear)->Unit(benchmark::kMicrosecond);
+
+// ---- stage 3: setup --------------------------------------------------------------------------------
+
+void BM_Setup(benchmark::State& state) {
+    const SphereData& d = sphere_for(state);
+    ScopedFloatEnvironment env(Denormals::flush);
+    const Viewport vp{kWidth, kHeight};
+    Triangle t;
+    std::int64_t drawn = 0;
+    for (auto _ : state) {
+        for (const auto& tri : d.inside) {
+            drawn += setup(d.shaded[tri[0]], d.shaded[tri[1]], d.shaded[tri[2]], vp, kCull, t) ==
+                     SetupResult::drawn;
+            benchmark::DoNotOptimize(t);
+        }
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(d.inside.size()));
+    state.counters["drawn"] = double(drawn) / double(state.iterations());  // per pass, the rest culled
+}
+BENCHMARK(BM_Setup)->Apply(sphere_args);
+
+// ---- stage 4: binning ------------------------------------------------------------------------------
+
+void BM_Bin(benchmark::State& state) {
+    const SphereData& d = sphere_for(state);
+    BinnedChunk<Layout::varying_floats> chunk;
+    for (auto _ : state) {
+        chunk.reset(band_count(kHeight));
+        for (const Triangle& t : d.drawn) chunk.add(t);
+        benchmark::DoNotOptimize(chunk.triangles.data());
+        benchmark::DoNotOptimize(chunk.bands.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(d.drawn.size()));
+}
+BENCHMARK(BM_Bin)->Apply(sphere_args);
+
+// ---- stage 5: scanline -----------------------------------------------------------------------------
+
+void BM_Raster(benchmark::State& state) {
+    const SphereData& d = sphere_for(state);
+    ScopedFloatEnvironment env(Denormals::flush);
+    RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
+    std::uint64_t fragments = 0;
+    for (auto _ : state) {
+        state.PauseTiming();  // once per iteration, around a clear that BM_Clear measures on its own
+        target.clear_rows(0, kHeight, kBackground, 1.0f);
+        state.ResumeTiming();
+        PipelineStats stats;
+        raster_all<DepthTest::less>(d.drawn, target, stats);
+        fragments += stats.fragments_written;
+        benchmark::DoNotOptimize(target.color_u8_row(0));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(std::int64_t(fragments));
+    state.counters["triangles"] =
+        benchmark::Counter(double(state.iterations()) * double(d.drawn.size()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Raster)->Apply(sphere_args);
+
+void BM_RasterFill(benchmark::State& state) {
+    constexpr int kW = 1920, kH = 1080;
+    ScopedFloatEnvironment env(Denormals::flush);
+    // The corners of the screen, top-left clockwise, each with its own colour; w varies so that the
+    // perspective-correct weights are not trivially screen-linear.
+    const Vertex tl{-1, 1, 0.5f, 1, 1, 0, 0, 1}, tr{2, 2, 1, 2, 0, 1, 0, 1};
+    const Vertex br{1, -1, 0.5f, 1, 0, 0, 1, 1}, bl{-2, -2, 1, 2, 1, 1, 1, 1};
+    std::vector<Triangle> quad(2);
+    if (setup(tl, tr, br, {kW, kH}, CullMode::none, quad[0]) != SetupResult::drawn ||
+        setup(tl, br, bl, {kW, kH}, CullMode::none, quad[1]) != SetupResult::drawn)
+        return state.SkipWithError("the quad was not set up");
+    RenderTarget target(kW, kH, ColorFormat::rgba8);
+    std::uint64_t fragments = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        target.clear_rows(0, kH, kBackground, 1.0f);
+        state.ResumeTiming();
+        PipelineStats stats;
+        raster_all<DepthTest::less>(quad, target, stats);
+        fragments += stats.fragments_written;
+        benchmark::DoNotOptimize(target.color_u8_row(0));
+        benchmark::ClobberMemory();
+    }
+    if (fragments != std::uint64_t(state.iterations()) * kW * kH)
+        return state.SkipWithError("the quad did not cover every pixel exactly once");
+    state.SetItemsProcessed(std::int64_t(fragments));
+}
+BENCHMARK(BM_RasterFill)->Unit(benchmark::kMicrosecond);
+
+// ---- the target: clear and write -------------------------------------------------------------------
+
+void BM_Clear(benchmark::State& state) {
+    constexpr int kW = 1920, kH = 1080;
+    RenderTarget target(kW, kH, ColorFormat::rgba8);
+    for (auto _ : state) {
+        target.clear_rows(0, kH, kBackground, 1.0f);
+        benchmark::DoNotOptimize(target.depth_row(0));
+        benchmark::DoNotOptimize(target.color_u8_row(0));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * kW * kH);
+    state.SetBytesProcessed(state.iterations() * kW * kH * 8);
+}
+BENCHMARK(BM_Clear)->Unit(benchmark::kMicrosecond);
+
+void BM_Write(benchmark::State& state) {
+    const SphereData& d = sphere(64, 32);
+    RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
+    ThreadPool pool(1);
+    clear(target, kBackground, 1.0f, pool);
+    RasterState raster;
+    raster.cull = kCull;
+    draw(Program{}, d.globals, d.mesh, raster, target, pool);  // a real frame: PNG size depends on it
+    const std::filesystem::path file = std::filesystem::path("/tmp") / "softvs_bench_write.png";
+    for (auto _ : state) write_color(file, target);
+    std::error_code ignore;
+    std::filesystem::remove(file, ignore);
+    state.SetItemsProcessed(state.iterations() * kWidth * kHeight);
+}
+BENCHMARK(BM_Write)->Unit(benchmark::kMicrosecond);
+
+// ---- the whole frame -------------------------------------------------------------------------------
+
+void BM_FrameEndToEnd(benchmark::State& state) {
+    const int width = int(state.range(0)), height = int(state.range(1));
+    const Mesh mesh = scenes::make_uv_sphere(64, 32);
+    const Program::Globals globals = make_globals<Program::Globals>(lpbench_state(width, height));
+    RenderTarget target(width, height, ColorFormat::rgba8);
+    ThreadPool pool(unsigned(state.range(2)));
+    Frame frame(target, pool);  // kept across frames, as scenes::render does: buffers are reused
+    RasterState raster;
+    raster.cull = kCull;
+    std::uint64_t fragments = 0;
+    for (auto _ : state) {
+        clear(target, kBackground, 1.0f, pool);
+        frame.draw(Program{}, globals, mesh, raster);
+        fragments += frame.finish().fragments_written;
+        benchmark::DoNotOptimize(target.color_u8_row(0));
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangle_count()));
+    state.counters["fragments"] = benchmark::Counter(double(fragments), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FrameEndToEnd)
+    ->ArgNames({"w", "h", "threads"})
+    ->ArgsProduct({{640}, {480}, {1, 2}})
+    ->ArgsProduct({{1920}, {1080}, {1, 2}})
+    ->UseRealTime()  // the pool's second thread is not in the main thread's CPU time
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
