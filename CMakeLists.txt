@@ -60,7 +60,8 @@ add_library(softvs_scenes
   scenes/gltf.cpp
   scenes/scene.cpp
   scenes/render.cpp
-  tools/image_io.cpp)
+  tools/image_io.cpp
+  tools/tradeoff.cpp)
 target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::OIIO)
 
 add_executable(softvs tools/softvs.cpp)

@@ -7,9 +7,11 @@
 // Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors and notes go to stderr,
 // results (statistics, listings) to stdout. An existing output file is replaced only by a complete
 // image.
+#include <unistd.h>
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -18,6 +20,7 @@
 
 #include "scenes/render.hpp"
 #include "tools/image_io.hpp"
+#include "tools/tradeoff.hpp"
 #include "vertex_programs/registry.hpp"
 
 namespace {
@@ -212,6 +215,87 @@ int run_info(const SceneArgs& sa) {
     return 0;
 }
 
+struct TradeoffArgs {
+    std::string knobs, out, tessellation;
+    int runs = 5;
+    unsigned threads = 0;
+};
+
+// "8x4,16x8,..." into segment pairs.
+std::vector<std::pair<int, int>> parse_segments(const std::string& list) {
+    std::vector<std::pair<int, int>> out;
+    std::stringstream in(list);
+    for (std::string item; std::getline(in, item, ',');) {
+        int u = 0, v = 0;
+        if (!parse_size(item, u, v) || u < 3 || v < 2 || u > 4096 || v > 4096)
+            throw CLI::ValidationError("--tessellation",
+                                       "expected segment pairs like 8x4,16x8, got \"" + item + "\"");
+        out.emplace_back(u, v);
+    }
+    return out;
+}
+
+int run_tradeoff(const SceneArgs& sa, const TradeoffArgs& a) {
+    scenes::RenderOptions opt;
+    opt.threads = a.threads;
+    const std::vector<tradeoff::Config> configs = [&] {
+        try {
+            return a.knobs.empty() ? tradeoff::standard_configs() : tradeoff::select(a.knobs);
+        } catch (const std::invalid_argument& e) {
+            throw CLI::ValidationError("--knobs", e.what());
+        }
+    }();
+    const auto segments =
+        a.tessellation.empty() ? std::vector<std::pair<int, int>>{} : parse_segments(a.tessellation);
+    // The directory is created if missing (like `mkdir -p`); an existing non-directory is an error.
+    if (!a.out.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(a.out, ec);
+        if (!std::filesystem::is_directory(a.out))
+            throw CLI::ValidationError("--out", "\"" + a.out + "\" is not a directory and cannot be created");
+    }
+    const scenes::Scene scene = load(sa, opt);
+    const bool tty = isatty(2) && !sa.quiet;
+    auto progress = [&](std::size_t i, std::size_t n) {
+        if (!tty) return;
+        const int width = 30, done = int(width * i / n);
+        std::cerr << "\r[" << std::string(std::size_t(done), '#')
+                  << std::string(std::size_t(width - done), ' ') << "] " << i << "/" << n << std::flush;
+    };
+    const tradeoff::Study study = tradeoff::run(scene, opt, configs, a.runs, progress);
+    if (tty) std::cerr << "\r" << std::string(50, ' ') << "\r";
+    std::cout << tradeoff::markdown(study);
+    std::vector<tradeoff::TessellationRow> sweep;
+    if (!segments.empty()) {
+        sweep = tradeoff::tessellation_sweep(scene, opt, segments, a.runs);
+        std::cout << "\nGouraud's model error against tessellation (every object a uv sphere of these "
+                     "segments):\n\n"
+                  << tradeoff::markdown(sweep);
+    }
+    if (!a.out.empty()) {
+        const std::filesystem::path dir = a.out;
+        auto write_text = [](const std::filesystem::path& p, const std::string& text) {
+            const std::filesystem::path tmp = p.string() + ".tmp";
+            std::ofstream f(tmp);
+            f << text;
+            f.close();
+            if (!f) {
+                std::filesystem::remove(tmp);
+                throw std::runtime_error("cannot write " + p.string());
+            }
+            std::filesystem::rename(tmp, p);
+        };
+        write_text(dir / "tradeoff.csv", tradeoff::csv(study));
+        write_text(dir / "tradeoff.md", tradeoff::markdown(study));
+        tradeoff::plot(study, dir / "tradeoff.png",
+                       "softvs: " + std::filesystem::path(scene.source).filename().string());
+        if (!sweep.empty()) write_text(dir / "tessellation.md", tradeoff::markdown(sweep));
+        if (sa.verbose)
+            std::cerr << "softvs: wrote tradeoff.csv, tradeoff.md, tradeoff.png into " << a.out << "\n";
+    }
+    return 0;
+}
+
 int run_programs() {
     for (const programs::ProgramEntry& p : programs::all()) {
         auto join = [](const std::vector<std::string>& v) {
@@ -252,6 +336,22 @@ int main(int argc, char** argv) {
         app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
     add_scene_options(info, info_scene);
 
+    SceneArgs tradeoff_scene;
+    TradeoffArgs ta;
+    CLI::App* trade = app.add_subcommand(
+        "tradeoff", "time each knob configuration and measure its error against a reference");
+    add_scene_options(trade, tradeoff_scene);
+    trade->add_option(
+        "--knobs", ta.knobs,
+        "configurations to study, comma separated (default: all of them; names as in the table)");
+    trade->add_option("--runs", ta.runs, "timed frames per configuration, after one warm-up (default 5)")
+        ->check(CLI::Range(1, 1000));
+    trade->add_option("--out", ta.out, "directory to write tradeoff.csv, tradeoff.md and tradeoff.png into");
+    trade->add_option("--tessellation", ta.tessellation,
+                      "also sweep sphere segments, e.g. 8x4,16x8,32x16,64x32");
+    trade->add_option("--threads", ta.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+
     app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
 
     try {
@@ -263,6 +363,7 @@ int main(int argc, char** argv) {
     try {
         if (render->parsed()) return run_render(render_scene, ra);
         if (info->parsed()) return run_info(info_scene);
+        if (trade->parsed()) return run_tradeoff(tradeoff_scene, ta);
         return run_programs();
     } catch (const CLI::ValidationError& e) {
         std::cerr << "softvs: " << e.what() << "\n";
