@@ -16,8 +16,8 @@
 
 #include <iterator>
 #include <memory>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -39,7 +39,7 @@ struct RasterState {
     DepthTest depth_test = DepthTest::less;
     bool depth_write = true;
     Blend blend = Blend::replace;
-    RasterConfig config;  // precision knobs; anything but the default needs Blend::replace
+    RasterConfig config;                  // precision knobs; anything but the default needs Blend::replace
     double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
 };
 
@@ -71,10 +71,10 @@ struct BinnedDraw {
 template <VertexProgram P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
 struct BinnedDrawOf : BinnedDraw {
     using Out = typename P::Out;
-    P program;                        // for its pixel stage, if it has one
-    typename P::Globals globals{};    // ditto
+    P program;                                                  // for its pixel stage, if it has one
+    typename P::Globals globals{};                              // ditto
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
-    std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
+    std::vector<BinnedChunk<OutputLayout<Out>::varying_floats, C.float_edges>> chunks;
     bool depth_write = true;
 
     void raster_band(int band, RenderTarget& target, PipelineStats& stats) const override {
@@ -83,30 +83,32 @@ struct BinnedDrawOf : BinnedDraw {
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
                 const auto& t = chunk.triangles[i];
                 rasterize_rows<P, C, kDepth, kBlend, kFormat>(program, globals, t, std::max(y0, t.row_begin),
-                                                               std::min(y1, t.row_end), depth_write, target, stats);
+                                                              std::min(y1, t.row_end), depth_write, target,
+                                                              stats);
             }
     }
 };
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
-template <typename Grid, typename Layout, std::size_t N, std::size_t V>
+template <RasterConfig C, typename Layout, std::size_t N, std::size_t V>
 void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, const RasterState& state,
-                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V, C.float_edges>>& chunks,
                    std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
+    using Grid = fixed::Grid<C.subpixel_bits>;
     const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, Grid::guard_window);
     chunks.resize((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
-        BinnedChunk<V>& chunk = chunks[c];
+        BinnedChunk<V, C.float_edges>& chunk = chunks[c];
         chunk.reset(band_count(vp.height));
         std::visit(
             [&](const auto& ib) {
                 const std::size_t end = std::min(triangles, (c + 1) * chunk_size);
-                SetupTriangle<V> t;
+                SetupTriangle<V, C.float_edges> t;
                 ClipPolygon<N> poly;
                 for (std::size_t tri = c * chunk_size; tri < end; ++tri) {
                     ++st.triangles_in;
@@ -120,10 +122,16 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, c
                         continue;
                     }
                     auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
-                        switch (setup_triangle<Grid>(p, q, r, vp, state.cull, t)) {
-                            case SetupResult::drawn: ++st.triangles_drawn, chunk.add(t); break;
-                            case SetupResult::culled: ++st.triangles_culled; break;
-                            case SetupResult::outside: ++st.triangles_outside; break;
+                        switch (setup_triangle<C>(p, q, r, vp, state.cull, t)) {
+                            case SetupResult::drawn:
+                                ++st.triangles_drawn, chunk.add(t);
+                                break;
+                            case SetupResult::culled:
+                                ++st.triangles_culled;
+                                break;
+                            case SetupResult::outside:
+                                ++st.triangles_outside;
+                                break;
                         }
                     };
                     if ((ca | cb | cc) == 0) {
@@ -142,14 +150,16 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, c
 }  // namespace detail
 
 class Frame {
-public:
+  public:
     Frame(RenderTarget& target, ThreadPool& pool) : target_(target), pool_(pool), per_worker_(pool.size()) {}
 
     // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
     // program cannot read or whose indices are out of range; nothing of that draw is kept then.
-    // kKnobs = false compiles only the default RasterConfig for P (less code, faster builds).
-    template <VertexProgram P, bool kKnobs = true>
-    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state) {
+    // kConfigs lists the RasterConfigs compiled for P besides the default (raster_config.hpp);
+    // kDefaultRasterOnly compiles just the default (less code, faster builds).
+    template <VertexProgram P, const auto& kConfigs = kRasterConfigs>
+    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
+              const RasterState& state) {
         using Out = typename P::Out;
         using Layout = OutputLayout<Out>;
         if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
@@ -165,7 +175,7 @@ public:
             run_vertex_stage(program, globals, mesh, d.shaded, pool_);
             per_worker_[0].vertices_shaded += d.shaded.size();
             const Viewport vp{target_.width(), target_.height(), state.sample_dx, state.sample_dy};
-            detail::setup_and_bin<Grid, Layout>(d.shaded, mesh, state, vp, pool_, d.chunks, per_worker_);
+            detail::setup_and_bin<C, Layout>(d.shaded, mesh, state, vp, pool_, d.chunks, per_worker_);
         };
         // One instantiation per raster state and configuration, chosen here, once per draw.
         auto by_format = [&]<RasterConfig C, DepthTest kDepth, Blend kBlend>() {
@@ -176,40 +186,47 @@ public:
         };
         auto by_depth = [&]<RasterConfig C, Blend kBlend>() {
             switch (state.depth_test) {
-                case DepthTest::less: by_format.template operator()<C, DepthTest::less, kBlend>(); break;
-                case DepthTest::greater: by_format.template operator()<C, DepthTest::greater, kBlend>(); break;
-                case DepthTest::always: by_format.template operator()<C, DepthTest::always, kBlend>(); break;
+                case DepthTest::less:
+                    by_format.template operator()<C, DepthTest::less, kBlend>();
+                    break;
+                case DepthTest::greater:
+                    by_format.template operator()<C, DepthTest::greater, kBlend>();
+                    break;
+                case DepthTest::always:
+                    by_format.template operator()<C, DepthTest::always, kBlend>();
+                    break;
             }
         };
-        constexpr RasterConfig kDefault{};
-        if (state.config == kDefault) {
+        if (state.config == kDefaultRaster) {
             if (state.blend == Blend::add)
-                by_depth.template operator()<kDefault, Blend::add>();
+                by_depth.template operator()<kDefaultRaster, Blend::add>();
             else
-                by_depth.template operator()<kDefault, Blend::replace>();
+                by_depth.template operator()<kDefaultRaster, Blend::replace>();
             return;
         }
         // The knobs: compiled for the configurations the trade-off study uses, which draws into a
         // float target with Blend::replace and a LESS or GREATER (reversed-Z) depth test.
-        const bool supported = kKnobs && state.blend == Blend::replace && target_.format() == ColorFormat::rgba32f &&
+        const bool supported = state.blend == Blend::replace && target_.format() == ColorFormat::rgba32f &&
                                state.depth_test != DepthTest::always;
         bool found = false;
-        if constexpr (kKnobs) {
-            auto knob = [&]<std::size_t I>() {
-                if (!supported || found || state.config != kRasterConfigs[I]) return;
+        auto knob = [&]<std::size_t I>() {
+            constexpr RasterConfig C = kConfigs[I];
+            if constexpr (C != kDefaultRaster) {
+                if (!supported || found || state.config != C) return;
                 found = true;
                 if (state.depth_test == DepthTest::less)
-                    bin.template operator()<kRasterConfigs[I], DepthTest::less, Blend::replace, ColorFormat::rgba32f>();
+                    bin.template operator()<C, DepthTest::less, Blend::replace, ColorFormat::rgba32f>();
                 else
-                    bin.template operator()<kRasterConfigs[I], DepthTest::greater, Blend::replace, ColorFormat::rgba32f>();
-            };
-            [&]<std::size_t... I>(std::index_sequence<I...>) {
-                (knob.template operator()<I>(), ...);
-            }(std::make_index_sequence<std::size(kRasterConfigs)>());
-        }
+                    bin.template operator()<C, DepthTest::greater, Blend::replace, ColorFormat::rgba32f>();
+            }
+        };
+        [&]<std::size_t... I>(std::index_sequence<I...>) { (knob.template operator()<I>(), ...); }
+        (std::make_index_sequence<std::size(kConfigs)>());
         if (!found)
             throw std::invalid_argument("raster configuration \"" + to_string(state.config) +
-                                        "\" is compiled for float targets, Blend::replace and LESS/GREATER depth only");
+                                        "\" is not compiled for " + P::name +
+                                        " with this target and raster state (knobs need a float target, " +
+                                        "Blend::replace and LESS/GREATER depth)");
     }
 
     // Stage 5 for every draw so far, in parallel over bands; returns what the frame did. The frame
@@ -226,7 +243,7 @@ public:
         return total;
     }
 
-private:
+  private:
     // The slot for the next draw: the previous frame's draw in that position when it has the same
     // type (the same program and raster state), else a new one.
     template <typename D>
@@ -252,8 +269,8 @@ private:
 
 // One draw on its own: a frame of one.
 template <VertexProgram P>
-PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const RasterState& state,
-                   RenderTarget& target, ThreadPool& pool) {
+PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
+                   const RasterState& state, RenderTarget& target, ThreadPool& pool) {
     Frame frame(target, pool);
     frame.draw(program, globals, mesh, state);
     return frame.finish();

@@ -37,10 +37,10 @@ template <int B>
 struct Grid {
     static_assert(B >= 4 && B <= 16, "4 to 16 subpixel bits");
     static constexpr int bits = B;
-    static constexpr std::int64_t one = std::int64_t(1) << B;  // one pixel
-    static constexpr std::int64_t half = one / 2;               // the pixel centre offset
+    static constexpr std::int64_t one = std::int64_t(1) << B;                    // one pixel
+    static constexpr std::int64_t half = one / 2;                                // the pixel centre offset
     static constexpr double guard_window = double(std::int64_t(1) << (29 - B));  // px, see above
-    static constexpr double max_window = 2 * guard_window;                        // px
+    static constexpr double max_window = 2 * guard_window;                       // px
 
     // The first pixel index whose centre (one*p + half) is >= the fixed-point coordinate v.
     static constexpr std::int64_t first_centre_at_or_after(std::int64_t v) { return ceil_div(v - half, one); }
@@ -48,9 +48,10 @@ struct Grid {
     // The guard band must be at least twice the image in each direction.
     static void check_viewport(int width, int height) {
         if (width > guard_window / 2 || height > guard_window / 2)
-            throw std::invalid_argument("an image side of " + std::to_string(width > height ? width : height) +
-                                        " px is too large for " + std::to_string(B) + " subpixel bits (at most " +
-                                        std::to_string(std::int64_t(guard_window / 2)) + " px)");
+            throw std::invalid_argument(
+                "an image side of " + std::to_string(width > height ? width : height) +
+                " px is too large for " + std::to_string(B) + " subpixel bits (at most " +
+                std::to_string(std::int64_t(guard_window / 2)) + " px)");
     }
 };
 

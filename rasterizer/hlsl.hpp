@@ -21,7 +21,11 @@
 // ...LookAtLH/RH, ...PerspectiveFovLH/RH). Clip-space z is in [0, 1] (D3D), w = view depth.
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <type_traits>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
@@ -54,12 +58,27 @@ constexpr glm::mat<N, N, T> mul(const glm::mat<N, N, T>& a, const glm::mat<N, N,
 }
 
 // normalize is the exact IEEE form v * (1 / sqrt(dot(v, v))): deterministic on every x86 CPU
-// (a fast rsqrt would not be; see ../shared/research/anchors.md E11). A zero vector gives NaN,
-// as on a GPU; callers that can see zero-length input decide what that means.
+// (the rsqrtss instruction would not be: Intel and AMD round it differently; see
+// ../shared/research/anchors.md E11). A zero vector gives NaN, as on a GPU; callers that can see
+// zero-length input decide what that means.
 template <glm::length_t N, typename T>
 inline glm::vec<N, T> normalize(const glm::vec<N, T>& v) {
     return v * (T(1) / std::sqrt(glm::dot(v, v)));
 }
+
+// The fast reciprocal square root of Quake III (0x5f3759df) with one Newton-Raphson step: a
+// precision knob (hlsl::FastRsqrt). Plain IEEE operations on the bits, so still deterministic;
+// its relative error is below 1.8e-3 (Lomont, "Fast inverse square root", 2003), about 2^-9, where
+// the exact form is correctly rounded to 2^-24. Zero gives a large finite value, not Inf.
+inline float fast_rsqrt(float x) {
+    const float y = std::bit_cast<float>(0x5f3759df - (std::bit_cast<std::uint32_t>(x) >> 1));
+    return y * (1.5f - 0.5f * x * y * y);
+}
+template <glm::length_t N>
+inline glm::vec<N, float> normalize_fast(const glm::vec<N, float>& v) {
+    return v * fast_rsqrt(glm::dot(v, v));
+}
+
 template <glm::length_t N, typename T>
 constexpr T dot(const glm::vec<N, T>& a, const glm::vec<N, T>& b) {
     return glm::dot(a, b);
@@ -69,21 +88,56 @@ constexpr glm::vec<3, T> cross(const glm::vec<3, T>& a, const glm::vec<3, T>& b)
     return glm::cross(a, b);
 }
 // saturate clamps to [0, 1]. Written with comparisons so that NaN maps to 0, as D3D10+ does.
-constexpr float saturate(float x) { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f; }
-template <glm::length_t N>
-constexpr glm::vec<N, float> saturate(const glm::vec<N, float>& v) {
-    glm::vec<N, float> r;
+template <std::floating_point T>
+constexpr T saturate(T x) {
+    return x > T(0) ? (x < T(1) ? x : T(1)) : T(0);
+}
+template <glm::length_t N, typename T>
+constexpr glm::vec<N, T> saturate(const glm::vec<N, T>& v) {
+    glm::vec<N, T> r;
     for (glm::length_t i = 0; i < N; ++i) r[i] = saturate(v[i]);
     return r;
 }
-template <typename T>
-constexpr T max(const T& a, const T& b) {
+// max and min of two scalars of any arithmetic types, in their common type (HLSL's max(0, x)
+// with an integer literal), or of two vectors of one type.
+template <typename A, typename B>
+requires std::is_arithmetic_v<A> && std::is_arithmetic_v<B>
+constexpr std::common_type_t<A, B> max(A a, B b) {
+    using T = std::common_type_t<A, B>;
+    return T(a) < T(b) ? T(b) : T(a);  // glm::max's order: b only when a < b (so NaN in b is dropped)
+}
+template <typename A, typename B>
+requires std::is_arithmetic_v<A> && std::is_arithmetic_v<B>
+constexpr std::common_type_t<A, B> min(A a, B b) {
+    using T = std::common_type_t<A, B>;
+    return T(b) < T(a) ? T(b) : T(a);
+}
+template <glm::length_t N, typename T>
+constexpr glm::vec<N, T> max(const glm::vec<N, T>& a, const glm::vec<N, T>& b) {
     return glm::max(a, b);
 }
-template <typename T>
-constexpr T min(const T& a, const T& b) {
+template <glm::length_t N, typename T>
+constexpr glm::vec<N, T> min(const glm::vec<N, T>& a, const glm::vec<N, T>& b) {
     return glm::min(a, b);
 }
+// HLSL converts a literal to the vector's type: N * 0.5f + 0.5f reads the same whether N is a
+// float3 or, in double arithmetic, a double3 (GLM itself wants both operands of one type).
+#define SOFTVS_SCALAR_OP(op)                                                                        \
+    template <glm::length_t N, typename T, typename U>                                              \
+    requires std::is_arithmetic_v<U> &&(!std::is_same_v<T, U>)constexpr glm::vec<N, T> operator op( \
+        const glm::vec<N, T>& v, U s) {                                                             \
+        return v op T(s);                                                                           \
+    }                                                                                               \
+    template <glm::length_t N, typename T, typename U>                                              \
+    requires std::is_arithmetic_v<U> &&(!std::is_same_v<T, U>)constexpr glm::vec<N, T> operator op( \
+        U s, const glm::vec<N, T>& v) {                                                             \
+        return T(s) op v;                                                                           \
+    }
+SOFTVS_SCALAR_OP(+)
+SOFTVS_SCALAR_OP(-)
+SOFTVS_SCALAR_OP(*)
+SOFTVS_SCALAR_OP(/)
+#undef SOFTVS_SCALAR_OP
 template <typename V, typename S>
 constexpr V lerp(const V& a, const V& b, const S& s) {
     return a + (b - a) * s;
@@ -100,6 +154,52 @@ template <typename M>
 constexpr auto determinant(const M& m) {
     return glm::determinant(m);
 }
+
+// ---- the vertex stage's arithmetic (a precision knob, issue #4) --------------------------------------
+// A program is written once, as a template on one of these, and reads as HLSL in each: inside it,
+// SOFTVS_ARITHMETIC(A) makes float2 ... float4x4 vectors and matrices of A::real, `real` its scalar
+// type, and normalize() A's normalize. In, Globals and Out then hold A::real too: the pipeline fills
+// them from float vertex streams and from double CPU-side matrices, and rounds the outputs to float
+// for the interpolators.
+struct Float {  // the lesson's, and D3D9's: float everywhere, the exact normalize
+    using real = float;
+    template <glm::length_t N>
+    static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
+        return hlsl::normalize(v);
+    }
+};
+struct Double {  // the reference: the same program in double (HLSL's double, shader model 5)
+    using real = double;
+    template <glm::length_t N>
+    static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
+        return hlsl::normalize(v);
+    }
+};
+struct FastRsqrt {  // float, with normalize by fast_rsqrt (+ one Newton step): the old speed trick
+    using real = float;
+    template <glm::length_t N>
+    static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
+        return normalize_fast(v);
+    }
+};
+
+}  // namespace softvs::hlsl
+
+// Inside a program template <typename A> struct ...: the HLSL type names in A's arithmetic.
+// (A member function normalize() hides hlsl::normalize inside the program, so `normalize(v)` is A's.)
+#define SOFTVS_ARITHMETIC(A)                                         \
+    using real = typename A::real;                                   \
+    using float2 = glm::vec<2, real>;                                \
+    using float3 = glm::vec<3, real>;                                \
+    using float4 = glm::vec<4, real>;                                \
+    using float3x3 = glm::mat<3, 3, real>;                           \
+    using float4x4 = glm::mat<4, 4, real>;                           \
+    template <glm::length_t N>                                       \
+    static glm::vec<N, real> normalize(const glm::vec<N, real>& v) { \
+        return A::template normalize<N>(v);                          \
+    }
+
+namespace softvs::hlsl {
 
 // ---- D3DX-style builders (double: scene matrices are composed in double, then stored as float) ----
 // Each is written out entry by entry, in D3DX's row-vector reading: r(i, j) is row i, column j.

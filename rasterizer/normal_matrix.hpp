@@ -65,8 +65,10 @@ inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix 
             const double det = glm::dot(a[0], cof[0]);
             return hlsl::double4x4(cof * (det < 0 ? -1.0 : 1.0));
         }
-        case NormalMatrix::world: return hlsl::double4x4(a);
-        default: return world_inverse_transpose(world);
+        case NormalMatrix::world:
+            return hlsl::double4x4(a);
+        default:
+            return world_inverse_transpose(world);
     }
 }
 

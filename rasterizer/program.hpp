@@ -51,33 +51,35 @@ struct ObjectState {
     hlsl::double3 light_dir{0, 0, 1};  // the direction the light travels, unit length
     hlsl::double4 light_diffuse{1, 1, 1, 1}, light_ambient{0, 0, 0, 1};
     hlsl::double4 mat_diffuse{1, 1, 1, 1}, mat_ambient{1, 1, 1, 1}, mat_emissive{0, 0, 0, 0};
-    hlsl::double3 eye{0, 0, 0};  // camera position in world space
+    hlsl::double3 eye{0, 0, 0};                                           // camera position in world space
     NormalMatrix normal_method = NormalMatrix::inverse_transpose_double;  // how g_WIT is computed
 };
 
 // The globals softvs knows, each with how it is computed. One list serves both filling a program's
 // Globals and telling a user which of them a program reads (`softvs programs`).
-#define SOFTVS_GLOBALS(X)                                                   \
-    X(g_World, hlsl::float4x4(s.world))                                     \
-    X(g_View, hlsl::float4x4(s.view))                                       \
-    X(g_Proj, hlsl::float4x4(s.proj))                                       \
-    X(g_WorldView, hlsl::float4x4(hlsl::mul(s.world, s.view)))              \
-    X(g_ViewProj, hlsl::float4x4(hlsl::mul(s.view, s.proj)))                \
-    X(g_WVP, hlsl::float4x4(hlsl::mul(hlsl::mul(s.world, s.view), s.proj))) \
-    X(g_WIT, hlsl::float4x4(normal_matrix(s.world, s.normal_method)))       \
-    X(g_LightDir, hlsl::float3(s.light_dir))                                \
-    X(g_LightDiffuse, hlsl::float4(s.light_diffuse))                        \
-    X(g_LightAmbient, hlsl::float4(s.light_ambient))                        \
-    X(g_MatDiffuse, hlsl::float4(s.mat_diffuse))                            \
-    X(g_MatAmbient, hlsl::float4(s.mat_ambient))                            \
-    X(g_MatEmissive, hlsl::float4(s.mat_emissive))                          \
-    X(g_EyePos, hlsl::float3(s.eye))
+#define SOFTVS_GLOBALS(X)                                   \
+    X(g_World, s.world)                                     \
+    X(g_View, s.view)                                       \
+    X(g_Proj, s.proj)                                       \
+    X(g_WorldView, hlsl::mul(s.world, s.view))              \
+    X(g_ViewProj, hlsl::mul(s.view, s.proj))                \
+    X(g_WVP, hlsl::mul(hlsl::mul(s.world, s.view), s.proj)) \
+    X(g_WIT, normal_matrix(s.world, s.normal_method))       \
+    X(g_LightDir, s.light_dir)                              \
+    X(g_LightDiffuse, s.light_diffuse)                      \
+    X(g_LightAmbient, s.light_ambient)                      \
+    X(g_MatDiffuse, s.mat_diffuse)                          \
+    X(g_MatAmbient, s.mat_ambient)                          \
+    X(g_MatEmissive, s.mat_emissive)                        \
+    X(g_EyePos, s.eye)
 
+// Each declared global from its double value, rounded once to the member's type: float for the
+// lesson's programs, double for a program in double arithmetic (hlsl::Double).
 template <typename G>
 G make_globals(const ObjectState& s) {
     G g{};
 #define SOFTVS_FILL(name, value) \
-    if constexpr (requires { g.name; }) g.name = value;
+    if constexpr (requires { g.name; }) g.name = decltype(g.name)(value);
     SOFTVS_GLOBALS(SOFTVS_FILL)
 #undef SOFTVS_FILL
     return g;
@@ -117,17 +119,19 @@ void check_inputs(const Mesh& m) {
     if constexpr (requires(In in) { in.TEXCOORD0; }) need(!m.texcoords.empty(), "TEXCOORD0");
 }
 
-// Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it).
+// Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it). The
+// streams are float; a program in double arithmetic gets them widened (exactly).
 template <typename In>
 In fetch_vertex(const Mesh& m, std::size_t i) {
     In in{};
-    if constexpr (requires { in.POSITION = hlsl::float4(m.positions[i], 1.0f); })
-        in.POSITION = hlsl::float4(m.positions[i], 1.0f);
+    using Position = decltype(in.POSITION);
+    if constexpr (Position::length() == 4)
+        in.POSITION = Position(m.positions[i], 1.0f);
     else
-        in.POSITION = m.positions[i];
-    if constexpr (requires { in.NORMAL; }) in.NORMAL = m.normals[i];
-    if constexpr (requires { in.COLOR0; }) in.COLOR0 = m.colors[i];
-    if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = m.texcoords[i];
+        in.POSITION = Position(m.positions[i]);
+    if constexpr (requires { in.NORMAL; }) in.NORMAL = decltype(in.NORMAL)(m.normals[i]);
+    if constexpr (requires { in.COLOR0; }) in.COLOR0 = decltype(in.COLOR0)(m.colors[i]);
+    if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = decltype(in.TEXCOORD0)(m.texcoords[i]);
     return in;
 }
 

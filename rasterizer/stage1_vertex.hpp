@@ -26,7 +26,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         for (std::size_t i = chunk * chunk_size; i < end; ++i)
-            out[i] = std::bit_cast<ClipVertex<OutputLayout<typename P::Out>::floats>>(
+            out[i] = OutputLayout<typename P::Out>::to_floats(
                 program(fetch_vertex<typename P::In>(mesh, i), globals));
     });
 }

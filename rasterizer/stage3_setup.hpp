@@ -5,7 +5,8 @@
 //   - Viewport: x_window = (x/w + 1) * width/2,  y_window = (1 - y/w) * height/2  (row 0 at the top).
 //     Pixel (px, py) has its centre at (px + 0.5, py + 0.5): the D3D10+/GL convention, not D3D9's
 //     integer centres (D3D9 content gets D3D9 placement with a -0.5 px viewport offset).
-//   - Snapping: to 1/2^B px (B = 8 by default), round to nearest even (fixed_point.hpp). Culling and interpolation
+//   - Snapping: to 1/2^B px (B = 8 by default), round to nearest even (fixed_point.hpp). Culling and
+//   interpolation
 //     both use the snapped positions, as D3D11 §15.16 requires.
 //   - Winding is as the viewer sees the image. In y-down window coordinates, twice the signed area
 //     area2 = (X1-X0)(Y2-Y0) - (X2-X0)(Y1-Y0) is > 0 for a clockwise triangle.
@@ -18,9 +19,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #include "fixed_point.hpp"
+#include "raster_config.hpp"
 #include "rounding.hpp"
 #include "stage2_clip.hpp"
 
@@ -40,14 +43,19 @@ inline CullMode mirrored(CullMode c) {
 
 struct Viewport {
     int width, height;
-    double sample_dx = 0, sample_dy = 0;  // where pixels are sampled, relative to their centres (supersampling)
+    double sample_dx = 0,
+           sample_dy = 0;  // where pixels are sampled, relative to their centres (supersampling)
 };
 
-// Everything the scanline stage needs about one triangle, oriented so that area2 > 0.
-template <std::size_t V>  // V = number of varying floats
+// Everything the scanline stage needs about one triangle, oriented so that area2 > 0. Positions
+// are snapped fixed point (exact int64 edge arithmetic) unless the float-edges knob is on
+// (kFloatEdges: float window positions, float edge functions; see RasterConfig).
+template <std::size_t V, bool kFloatEdges = false>  // V = number of varying floats
 struct SetupTriangle {
-    std::int32_t X[3], Y[3];          // snapped window positions, 1/256 px
-    std::int64_t area2;               // > 0
+    using Coord = std::conditional_t<kFloatEdges, float, std::int32_t>;  // 1/2^B px, or px in float
+    using Area = std::conditional_t<kFloatEdges, float, std::int64_t>;
+    Coord X[3], Y[3];                 // window positions
+    Area area2;                       // > 0
     std::int32_t row_begin, row_end;  // pixel rows [begin, end) whose centres can be covered, clamped
     float inv_area2;                  // 1 / area2, for screen-linear weights
     float kw[3];                      // perspective weights: w_min / w_i, in (0, 1]
@@ -63,9 +71,10 @@ enum class SetupResult { drawn, culled, outside };
 // Sets up the triangle (a, b, c) of clip vertices. Returns `culled` for back faces and zero area,
 // `outside` for non-finite or out-of-range positions (impossible after clipping unless the program
 // wrote NaN/Inf), and `drawn` with `t` filled.
-template <typename Grid, std::size_t N>
+template <RasterConfig C, std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
-                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4, C.float_edges>& t) {
+    using Grid = fixed::Grid<C.subpixel_bits>;
     const ClipVertex<N>* v[3] = {&a, &b, &c};
     double w[3];
     float z[3];
@@ -78,16 +87,22 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
         const double zw = double(p[2]) * inv_w;
         // The negated comparisons also catch NaN.
-        if (!(std::fabs(xw) <= Grid::max_window) ||
-            !(std::fabs(yw) <= Grid::max_window) || !std::isfinite(zw) || !(p[3] > 0))
+        if (!(std::fabs(xw) <= Grid::max_window) || !(std::fabs(yw) <= Grid::max_window) ||
+            !std::isfinite(zw) || !(p[3] > 0))
             return SetupResult::outside;
-        t.X[i] = std::int32_t(round_to_int(xw * double(Grid::one)));
-        t.Y[i] = std::int32_t(round_to_int(yw * double(Grid::one)));
+        if constexpr (C.float_edges) {
+            t.X[i] = float(xw), t.Y[i] = float(yw);
+        } else {
+            t.X[i] = std::int32_t(round_to_int(xw * double(Grid::one)));
+            t.Y[i] = std::int32_t(round_to_int(yw * double(Grid::one)));
+        }
         z[i] = float(zw);
         w[i] = p[3];
     }
-    std::int64_t area2 =
-        std::int64_t(t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) - std::int64_t(t.X[2] - t.X[0]) * (t.Y[1] - t.Y[0]);
+    using Area = typename SetupTriangle<N - 4, C.float_edges>::Area;
+    // Widened before subtracting: X1 - X0 of two int32 can need 32 bits (see fixed_point.hpp).
+    Area area2 =
+        (Area(t.X[1]) - t.X[0]) * (Area(t.Y[2]) - t.Y[0]) - (Area(t.X[2]) - t.X[0]) * (Area(t.Y[1]) - t.Y[0]);
     if (area2 == 0) return SetupResult::culled;
     const bool clockwise = area2 > 0;
     if ((cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise))
@@ -110,10 +125,15 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
     // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
     // or bottom vertex the span comes out empty by itself.
-    const std::int32_t y_min = std::min({t.Y[0], t.Y[1], t.Y[2]});
-    const std::int32_t y_max = std::max({t.Y[0], t.Y[1], t.Y[2]});
-    t.row_begin = std::int32_t(std::max<std::int64_t>(0, Grid::first_centre_at_or_after(y_min)));
-    t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, Grid::first_centre_at_or_after(y_max)));
+    const auto y_min = std::min({t.Y[0], t.Y[1], t.Y[2]});
+    const auto y_max = std::max({t.Y[0], t.Y[1], t.Y[2]});
+    if constexpr (C.float_edges) {  // the first row whose centre row + 0.5 is >= y, in float
+        auto first_row = [&](float y) { return std::clamp(std::ceil(y - 0.5f), 0.0f, float(vp.height)); };
+        t.row_begin = std::int32_t(first_row(y_min)), t.row_end = std::int32_t(first_row(y_max));
+    } else {
+        t.row_begin = std::int32_t(std::max<std::int64_t>(0, Grid::first_centre_at_or_after(y_min)));
+        t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, Grid::first_centre_at_or_after(y_max)));
+    }
     return SetupResult::drawn;
 }
 

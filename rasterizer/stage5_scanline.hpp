@@ -30,7 +30,7 @@
 namespace softvs {
 
 enum class DepthTest { less, greater, always };  // greater: for reversed-Z
-enum class Blend { replace, add };  // add: for tests that count how often each pixel is written
+enum class Blend { replace, add };               // add: for tests that count how often each pixel is written
 
 // One edge's span bound, ceil(N / D) with D > 0, advanced exactly from row to row.
 template <typename Grid>
@@ -66,114 +66,166 @@ struct RasterOptions {
 // The colour a fragment writes: the program's pixel stage when it has one (PerPixel<P>), else the
 // interpolated COLOR0, as D3D9's fixed-function pixel stage passes the diffuse colour through.
 template <typename P>
-hlsl::float4 fragment_color(const P& program, const typename P::Out& frag, const typename P::Globals& globals) {
+hlsl::float4 fragment_color(const P& program, const typename P::Out& frag,
+                            const typename P::Globals& globals) {
     if constexpr (requires { program.pixel(frag, globals); })
         return program.pixel(frag, globals);
     else
-        return frag.COLOR0;
+        return hlsl::float4(frag.COLOR0);  // (double4 in double arithmetic)
 }
 
 // Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
 // target, with program P's outputs and, when it has one, its pixel stage.
 template <typename P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
 void rasterize_rows(const P& program, const typename P::Globals& globals,
-                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, int row_begin, int row_end,
-                    bool depth_write, RenderTarget& target, PipelineStats& stats) {
+                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats, C.float_edges>& t,
+                    int row_begin, int row_end, bool depth_write, RenderTarget& target,
+                    PipelineStats& stats) {
     using Out = typename P::Out;
-    using Grid = fixed::Grid<C.subpixel_bits>;
     using Layout = OutputLayout<Out>;
     constexpr std::size_t V = Layout::varying_floats;
     const int width = target.width();
 
-    // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
-    // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
-    std::int64_t ex[3], ey[3], ox[3], oy[3];
-    EdgeWalker<Grid> walkers[3];
-    int n_walkers = 0;
-    for (int i = 0; i < 3; ++i) {
-        const int a = (i + 1) % 3, b = (i + 2) % 3;
-        ex[i] = std::int64_t(t.X[b]) - t.X[a], ey[i] = std::int64_t(t.Y[b]) - t.Y[a];
-        ox[i] = t.X[a], oy[i] = t.Y[a];
-        if (ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
-        // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
-        const bool left = ey[i] < 0;
-        if (ey[i] > 0)
-            walkers[n_walkers++].start(t.X[a], t.Y[a], t.X[b], t.Y[b], left, row_begin);
-        else
-            walkers[n_walkers++].start(t.X[b], t.Y[b], t.X[a], t.Y[a], left, row_begin);
-    }
-
     // Counted locally and added once: per-worker counters touched per pixel would share cache lines
     // between threads (false sharing) and cost more than the pixels.
     std::uint64_t tested = 0, written = 0;
-    for (int row = row_begin; row < row_end; ++row) {
-        std::int64_t x_begin = 0, x_end = width;
-        for (int k = 0; k < n_walkers; ++k) {
-            const std::int64_t b = walkers[k].bound();
-            if (walkers[k].left)
-                x_begin = std::max(x_begin, b);
-            else
-                x_end = std::min(x_end, b);
-            walkers[k].next_row();
-        }
-        if (x_begin >= x_end) continue;
 
-        // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -256*ey.
-        const std::int64_t py = Grid::one * row + Grid::half, px0 = Grid::one * x_begin + Grid::half;
-        std::int64_t e[3], step[3];
+    // One covered sample: e0, e1, e2 are the three edge functions there (each twice the area of the
+    // sub-triangle opposite its vertex, so e_i / area2 is vertex i's screen-linear weight).
+    auto fragment = [&](int row, std::int64_t x, float* depth, float e0, float e1, float e2) {
+        ++tested;
+        // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
+        const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
+        const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
+        if constexpr (kDepth == DepthTest::less)
+            if (!(z < depth[x])) return;
+        if constexpr (kDepth == DepthTest::greater)
+            if (!(z > depth[x])) return;
+        if (depth_write) depth[x] = z;
+        ++written;
+
+        // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
+        const float p0 = e0 * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
+        const float inv_p = 1.0f / (p0 + p1 + p2);
+        const float q1 = p1 * inv_p, q2 = p2 * inv_p;
+        std::array<float, 4 + V> o;
+        for (std::size_t k = 0; k < V; ++k) {
+            // Affine (a knob): perspective varyings interpolated as if noperspective.
+            constexpr auto mode = [](Interpolation q) {
+                return C.affine && q == Interpolation::perspective ? Interpolation::noperspective : q;
+            };
+            switch (mode(Layout::interpolation[4 + k])) {
+                case Interpolation::perspective:
+                    o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
+                    break;
+                case Interpolation::noperspective:
+                    o[4 + k] = t.a0[k] + s1 * t.da1[k] + s2 * t.da2[k];
+                    break;
+                case Interpolation::flat:
+                    o[4 + k] = t.a0[k];
+                    break;
+            }
+        }
+        o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
+        const Out frag = Layout::from_floats(o);  // a pixel shader would see it (w: unused)
+        const hlsl::float4 c = fragment_color(program, frag, globals);
+        if constexpr (kFormat == ColorFormat::rgba32f) {
+            float* dst = target.color_f32_row(row) + 4 * x;
+            for (int ch = 0; ch < 4; ++ch) dst[ch] = kBlend == Blend::add ? dst[ch] + c[ch] : c[ch];
+        } else {
+            std::uint8_t* dst = target.color_u8_row(row) + 4 * x;
+            for (int ch = 0; ch < 4; ++ch) {
+                const std::uint8_t q = to_unorm8(c[ch]);
+                dst[ch] = kBlend == Blend::add ? std::uint8_t(std::min(255, dst[ch] + q)) : q;
+            }
+        }
+    };
+
+    if constexpr (C.float_edges) {
+        // The float-edges knob: what a naive rasterizer does. Each edge's x at the row's centre line
+        // is computed in float from its lower vertex (the same inputs and operations for the two
+        // triangles sharing the edge, so shared edges still agree), spans are [ceil(x_l - 0.5),
+        // ceil(x_r - 0.5)), and the edge functions are evaluated in float at each pixel centre. It
+        // is fast enough and usually right; it loses the fixed-point path's exactness: rounding in
+        // the edge functions, and coverage of near-degenerate triangles decided by rounding.
+        float ex[3], ey[3];
+        int n_edges = 0;
+        struct Edge {
+            float xa, ya, dxdy;
+            bool left;
+        } edges[3];
         for (int i = 0; i < 3; ++i) {
-            e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
-            step[i] = -Grid::one * ey[i];
+            const int a = (i + 1) % 3, b = (i + 2) % 3;
+            ex[i] = t.X[b] - t.X[a], ey[i] = t.Y[b] - t.Y[a];
+            if (ey[i] == 0) continue;
+            const int lo = ey[i] > 0 ? a : b, hi = ey[i] > 0 ? b : a;
+            edges[n_edges++] = {t.X[lo], t.Y[lo], (t.X[hi] - t.X[lo]) / (t.Y[hi] - t.Y[lo]), ey[i] < 0};
         }
-        float* depth = target.depth_row(row);
-        for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
-            ++tested;
-            // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
-            const float e1 = float(e[1]), e2 = float(e[2]);
-            const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
-            const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
-            if constexpr (kDepth == DepthTest::less)
-                if (!(z < depth[x])) continue;
-            if constexpr (kDepth == DepthTest::greater)
-                if (!(z > depth[x])) continue;
-            if (depth_write) depth[x] = z;
-            ++written;
+        for (int row = row_begin; row < row_end; ++row) {
+            const float py = float(row) + 0.5f;
+            float x_begin = 0, x_end = float(width);
+            for (int k = 0; k < n_edges; ++k) {
+                const Edge& e = edges[k];
+                // Clamped before the conversion to an integer: x can be far off screen.
+                const float bound =
+                    std::clamp(std::ceil(e.xa + (py - e.ya) * e.dxdy - 0.5f), 0.0f, float(width));
+                if (e.left)
+                    x_begin = std::max(x_begin, bound);
+                else
+                    x_end = std::min(x_end, bound);
+            }
+            float* depth = target.depth_row(row);
+            for (auto x = std::int64_t(x_begin); x < std::int64_t(x_end); ++x) {
+                const float px = float(x) + 0.5f;
+                float e[3];
+                for (int i = 0; i < 3; ++i) {
+                    const int a = (i + 1) % 3;
+                    e[i] = ex[i] * (py - t.Y[a]) - ey[i] * (px - t.X[a]);
+                }
+                fragment(row, x, depth, e[0], e[1], e[2]);
+            }
+        }
+    } else {
+        using Grid = fixed::Grid<C.subpixel_bits>;
+        // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
+        // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
+        std::int64_t ex[3], ey[3], ox[3], oy[3];
+        EdgeWalker<Grid> walkers[3];
+        int n_walkers = 0;
+        for (int i = 0; i < 3; ++i) {
+            const int a = (i + 1) % 3, b = (i + 2) % 3;
+            ex[i] = std::int64_t(t.X[b]) - t.X[a], ey[i] = std::int64_t(t.Y[b]) - t.Y[a];
+            ox[i] = t.X[a], oy[i] = t.Y[a];
+            if (ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
+            // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
+            const bool left = ey[i] < 0;
+            if (ey[i] > 0)
+                walkers[n_walkers++].start(t.X[a], t.Y[a], t.X[b], t.Y[b], left, row_begin);
+            else
+                walkers[n_walkers++].start(t.X[b], t.Y[b], t.X[a], t.Y[a], left, row_begin);
+        }
+        for (int row = row_begin; row < row_end; ++row) {
+            std::int64_t x_begin = 0, x_end = width;
+            for (int k = 0; k < n_walkers; ++k) {
+                const std::int64_t b = walkers[k].bound();
+                if (walkers[k].left)
+                    x_begin = std::max(x_begin, b);
+                else
+                    x_end = std::min(x_end, b);
+                walkers[k].next_row();
+            }
+            if (x_begin >= x_end) continue;
 
-            // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
-            const float p0 = float(e[0]) * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
-            const float inv_p = 1.0f / (p0 + p1 + p2);
-            const float q1 = p1 * inv_p, q2 = p2 * inv_p;
-            std::array<float, 4 + V> o;
-            for (std::size_t k = 0; k < V; ++k) {
-                // Affine (a knob): perspective varyings interpolated as if noperspective.
-                constexpr auto mode = [](Interpolation q) {
-                    return C.affine && q == Interpolation::perspective ? Interpolation::noperspective : q;
-                };
-                switch (mode(Layout::interpolation[4 + k])) {
-                    case Interpolation::perspective:
-                        o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
-                        break;
-                    case Interpolation::noperspective:
-                        o[4 + k] = t.a0[k] + s1 * t.da1[k] + s2 * t.da2[k];
-                        break;
-                    case Interpolation::flat:
-                        o[4 + k] = t.a0[k];
-                        break;
-                }
+            // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -2^B*ey.
+            const std::int64_t py = Grid::one * row + Grid::half, px0 = Grid::one * x_begin + Grid::half;
+            std::int64_t e[3], step[3];
+            for (int i = 0; i < 3; ++i) {
+                e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
+                step[i] = -Grid::one * ey[i];
             }
-            o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
-            const Out frag = std::bit_cast<Out>(o);  // a pixel shader would see it (w: unused)
-            const hlsl::float4 c = fragment_color(program, frag, globals);
-            if constexpr (kFormat == ColorFormat::rgba32f) {
-                float* dst = target.color_f32_row(row) + 4 * x;
-                for (int ch = 0; ch < 4; ++ch) dst[ch] = kBlend == Blend::add ? dst[ch] + c[ch] : c[ch];
-            } else {
-                std::uint8_t* dst = target.color_u8_row(row) + 4 * x;
-                for (int ch = 0; ch < 4; ++ch) {
-                    const std::uint8_t q = to_unorm8(c[ch]);
-                    dst[ch] = kBlend == Blend::add ? std::uint8_t(std::min(255, dst[ch] + q)) : q;
-                }
-            }
+            float* depth = target.depth_row(row);
+            for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
+                fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]));
         }
     }
     stats.fragments_tested += tested;

@@ -27,7 +27,7 @@ void RenderTarget::clear_rows(int y0, int y1, hlsl::float4 color, float depth) {
     std::fill(depth_.begin() + y0 * row, depth_.begin() + y1 * row, depth);
     // Fill row y0 pixel by pixel, then copy it: a memcpy streams at memory speed, a per-channel loop
     // does not (the clear of a 1080p target is a large share of a light frame).
-    auto fill = [&](auto* data, const auto (&px)[4]) {
+    auto fill = [&](auto* data, const auto(&px)[4]) {
         auto* first = data + y0 * row * 4;
         for (std::size_t x = 0; x < row; ++x) std::copy(px, px + 4, first + 4 * x);
         for (int y = y0 + 1; y < y1; ++y) std::copy(first, first + 4 * row, data + y * row * 4);
@@ -36,7 +36,8 @@ void RenderTarget::clear_rows(int y0, int y1, hlsl::float4 color, float depth) {
         const float px[4] = {color.r, color.g, color.b, color.a};
         fill(color_f32_.data(), px);
     } else {
-        const std::uint8_t px[4] = {to_unorm8(color.r), to_unorm8(color.g), to_unorm8(color.b), to_unorm8(color.a)};
+        const std::uint8_t px[4] = {to_unorm8(color.r), to_unorm8(color.g), to_unorm8(color.b),
+                                    to_unorm8(color.a)};
         fill(color_u8_.data(), px);
     }
 }

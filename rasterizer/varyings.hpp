@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -40,13 +41,15 @@ struct nointerpolation : V {
 namespace detail {
 template <typename M>
 struct member_traits;  // how many floats a member holds and how it is interpolated
-template <>
-struct member_traits<float> {
+// Scalars and vectors of float, or of double (a program in double arithmetic: its outputs are
+// rounded to float when they are stored, as the interpolators are float).
+template <std::floating_point T>
+struct member_traits<T> {
     static constexpr std::size_t floats = 1;
     static constexpr Interpolation interp = Interpolation::perspective;
 };
-template <glm::length_t N>
-struct member_traits<glm::vec<N, float>> {
+template <glm::length_t N, std::floating_point T>
+struct member_traits<glm::vec<N, T>> {
     static constexpr std::size_t floats = N;
     static constexpr Interpolation interp = Interpolation::perspective;
 };
@@ -67,15 +70,38 @@ struct member_traits<nointerpolation<V>> {
 };
 }  // namespace detail
 
-// A struct the pipeline can carry through clipping and interpolation: floats only, no padding.
+// A struct the pipeline can carry through clipping and interpolation: scalars and vectors of float
+// (or of double, converted to float on the way in), no padding.
 template <typename S>
 concept FloatSignature = std::is_aggregate_v<S> && std::is_trivially_copyable_v<S> &&
-                             std::is_standard_layout_v<S> && alignof(S) == alignof(float) &&
-                         sizeof(S) % sizeof(float) == 0;
+    std::is_standard_layout_v<S> &&(alignof(S) == alignof(float) || alignof(S) == alignof(double));
+
+namespace detail {
+template <typename S>
+consteval std::size_t count_scalars() {
+    S s{};
+    std::size_t n = 0;
+    reflect::for_each_member(s,
+                             [&](auto& m) { n += member_traits<std::remove_cvref_t<decltype(m)>>::floats; });
+    return n;
+}
+// Element k of a scalar or vector member.
+template <typename M>
+constexpr auto& element(M& m, std::size_t k) {
+    if constexpr (std::is_arithmetic_v<M>)
+        return m;
+    else if constexpr (requires { typename M::length_type; })  // a glm vector (or a qualified one)
+        return m[typename M::length_type(k)];
+    else
+        return m[k];  // std::array
+}
+}  // namespace detail
 
 template <FloatSignature S>
 struct SignatureLayout {
-    static constexpr std::size_t floats = sizeof(S) / sizeof(float);
+    static constexpr std::size_t floats = detail::count_scalars<S>();
+    // All float and unpadded: the struct *is* its float array (std::bit_cast, no conversion).
+    static constexpr bool is_float_array = sizeof(S) == floats * sizeof(float);
 
     // One qualifier per float of S, in memory order.
     static constexpr std::array<Interpolation, floats> interpolation = [] {
@@ -87,10 +113,41 @@ struct SignatureLayout {
             for (std::size_t k = 0; k < T::floats; ++k) q[at + k] = T::interp;
             at += T::floats;
         });
-        // Every float accounted for means the struct has no padding and no unsupported member.
-        if (at != floats) throw "signature has padding or a member type the pipeline cannot carry";
         return q;
     }();
+    static_assert(
+        is_float_array || sizeof(S) == floats * sizeof(double),
+        "a signature has padding, mixes float and double, or has a member the pipeline cannot carry");
+
+    // S as its floats in member order, and back (a bit_cast for float structs; rounding to float,
+    // and back to double, for a program in double arithmetic).
+    static std::array<float, floats> to_floats(const S& s) {
+        if constexpr (is_float_array) {
+            return std::bit_cast<std::array<float, floats>>(s);
+        } else {
+            std::array<float, floats> a;
+            std::size_t at = 0;
+            reflect::for_each_member(const_cast<S&>(s), [&](auto& m) {
+                using T = detail::member_traits<std::remove_cvref_t<decltype(m)>>;
+                for (std::size_t k = 0; k < T::floats; ++k) a[at++] = float(detail::element(m, k));
+            });
+            return a;
+        }
+    }
+    static S from_floats(const std::array<float, floats>& a) {
+        if constexpr (is_float_array) {
+            return std::bit_cast<S>(a);
+        } else {
+            S s{};
+            std::size_t at = 0;
+            reflect::for_each_member(s, [&](auto& m) {
+                using T = detail::member_traits<std::remove_cvref_t<decltype(m)>>;
+                for (std::size_t k = 0; k < T::floats; ++k)
+                    detail::element(m, k) = std::remove_cvref_t<decltype(detail::element(m, k))>(a[at++]);
+            });
+            return s;
+        }
+    }
 
     static constexpr bool has(Interpolation mode) {
         for (Interpolation q : interpolation)
@@ -105,7 +162,8 @@ template <typename Out>
 concept OutputSignature =
     FloatSignature<Out> &&
     requires(Out o) {
-        { o.SV_Position } -> std::same_as<hlsl::float4&>;
+        { o.SV_Position } -> std::convertible_to<hlsl::float4>;  // float4, or double4 in double arithmetic
+        requires detail::member_traits<decltype(o.SV_Position)>::floats == 4;
     } &&
     offsetof(Out, SV_Position) == 0;
 // clang-format on

@@ -36,20 +36,30 @@ CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& objec
 
 std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern) {
     if (samples == 1) return {{0.0, 0.0}};
-    if (samples != 4 && samples != 16) throw std::invalid_argument("samples per pixel must be 1, 4 or 16");
+    if (samples != 4 && samples != 16 && samples != 64)
+        throw std::invalid_argument("samples per pixel must be 1, 4, 16 or 64");
     std::vector<std::pair<double, double>> s;
     if (pattern == SamplePattern::ordered) {
-        const int n = samples == 4 ? 2 : 4;  // an n x n grid of sample points, evenly spaced
+        const int n = samples == 4 ? 2 : samples == 16 ? 4 : 8;  // an n x n grid of points, evenly spaced
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) s.emplace_back((i + 0.5) / n - 0.5, (j + 0.5) / n - 0.5);
+        return s;
+    }
+    if (samples == 64) {
+        // The reference's pattern (tools/tradeoff.hpp): one sample in each cell of an 8 x 8 grid and
+        // each of the 64 rows and columns of the 64 x 64 grid ("n-rooks"), so near-horizontal and
+        // near-vertical edges get 64 coverage levels. Different from every pattern it judges.
+        for (int j = 0; j < 8; ++j)
+            for (int i = 0; i < 8; ++i)
+                s.emplace_back((i + (j + 0.5) / 8) / 8 - 0.5, (j + (i + 0.5) / 8) / 8 - 0.5);
         return s;
     }
     // D3D11's standard sample patterns (in 1/16 px), rotated grids: no two samples share a row or a
     // column, so near-horizontal and near-vertical edges get 4 or 16 coverage levels.
     static constexpr int kRotated4[4][2] = {{-2, -6}, {6, -2}, {-6, 2}, {2, 6}};
-    static constexpr int kRotated16[16][2] = {{1, 1},   {-1, -3}, {-3, 2},  {4, -1}, {-5, -2}, {2, 5},
-                                              {5, 3},   {3, -5},  {-2, 6},  {0, -7}, {-4, -6}, {-6, 4},
-                                              {-8, 0},  {7, -4},  {6, 7},   {-7, -8}};
+    static constexpr int kRotated16[16][2] = {{1, 1},  {-1, -3}, {-3, 2}, {4, -1}, {-5, -2}, {2, 5},
+                                              {5, 3},  {3, -5},  {-2, 6}, {0, -7}, {-4, -6}, {-6, 4},
+                                              {-8, 0}, {7, -4},  {6, 7},  {-7, -8}};
     for (int k = 0; k < samples; ++k) {
         const int* o = samples == 4 ? kRotated4[k] : kRotated16[k];
         s.emplace_back(o[0] / 16.0, o[1] / 16.0);
@@ -116,8 +126,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     ThreadPool pool(options.threads, options.denormals);
     // Supersampling renders the frame once per sample position into a float target and averages
     // (a box filter), in sample order: deterministic, and each sample follows the exact raster rules.
+    // The raster knobs are compiled for float targets only, so they draw into one too and are
+    // rounded to 8 bits at the end (once: the same as an 8-bit target would store).
     std::optional<RenderTarget> sample_target;
-    if (samples.size() > 1) sample_target.emplace(width, height, ColorFormat::rgba32f);
+    if (samples.size() > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f))
+        sample_target.emplace(width, height, ColorFormat::rgba32f);
     RenderTarget& drawn = sample_target ? *sample_target : result.target;
     Frame frame(drawn, pool);  // all objects are rasterized together, band by band
     std::vector<float> sum;
@@ -129,7 +142,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
             clear(drawn, hlsl::float4(scene.background), clear_depth, pool);
             for (Draw& d : draws) {
                 d.raster.sample_dx = dx, d.raster.sample_dy = dy;
-                d.program->add_to(frame, d.state, *d.mesh, d.raster, q.shading);
+                d.program->add_to(frame, d.state, *d.mesh, d.raster, q.shading, q.arithmetic);
             }
             result.stats += frame.finish();
             if (sample_target)

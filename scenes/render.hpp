@@ -13,10 +13,11 @@ enum class SamplePattern { ordered, rotated };
 
 // The speed/accuracy knobs (issue #4), chosen per render. The defaults are the lesson's pipeline.
 struct Quality {
-    RasterConfig raster;  // subpixel bits (4, 8, 12, 16), affine interpolation
-    programs::Shading shading = programs::Shading::per_vertex;  // Gouraud, or the program per pixel
+    RasterConfig raster;  // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
+    programs::Shading shading = programs::Shading::per_vertex;        // Gouraud, or the program per pixel
+    programs::Arithmetic arithmetic = programs::Arithmetic::float32;  // of the vertex stage
     NormalMatrix normal_matrix = NormalMatrix::inverse_transpose_double;
-    int samples = 1;  // 1, 4 or 16 samples per pixel, resolved with a box filter
+    int samples = 1;  // 1, 4, 16 or 64 samples per pixel, resolved with a box filter
     SamplePattern pattern = SamplePattern::ordered;
     bool reversed_z = false;  // depth 1 at near, 0 at far, test GREATER, cleared to 0
     bool operator==(const Quality&) const = default;
@@ -37,7 +38,7 @@ struct RenderOptions {
 };
 
 struct RenderResult {
-    RenderTarget target;  // the image (resolved, for supersampling; depth is the last sample's)
+    RenderTarget target;           // the image (resolved, for supersampling; depth is the last sample's)
     PipelineStats stats;           // of the last frame
     std::vector<double> frame_ms;  // each frame: clear + all draws, wall clock
 };

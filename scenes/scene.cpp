@@ -291,7 +291,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             cam->allow_only({"frame_from"});
             s.auto_camera_from = cam->at("frame_from").vec3();
             s.auto_camera_by_default = true;
-            if (!(glm::length(s.auto_camera_from) > 0)) cam->at("frame_from").fail("the direction has zero length");
+            if (!(glm::length(s.auto_camera_from) > 0))
+                cam->at("frame_from").fail("the direction has zero length");
         } else {
             s.cameras.push_back(read_camera(*cam, "camera"));
         }

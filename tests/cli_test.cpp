@@ -219,23 +219,27 @@ TEST(Cli, RenderGltfDirectlyWithQuietAndVerbose) {
 // the model in view.
 class CliModelScene : public ::testing::TestWithParam<const char*> {};
 TEST_P(CliModelScene, RendersWithExitZeroAndNoNaN) {
-    if (!fs::is_directory(shared_dir() / "models")) GTEST_SKIP() << "SKIPPED LOUDLY: shared/models is missing";
+    if (!fs::is_directory(shared_dir() / "models"))
+        GTEST_SKIP() << "SKIPPED LOUDLY: shared/models is missing";
     const fs::path exr = out_file(std::string("cli_model_") + GetParam() + ".exr");
-    const CliRun r = softvs("render " + (source_dir() / "scenes/models" / (std::string(GetParam()) + ".json")).string() +
-                            " -o " + exr.string() + " --size 320x240 --quiet");
+    const CliRun r =
+        softvs("render " + (source_dir() / "scenes/models" / (std::string(GetParam()) + ".json")).string() +
+               " -o " + exr.string() + " --size 320x240 --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Image img = read_image(exr);
     long covered = 0;
     for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
         for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(img.pixels[i + c])) << "NaN at pixel " << i / 4;
-        covered += img.pixels[i] != img.pixels[0] || img.pixels[i + 1] != img.pixels[1] || img.pixels[i + 2] != img.pixels[2];
+        covered += img.pixels[i] != img.pixels[0] || img.pixels[i + 1] != img.pixels[1] ||
+                   img.pixels[i + 2] != img.pixels[2];
     }
     EXPECT_GT(covered, 320 * 240 / 50);
 }
 INSTANTIATE_TEST_SUITE_P(Shipped, CliModelScene,
-                         ::testing::Values("avocado", "box", "box_interleaved", "cameras", "cesium_milk_truck", "duck",
-                                           "negative_scale_test", "non_uniform_scaling_test", "orientation_test",
-                                           "simple_meshes", "toy_car", "triangle", "triangle_without_indices"));
+                         ::testing::Values("avocado", "box", "box_interleaved", "cameras",
+                                           "cesium_milk_truck", "duck", "negative_scale_test",
+                                           "non_uniform_scaling_test", "orientation_test", "simple_meshes",
+                                           "toy_car", "triangle", "triangle_without_indices"));
 
 TEST(Cli, TiffAndJpegOutputs) {
     for (const char* ext : {".tif", ".jpg"}) {

@@ -300,12 +300,12 @@ TEST(Clipping, HugeTriangleCoversWhatIsInsideIt) {
 // coordinates need 32 bits and must be taken in 64-bit arithmetic (the sanitizer build catches an
 // overflow), and twice the area comes out exact.
 TEST(Setup, ExactAtTheEdgeOfTheFixedPointRange) {
-    using Grid = fixed::Grid<8>;
     const Viewport vp{1024, 1024};
     // x/w = -8193 and 8191 put x_window at -2^22 and +2^22 px: X = -2^30 and 2^30.
-    const ClipVertex<8> a{-8193, 1, 0.5f, 1, 0, 0, 0, 1}, b{8191, 1, 0.5f, 1, 0, 0, 0, 1}, c{0, -1, 0.5f, 1, 0, 0, 0, 1};
+    const ClipVertex<8> a{-8193, 1, 0.5f, 1, 0, 0, 0, 1}, b{8191, 1, 0.5f, 1, 0, 0, 0, 1},
+        c{0, -1, 0.5f, 1, 0, 0, 0, 1};
     SetupTriangle<4> t;
-    ASSERT_EQ(setup_triangle<Grid>(a, b, c, vp, CullMode::none, t), SetupResult::drawn);
+    ASSERT_EQ(setup_triangle<kDefaultRaster>(a, b, c, vp, CullMode::none, t), SetupResult::drawn);
     EXPECT_EQ(t.X[0], -(1 << 30));
     EXPECT_TRUE(t.X[1] == (1 << 30) || t.X[2] == (1 << 30));  // b, wherever orientation put it
     // Base 2^31 (fixed), height 1024 px = 2^18 (fixed): area2 = 2^49.

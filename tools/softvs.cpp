@@ -37,12 +37,92 @@ struct SceneArgs {
     bool quiet = false, verbose = false;
 };
 
+// The speed/accuracy knobs (issue #4), as `render` options. Defaults: the lesson's pipeline.
+struct KnobArgs {
+    std::string arithmetic = "float", normal_matrix = "wit-double", edges = "fixed",
+                interpolation = "perspective", shading = "vertex", pattern = "ordered", depth = "forward",
+                color_buffer = "auto";
+    int subpixel_bits = 8, samples = 1;
+};
+
 struct RenderArgs {
     std::string output, depth_out;
     unsigned threads = 0;
     int frames = 1;
     bool stats = false;
+    KnobArgs knobs;
 };
+
+void add_knob_options(CLI::App* cmd, KnobArgs& k) {
+    const std::string group = "Speed/accuracy knobs (defaults: the lesson's pipeline; see README)";
+    auto choice = [&](const char* name, std::string& value, std::vector<std::string> allowed,
+                      const std::string& help) {
+        cmd->add_option(name, value, help)
+            ->check(CLI::IsMember(std::move(allowed)))
+            ->group(group)
+            ->capture_default_str();
+    };
+    choice("--arithmetic", k.arithmetic, {"float", "double", "fast-rsqrt"},
+           "vertex-stage arithmetic: float (D3D9), double, or float with a fast rsqrt + 1 Newton step in "
+           "normalize");
+    choice("--normal-matrix", k.normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
+           "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
+           "World 3x3");
+    cmd->add_option("--subpixel-bits", k.subpixel_bits, "setup's snapping grid, 1/2^B px")
+        ->check(CLI::IsMember({4, 8, 12, 16}))
+        ->group(group)
+        ->capture_default_str();
+    choice("--edges", k.edges, {"fixed", "float"},
+           "edge functions: exact fixed point (snapped), or float (unsnapped, as a naive rasterizer)");
+    choice("--interpolation", k.interpolation, {"perspective", "affine"},
+           "perspective-correct varyings, or affine (screen-linear, the PS1 look)");
+    cmd->add_option("--samples", k.samples, "samples per pixel, resolved with a box filter")
+        ->check(CLI::IsMember({1, 4, 16, 64}))
+        ->group(group)
+        ->capture_default_str();
+    choice("--sample-pattern", k.pattern, {"ordered", "rotated"},
+           "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)");
+    choice("--shading", k.shading, {"vertex", "pixel"},
+           "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs");
+    choice("--depth", k.depth, {"forward", "reversed"},
+           "float depth: forward (LESS, 0 at near) or reversed-Z");
+    choice("--color-buffer", k.color_buffer, {"auto", "float", "rgba8"},
+           "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced");
+}
+
+// The knobs as a Quality, refusing combinations that are not compiled in before any work is done.
+scenes::Quality to_quality(const KnobArgs& k) {
+    scenes::Quality q;
+    q.arithmetic = k.arithmetic == "double"       ? programs::Arithmetic::float64
+                   : k.arithmetic == "fast-rsqrt" ? programs::Arithmetic::fast_rsqrt
+                                                  : programs::Arithmetic::float32;
+    q.normal_matrix = k.normal_matrix == "wit-float"  ? NormalMatrix::inverse_transpose_float
+                      : k.normal_matrix == "cofactor" ? NormalMatrix::cofactor_sign
+                      : k.normal_matrix == "world"    ? NormalMatrix::world
+                                                      : NormalMatrix::inverse_transpose_double;
+    q.raster = {k.subpixel_bits, k.interpolation == "affine", k.edges == "float"};
+    q.samples = k.samples;
+    q.pattern = k.pattern == "rotated" ? scenes::SamplePattern::rotated : scenes::SamplePattern::ordered;
+    q.shading = k.shading == "pixel" ? programs::Shading::per_pixel : programs::Shading::per_vertex;
+    q.reversed_z = k.depth == "reversed";
+    auto compiled = [&](const auto& list) {
+        return std::find(std::begin(list), std::end(list), q.raster) != std::end(list);
+    };
+    const bool ok = q.raster == kDefaultRaster ||
+                    (q.arithmetic == programs::Arithmetic::float32 && compiled(kRasterConfigs)) ||
+                    (q.arithmetic == programs::Arithmetic::float64 && compiled(kReferenceRasterConfigs));
+    if (!ok) {
+        std::string list;
+        for (const RasterConfig& c : kRasterConfigs)
+            if (c != kDefaultRaster) list += (list.empty() ? "" : "; ") + to_string(c);
+        throw CLI::ValidationError("--subpixel-bits/--edges/--interpolation",
+                                   "\"" + to_string(q.raster) + "\" with --arithmetic " + k.arithmetic +
+                                       " is not compiled in. One knob at a time: with float arithmetic " +
+                                       list +
+                                       "; with double, subpixel 12 or 16; with fast-rsqrt, the default only");
+    }
+    return q;
+}
 
 void add_scene_options(CLI::App* cmd, SceneArgs& a) {
     cmd->add_option("scene", a.scene, "scene file (.json, see scenes/README.md) or glTF model (.gltf, .glb)")
@@ -111,6 +191,9 @@ int run_render(const SceneArgs& sa, const RenderArgs& a) {
     }
     if (!a.depth_out.empty() && std::filesystem::path(a.depth_out).extension() != ".exr")
         throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
+    if (a.knobs.color_buffer == "float") opt.format = ColorFormat::rgba32f;
+    if (a.knobs.color_buffer == "rgba8") opt.format = ColorFormat::rgba8;
+    opt.quality = to_quality(a.knobs);
     opt.threads = a.threads;
     opt.frames = a.frames;
     const scenes::Scene scene = load(sa, opt);
@@ -331,6 +414,7 @@ int main(int argc, char** argv) {
                      "render N times (1 warm-up + N-1 timed), report the median frame time")
         ->check(CLI::Range(1, 100000));
     render->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
+    add_knob_options(render, ra.knobs);
 
     CLI::App* info =
         app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");

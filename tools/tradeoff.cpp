@@ -76,7 +76,10 @@ std::vector<Config> standard_configs() {
         make("subpixel 4", [](Config& c) { c.quality.raster.subpixel_bits = 4; }),
         make("subpixel 12", [](Config& c) { c.quality.raster.subpixel_bits = 12; }),
         make("subpixel 16", [](Config& c) { c.quality.raster.subpixel_bits = 16; }),
+        make("float edges", [](Config& c) { c.quality.raster.float_edges = true; }),
         make("affine", [](Config& c) { c.quality.raster.affine = true; }),
+        make("double", [](Config& c) { c.quality.arithmetic = programs::Arithmetic::float64; }),
+        make("fast rsqrt", [](Config& c) { c.quality.arithmetic = programs::Arithmetic::fast_rsqrt; }),
         make("WIT float", [](Config& c) { c.quality.normal_matrix = NormalMatrix::inverse_transpose_float; }),
         make("cofactor", [](Config& c) { c.quality.normal_matrix = NormalMatrix::cofactor_sign; }),
         make("World (wrong)", [](Config& c) { c.quality.normal_matrix = NormalMatrix::world; }),
@@ -111,19 +114,20 @@ std::vector<Config> select(const std::string& names) {
 Config reference(Shading shading, int width, int height) {
     Config c;
     c.name = shading == Shading::per_pixel ? "reference (per-pixel)" : "reference (per-vertex)";
-    c.quality.samples = 16;
+    c.quality.samples = 64;  // n-rooks: unlike any pattern it judges (render.cpp)
     c.quality.pattern = scenes::SamplePattern::rotated;
+    c.quality.arithmetic = programs::Arithmetic::float64;
     // 16 subpixel bits limit the image to 4096 px a side (fixed_point.hpp); 12 above.
     c.quality.raster.subpixel_bits = std::max(width, height) <= 4096 ? 16 : 12;
     c.quality.shading = shading;
     return c;
 }
 
-Errors compare(const RenderTarget& a, const RenderTarget& b) {
+Errors compare(const RenderTarget& a, const RenderTarget& b, float threshold) {
     const OIIO::ImageBuf A = as_imagebuf(a), B = as_imagebuf(b);
     OIIO::ROI rgb = A.roi();
     rgb.chbegin = 0, rgb.chend = 3;
-    const auto r = OIIO::ImageBufAlgo::compare(A, B, 1.0f / 255, 1.0f / 255, rgb);
+    const auto r = OIIO::ImageBufAlgo::compare(A, B, threshold, threshold, rgb);
     return {r.maxerror, r.rms_error, r.PSNR, long(r.nfail)};
 }
 
@@ -147,22 +151,23 @@ Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const s
         if (progress) progress(i + 2, steps);
         const auto [img, ms] = render_timed(scene, base, configs[i], runs);
         const RenderTarget& ref = configs[i].quality.shading == Shading::per_pixel ? ref_pixel : ref_vertex;
-        s.rows.push_back({configs[i], ms, compare(img, ref), compare(img, *lesson).pixels_over_1_255});
+        s.rows.push_back({configs[i], ms, compare(img, ref), compare(img, *lesson, 0.0f)});
     }
     return s;
 }
 
 std::string markdown(const Study& s) {
     std::ostringstream o;
-    o << "| configuration | ms (median) | max abs | RMSE | PSNR dB | px > 1/255 | px changed vs default |\n"
-      << "|---|---:|---:|---:|---:|---:|---:|\n";
+    o << "| configuration | ms (median) | max abs | RMSE | PSNR dB | px > 1/255 | px changed vs default | "
+         "max change |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const Row& r : s.rows)
         o << "| " << r.config.name << " | " << fixed(r.median_ms, 2) << " | " << sci(r.error.max_abs) << " | "
           << sci(r.error.rmse) << " | " << psnr_text(r.error.psnr) << " | " << r.error.pixels_over_1_255
-          << " | " << r.changed_vs_default << " |\n";
+          << " | " << r.vs_default.pixels_over_1_255 << " | " << sci(r.vs_default.max_abs) << " |\n";
     o << "\nImplementation error: each configuration against the reference of its shading model "
-         "(16 rotated samples, "
-      << "16 subpixel bits, g_WIT in double, float colour; per-vertex or per-pixel).\n"
+         "(vertex stage and g_WIT in double, 64 n-rooks samples, "
+      << "16 subpixel bits, float colour; per-vertex or per-pixel).\n"
       << "Model error (per-vertex reference against per-pixel reference): max abs "
       << sci(s.model_error.max_abs) << ", RMSE " << sci(s.model_error.rmse) << ", PSNR "
       << psnr_text(s.model_error.psnr) << " dB, " << s.model_error.pixels_over_1_255
@@ -174,7 +179,7 @@ std::string csv(const Study& s) {
     std::ostringstream o;
     o << "configuration,subpixel_bits,affine,normal_matrix,samples,pattern,shading,reversed_z,color,median_"
          "ms,"
-         "max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default\n";
+         "max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default,max_change_vs_default\n";
     for (const Row& r : s.rows) {
         const scenes::Quality& q = r.config.quality;
         o << '"' << r.config.name << "\"," << q.raster.subpixel_bits << ',' << (q.raster.affine ? 1 : 0)
@@ -184,7 +189,7 @@ std::string csv(const Study& s) {
           << ',' << (r.config.color == ColorFormat::rgba8 ? "rgba8" : "rgba32f") << ',' << r.median_ms << ','
           << r.error.max_abs << ',' << r.error.rmse << ','
           << (std::isinf(r.error.psnr) ? 999.0 : r.error.psnr) << ',' << r.error.pixels_over_1_255 << ','
-          << r.changed_vs_default << '\n';
+          << r.vs_default.pixels_over_1_255 << ',' << r.vs_default.max_abs << '\n';
     }
     o << "\"model error (per-vertex vs per-pixel reference)\",,,,,,,,,," << s.model_error.max_abs << ','
       << s.model_error.rmse << ',' << s.model_error.psnr << ',' << s.model_error.pixels_over_1_255 << '\n';

@@ -7,9 +7,10 @@
 //     per-pixel reference): what precision and sampling cost;
 //   - model error: Gouraud (per-vertex) against the same program per pixel, both at reference
 //     precision: what per-vertex lighting itself costs, which only finer tessellation reduces.
-// The reference is the closest softvs gets to the exact image of the scene's model: 16 rotated-grid
-// samples per pixel, 16 subpixel bits (12 above 4096 px), per-pixel evaluation, g_WIT in double,
-// float colour. (The vertex stage itself runs in float: a double vertex stage is not built yet.)
+// The reference is the closest softvs gets to the exact image of the scene's model: the vertex
+// stage in double, g_WIT in double, 64 samples per pixel (8 x 8 n-rooks, a pattern none of the
+// judged configurations uses), 16 subpixel bits (12 above 4096 px), float colour; per-pixel
+// evaluation (or per-vertex, to judge per-vertex configurations).
 // Error figures come from OpenImageIO's ImageBufAlgo::compare, on RGB.
 #pragma once
 
@@ -40,13 +41,14 @@ struct Errors {
     double max_abs = 0, rmse = 0, psnr = 0;
     long pixels_over_1_255 = 0;  // pixels with some RGB channel off by more than 1/255
 };
-Errors compare(const RenderTarget& a, const RenderTarget& b);  // both float RGBA, same size
+// Both float RGBA, same size; pixels_over_1_255 counts pixels off by more than `threshold`.
+Errors compare(const RenderTarget& a, const RenderTarget& b, float threshold = 1.0f / 255);
 
 struct Row {
     Config config;
-    double median_ms = 0;         // of `runs` timed frames after a warm-up
-    Errors error;                 // implementation error, against the reference of the same shading model
-    long changed_vs_default = 0;  // pixels off by more than 1/255 from the default configuration
+    double median_ms = 0;  // of `runs` timed frames after a warm-up
+    Errors error;          // implementation error, against the reference of the same shading model
+    Errors vs_default;     // against the default configuration: what the knob changes (pixels: any change)
 };
 
 struct Study {

@@ -9,7 +9,11 @@
 namespace softvs::programs {
 using namespace softvs::hlsl;
 
-struct AmbientEmissive {
+// A is the vertex stage's arithmetic (a precision knob): hlsl::Float as in D3D9, hlsl::Double, or
+// hlsl::FastRsqrt; SOFTVS_ARITHMETIC names float3, float4x4, ... and `real` (the scalar) in it.
+template <typename A = hlsl::Float>
+struct AmbientEmissiveOf {
+    SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "ambient_emissive";
     static constexpr const char* summary = "emissive + ambient only: flat colour, no normal read";
 
@@ -32,5 +36,7 @@ struct AmbientEmissive {
         return out;
     }
 };
+
+using AmbientEmissive = AmbientEmissiveOf<>;  // the lesson's: float
 
 }  // namespace softvs::programs

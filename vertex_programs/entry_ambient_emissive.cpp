@@ -2,5 +2,5 @@
 #include "registry_entry.hpp"
 
 namespace softvs::programs {
-ProgramEntry ambient_emissive_entry() { return entry<AmbientEmissive>(); }
+ProgramEntry ambient_emissive_entry() { return entry<AmbientEmissiveOf>(); }
 }  // namespace softvs::programs

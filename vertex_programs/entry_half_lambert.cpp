@@ -2,5 +2,5 @@
 #include "registry_entry.hpp"
 
 namespace softvs::programs {
-ProgramEntry half_lambert_entry() { return entry<HalfLambert>(); }
+ProgramEntry half_lambert_entry() { return entry<HalfLambertOf>(); }
 }  // namespace softvs::programs

@@ -2,5 +2,5 @@
 #include "registry_entry.hpp"
 
 namespace softvs::programs {
-ProgramEntry lambert_wit_entry() { return entry<LambertWit>(); }
+ProgramEntry lambert_wit_entry() { return entry<LambertWitOf>(); }
 }  // namespace softvs::programs

@@ -2,5 +2,5 @@
 #include "registry_entry.hpp"
 
 namespace softvs::programs {
-ProgramEntry lambert_world_entry() { return entry<LambertWorld>(); }
+ProgramEntry lambert_world_entry() { return entry<LambertWorldOf>(); }
 }  // namespace softvs::programs

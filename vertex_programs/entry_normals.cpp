@@ -2,5 +2,5 @@
 #include "registry_entry.hpp"
 
 namespace softvs::programs {
-ProgramEntry normals_entry() { return entry<Normals>(); }
+ProgramEntry normals_entry() { return entry<NormalsOf>(); }
 }  // namespace softvs::programs

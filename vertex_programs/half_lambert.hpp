@@ -13,7 +13,11 @@
 namespace softvs::programs {
 using namespace softvs::hlsl;
 
-struct HalfLambert {
+// A is the vertex stage's arithmetic (a precision knob): hlsl::Float as in D3D9, hlsl::Double, or
+// hlsl::FastRsqrt; SOFTVS_ARITHMETIC names float3, float4x4, ... and `real` (the scalar) in it.
+template <typename A = hlsl::Float>
+struct HalfLambertOf {
+    SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "half_lambert";
     static constexpr const char* summary = "Half-Lambert (N.L * 0.5 + 0.5)^2, normal by g_WIT";
 
@@ -35,7 +39,7 @@ struct HalfLambert {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
         float3 N = normalize(mul(in.NORMAL, float3x3(g.g_WIT)));
-        float d = dot(N, -g.g_LightDir);  // the cosine, unclamped
+        real d = dot(N, -g.g_LightDir);  // the cosine, unclamped
         d = d * 0.5f;
         d = d + 0.5f;
         d = d * d;
@@ -44,5 +48,7 @@ struct HalfLambert {
         return out;
     }
 };
+
+using HalfLambert = HalfLambertOf<>;  // the lesson's: float
 
 }  // namespace softvs::programs

@@ -10,7 +10,11 @@
 namespace softvs::programs {
 using namespace softvs::hlsl;
 
-struct LambertWorld {
+// A is the vertex stage's arithmetic (a precision knob): hlsl::Float as in D3D9, hlsl::Double, or
+// hlsl::FastRsqrt; SOFTVS_ARITHMETIC names float3, float4x4, ... and `real` (the scalar) in it.
+template <typename A = hlsl::Float>
+struct LambertWorldOf {
+    SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "lambert_world";
     static constexpr const char* summary =
         "Lambert, normal by the world matrix (wrong under non-uniform scale)";
@@ -33,11 +37,13 @@ struct LambertWorld {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
         float3 N = normalize(mul(in.NORMAL, float3x3(g.g_World)));
-        float diffuse = max(0.0f, dot(N, -g.g_LightDir));
+        real diffuse = max(0, dot(N, -g.g_LightDir));
         out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient +
                               g.g_LightDiffuse * g.g_MatDiffuse * diffuse);
         return out;
     }
 };
+
+using LambertWorld = LambertWorldOf<>;  // the lesson's: float
 
 }  // namespace softvs::programs

@@ -10,7 +10,11 @@
 namespace softvs::programs {
 using namespace softvs::hlsl;
 
-struct Normals {
+// A is the vertex stage's arithmetic (a precision knob): hlsl::Float as in D3D9, hlsl::Double, or
+// hlsl::FastRsqrt; SOFTVS_ARITHMETIC names float3, float4x4, ... and `real` (the scalar) in it.
+template <typename A = hlsl::Float>
+struct NormalsOf {
+    SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "normals";
     static constexpr const char* summary = "world normal (by g_WIT) as colour: N * 0.5 + 0.5";
 
@@ -34,5 +38,7 @@ struct Normals {
         return out;
     }
 };
+
+using Normals = NormalsOf<>;  // the lesson's: float
 
 }  // namespace softvs::programs

@@ -20,20 +20,20 @@ struct PerPixel {
     static constexpr const char* name = P::name;
     using In = typename P::In;
     using Globals = typename P::Globals;
-    // Interpolated as a block of floats: In must be floats only (it may derive from another In).
-    static_assert(std::is_trivially_copyable_v<In> && alignof(In) == alignof(float) && sizeof(In) % sizeof(float) == 0,
-                  "per-pixel evaluation interpolates the inputs, which must be floats");
+    // Interpolated as a block of floats (In rounded to float, for a program in double arithmetic:
+    // the interpolators are float).
+    using Inputs = SignatureLayout<In>;
     struct Out {
         hlsl::float4 SV_Position;
-        std::array<float, sizeof(In) / sizeof(float)> INPUTS;  // P's In, interpolated
+        std::array<float, Inputs::floats> INPUTS;  // P's In, interpolated
     };
 
     Out operator()(const In& in, const Globals& g) const {
-        return {P{}(in, g).SV_Position, std::bit_cast<decltype(Out::INPUTS)>(in)};
+        return {hlsl::float4(P{}(in, g).SV_Position), Inputs::to_floats(in)};
     }
     // The pixel stage: P on the interpolated inputs.
     hlsl::float4 pixel(const Out& frag, const Globals& g) const {
-        return P{}(std::bit_cast<In>(frag.INPUTS), g).COLOR0;
+        return hlsl::float4(P{}(Inputs::from_floats(frag.INPUTS), g).COLOR0);
     }
 };
 

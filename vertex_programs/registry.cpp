@@ -11,7 +11,8 @@ ProgramEntry normals_entry();
 
 const std::vector<ProgramEntry>& all() {
     static const std::vector<ProgramEntry> list = {ambient_emissive_entry(), lambert_world_entry(),
-                                                   lambert_wit_entry(), half_lambert_entry(), normals_entry()};
+                                                   lambert_wit_entry(), half_lambert_entry(),
+                                                   normals_entry()};
     return list;
 }
 

@@ -30,27 +30,54 @@ std::vector<std::string> describe_outputs() {
     return d;
 }
 
-// Meshes with vertex colours run through WithVertexColor<P>, compiled for the default raster
-// configuration only (the precision knobs are studied on the lesson's programs as written).
-template <VertexProgram P>
+// One draw of program P (already in its arithmetic), Gouraud or per pixel, with the raster
+// configurations kConfigs compiled in besides the default.
+template <VertexProgram P, const auto& kConfigs>
+void add_draw(Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r, Shading shading) {
+    const auto globals = make_globals<typename P::Globals>(s);
+    if (shading == Shading::per_pixel)
+        frame.draw<PerPixel<P>, kConfigs>(PerPixel<P>{}, globals, m, r);
+    else
+        frame.draw<P, kConfigs>(P{}, globals, m, r);
+}
+
+// The entry of a program template POf<A> (A: hlsl::Float, Double or FastRsqrt). What is compiled:
+//   float (the lesson's):  every raster configuration, per vertex and per pixel, and vertex colours
+//                          through WithVertexColor<P> (default configuration only: the precision
+//                          knobs are studied on the lesson's programs as written);
+//   double:                the default and the reference's configurations, per vertex and per pixel;
+//   fast rsqrt:            the default configuration, per vertex and per pixel.
+template <template <typename> typename POf>
 ProgramEntry entry() {
+    using P = POf<hlsl::Float>;
     return {P::name,
             P::summary,
             declared_inputs<typename P::In>(),
             declared_globals<typename P::Globals>(),
             describe_outputs<typename P::Out>(),
-            [](Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r, Shading shading) {
-                const auto globals = make_globals<typename P::Globals>(s);
+            [](Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r, Shading shading,
+               Arithmetic arithmetic) {
                 constexpr bool reads_color = requires(typename P::In in) { in.COLOR0; };
-                const bool vertex_colors = !reads_color && !m.colors.empty();
-                if (vertex_colors && shading == Shading::per_pixel)
-                    throw std::invalid_argument("per-pixel shading of vertex-coloured meshes is not compiled in");
-                if (vertex_colors)
-                    frame.draw<WithVertexColor<P>, false>(WithVertexColor<P>{}, globals, m, r);
-                else if (shading == Shading::per_pixel)
-                    frame.draw(PerPixel<P>{}, globals, m, r);
-                else
-                    frame.draw(P{}, globals, m, r);
+                if (!reads_color && !m.colors.empty()) {
+                    if (shading == Shading::per_pixel || arithmetic != Arithmetic::float32)
+                        throw std::invalid_argument(
+                            "vertex-coloured meshes are compiled for per-vertex shading in float arithmetic "
+                            "only");
+                    frame.draw<WithVertexColor<P>, kDefaultRasterOnly>(
+                        WithVertexColor<P>{}, make_globals<typename P::Globals>(s), m, r);
+                    return;
+                }
+                switch (arithmetic) {
+                    case Arithmetic::float32:
+                        add_draw<P, kRasterConfigs>(frame, s, m, r, shading);
+                        break;
+                    case Arithmetic::float64:
+                        add_draw<POf<hlsl::Double>, kReferenceRasterConfigs>(frame, s, m, r, shading);
+                        break;
+                    case Arithmetic::fast_rsqrt:
+                        add_draw<POf<hlsl::FastRsqrt>, kDefaultRasterOnly>(frame, s, m, r, shading);
+                        break;
+                }
             }};
 }
 

@@ -83,7 +83,7 @@ GuardBand guard_band(int width, int height) {
 }
 SetupResult setup(const Vertex& a, const Vertex& b, const Vertex& c, const Viewport& vp, CullMode cull,
                   Triangle& t) {
-    return setup_triangle<Grid>(a, b, c, vp, cull, t);
+    return setup_triangle<kConfig>(a, b, c, vp, cull, t);
 }
 template <DepthTest kDepth>
 void raster_all(const std::vector<Triangle>& triangles, RenderTarget& target, PipelineStats& stats) {
