@@ -23,6 +23,7 @@ softvs_test(golden_test)
 softvs_test(llvmpipe_parity_test)
 softvs_test(gltf_test)
 softvs_test(cli_test)
+softvs_test(knobs_test)
 add_dependencies(cli_test softvs)
 
 # The JSON Schema of scene files against the shipped scenes and the bad-input corpus.

@@ -183,7 +183,73 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --threads 0", "--threads"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --program phong", "unknown program \"phong\""},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT.bmp", "unknown image extension"},
-        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --depth-out depth.png", "--depth-out"}));
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --depth-out depth.png", "--depth-out"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --samples 8", "--samples: 8 not in {1,4,16,64}"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --subpixel-bits 10", "--subpixel-bits"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --arithmetic half", "--arithmetic"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --normal-matrix inverse", "--normal-matrix"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --edges float --subpixel-bits 4",
+            "\"float edges, subpixel 4\" with --arithmetic float is not compiled in"},
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --arithmetic fast-rsqrt --interpolation affine",
+            "is not compiled in"}));
+
+// Every knob as a render option: each renders, and changes the image (or, for reversed-Z on a
+// scene without z-fighting, does not).
+TEST(Cli, EveryKnobRendersAndChangesWhatItShould) {
+    const fs::path base = out_file("cli_knob_default.exr");
+    ASSERT_EQ(softvs("render " + scene("lpbench_sphere.json") + " -o " + base.string() + " --size 160x120")
+                  .exit_code,
+              0);
+    const Image ref = read_image(base);
+    const std::pair<const char*, bool> knobs[] = {
+        {"--arithmetic double", true},    {"--arithmetic fast-rsqrt", true},
+        {"--normal-matrix world", true},  {"--normal-matrix wit-float", true},
+        {"--subpixel-bits 4", true},      {"--edges float", true},
+        {"--interpolation affine", true}, {"--samples 4 --sample-pattern rotated", true},
+        {"--shading pixel", true},        {"--depth reversed", false},
+        {"--color-buffer rgba8", true},   {"--arithmetic double --subpixel-bits 16 --shading pixel", true}};
+    for (const auto& [flags, changes] : knobs) {
+        const fs::path out = out_file("cli_knob.exr");
+        const CliRun r = softvs("render " + scene("lpbench_sphere.json") + " -o " + out.string() +
+                                " --size 160x120 " + flags);
+        ASSERT_EQ(r.exit_code, 0) << flags << ": " << r.err;
+        const Image img = read_image(out);
+        ASSERT_EQ(img.pixels.size(), ref.pixels.size());
+        long differing = 0;
+        for (std::size_t i = 0; i < img.pixels.size(); ++i) differing += img.pixels[i] != ref.pixels[i];
+        EXPECT_EQ(differing > 0, changes) << flags << ": " << differing << " values differ";
+    }
+}
+
+// The trade-off study end to end: the table on stdout, the CSV, Markdown and plot in --out.
+TEST(Cli, TradeoffWritesTableCsvAndPlot) {
+    const fs::path dir = output_dir() / "cli_tradeoff";
+    fs::remove_all(dir);
+    const CliRun r =
+        softvs("tradeoff " + scene("lpbench_sphere.json") +
+               " --size 160x120 --runs 1 --knobs default,affine,World\\ \\(wrong\\) --tessellation 8x4,32x16"
+               " --out " +
+               dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("| default |"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("| World (wrong) |"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("| 32x16 | 960 |"), std::string::npos) << r.out;
+    for (const char* f : {"tradeoff.csv", "tradeoff.md", "tradeoff.png", "tessellation.md"})
+        EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
+    std::ifstream csv(dir / "tradeoff.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    int rows = 0;
+    while (std::getline(csv, line)) rows += !line.empty();
+    EXPECT_EQ(rows, 4);  // three configurations and the model error
+    const Image plot = read_image(dir / "tradeoff.png");
+    EXPECT_GT(plot.width, 400);
+    // Unknown configuration names are refused, with the known ones listed.
+    const CliRun bad = softvs("tradeoff " + scene("lpbench_sphere.json") + " --knobs default,bilinear");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("unknown configuration \"bilinear\"; known: default,"), std::string::npos)
+        << bad.err;
+}
 
 TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
     const CliRun r = softvs("info " + scene("lpbench_sphere.json"));
