@@ -76,17 +76,18 @@ const hlsl::double4x4 kReverseZ =
 
 namespace {
 // The box filter: the mean of the samples, into the output's format; depth from the last sample.
-void resolve_box(const std::vector<float>& sum, float count, const RenderTarget& last, RenderTarget& out) {
+// The sum is kept in double: up to 64 float samples add exactly (24 + 6 bits < 53), so a pixel whose
+// samples all agree resolves to exactly that value, and the mean is rounded to float once.
+void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out) {
     const int w = out.width();
-    const float inv = 1.0f / count;
     for (int y = 0; y < out.height(); ++y) {
-        const float* src = sum.data() + std::size_t(y) * w * 4;
+        const double* src = sum.data() + std::size_t(y) * w * 4;
         if (out.format() == ColorFormat::rgba32f) {
             float* dst = out.color_f32_row(y);
-            for (int i = 0; i < w * 4; ++i) dst[i] = src[i] * inv;
+            for (int i = 0; i < w * 4; ++i) dst[i] = float(src[i] / count);
         } else {
             std::uint8_t* dst = out.color_u8_row(y);
-            for (int i = 0; i < w * 4; ++i) dst[i] = to_unorm8(src[i] * inv);
+            for (int i = 0; i < w * 4; ++i) dst[i] = to_unorm8(float(src[i] / count));
         }
     }
     std::copy(last.depth().begin(), last.depth().end(), out.depth_row(0));
@@ -133,11 +134,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         sample_target.emplace(width, height, ColorFormat::rgba32f);
     RenderTarget& drawn = sample_target ? *sample_target : result.target;
     Frame frame(drawn, pool);  // all objects are rasterized together, band by band
-    std::vector<float> sum;
+    std::vector<double> sum;
     for (int n = 0; n < std::max(1, options.frames); ++n) {
         const auto t0 = std::chrono::steady_clock::now();
         result.stats = {};
-        if (sample_target) sum.assign(drawn.color_f32().size(), 0.0f);
+        if (sample_target) sum.assign(drawn.color_f32().size(), 0.0);
         for (const auto& [dx, dy] : samples) {
             clear(drawn, hlsl::float4(scene.background), clear_depth, pool);
             for (Draw& d : draws) {
@@ -148,7 +149,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
             if (sample_target)
                 for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += drawn.color_f32()[i];
         }
-        if (sample_target) resolve_box(sum, float(samples.size()), *sample_target, result.target);
+        if (sample_target) resolve_box(sum, int(samples.size()), *sample_target, result.target);
         result.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }

@@ -227,6 +227,27 @@ TEST(Supersampling, SixteenSamplesSmoothTheSilhouetteOnly) {
     EXPECT_GT(fractional, 200);  // the silhouette is ~1500 px long
 }
 
+// Where every sample agrees, the box filter gives exactly that value: the sum of the samples is kept
+// in double (64 floats add exactly). A float sum did not: 16 x 0.3f summed in float is not 16 x 0.3f.
+TEST(Supersampling, AgreeingSamplesResolveExactly) {
+    const scenes::Scene scene = scenes::parse_scene(R"({
+      "image": { "width": 32, "height": 32, "background": [0.3, 0.7, 0.1, 1] },
+      "camera": { "eye": [0, 0, -4], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_degrees": 60,
+                  "near": 0.1, "far": 100, "handedness": "right" },
+      "objects": [ { "mesh": { "type": "cube" }, "program": "ambient_emissive",
+                     "material": { "ambient": [0.3, 0.3, 0.3] } } ] })",
+                                                    "bg.json");
+    const RenderTarget one = render_with(scene, {}, "");
+    for (int n : {4, 16, 64}) {
+        scenes::Quality q;
+        q.samples = n;
+        const RenderTarget many = render_with(scene, q, "");
+        for (auto [x, y] : {std::pair{0, 0}, {31, 31}, {16, 16}})  // background, background, the cube
+            for (int ch = 0; ch < 4; ++ch)
+                EXPECT_EQ(many.pixel(x, y)[ch], one.pixel(x, y)[ch]) << n << " samples";
+    }
+}
+
 TEST(NormalMatrix, EachMethodGivesWhatItClaims) {
     // A rotated, non-uniformly scaled, translated world: (A^-1)^T is not A.
     const double4x4 world =

@@ -20,6 +20,8 @@
 //                     items = pixels, bytes = 8 per pixel (4 colour + 4 depth)
 //   BM_Write          write_color of a 640x480 RGBA8 frame to a PNG in /tmp; includes OpenImageIO's
 //                     PNG (zlib) compression and the atomic rename.                 items = pixels
+//   BM_Frame_Specialised, BM_Frame_KnobsCompiledIn, BM_Frame_Generic: what modelling only what the
+//                     scene requires is worth (see the comment above them, at the end).
 //   BM_FrameEndToEnd  the whole lpbench sphere frame through Frame: clear, draw, finish, at 640x480
 //                     and 1920x1080 with ThreadPool(1) and ThreadPool(2); wall-clock time.
 //                     items = triangles submitted; "fragments" = fragments written/s
@@ -386,6 +388,91 @@ BENCHMARK(BM_FrameEndToEnd)
     ->ArgsProduct({{1920}, {1080}, {1, 2}})
     ->UseRealTime()  // the pool's second thread is not in the main thread's CPU time
     ->Unit(benchmark::kMicrosecond);
+
+// ---- what modelling only what a scene requires buys ------------------------------------------------
+//
+// softvs fills only the globals a program declares, fetches only the streams it reads, interpolates
+// only the outputs it writes, and compiles each raster knob as a template argument. These three
+// frames of the lpbench sphere (640x480, one thread) measure what that is worth:
+//   BM_Frame_Specialised     LambertWit, the default raster configuration only compiled in;
+//   BM_Frame_KnobsCompiledIn LambertWit with every RasterConfig compiled in (kRasterConfigs) and
+//                            chosen per draw: the same default path, so the same time is expected;
+//   BM_Frame_Generic         Generic<LambertWit>: what a one-size-fits-all engine does, D3D9-style:
+//                            every stream fetched (position, normal, colour, texcoord), every global
+//                            filled (g_WIT's inverse included), and a fixed output block of six float4
+//                            registers (oD0, oD1, oT0..oT3) interpolated at every pixel.
+template <VertexProgram P>
+struct Generic {
+    static constexpr const char* name = "generic";
+    struct In {
+        hlsl::float4 POSITION;
+        hlsl::float3 NORMAL;
+        hlsl::float4 COLOR0;
+        hlsl::float2 TEXCOORD0;
+    };
+    struct Globals {
+        hlsl::float4x4 g_World, g_View, g_Proj, g_WorldView, g_ViewProj, g_WVP, g_WIT;
+        hlsl::float3 g_LightDir;
+        hlsl::float4 g_LightDiffuse, g_LightAmbient, g_MatDiffuse, g_MatAmbient, g_MatEmissive;
+        hlsl::float3 g_EyePos;
+    };
+    struct Out {
+        hlsl::float4 SV_Position;
+        hlsl::float4 COLOR0, COLOR1, TEXCOORD0, TEXCOORD1, TEXCOORD2, TEXCOORD3;
+    };
+    Out operator()(const In& in, const Globals& g) const {
+        typename P::In pin;
+        pin.POSITION = in.POSITION;
+        pin.NORMAL = in.NORMAL;
+        typename P::Globals pg = make_globals<typename P::Globals>({});
+        pg.g_WVP = g.g_WVP, pg.g_WIT = g.g_WIT, pg.g_LightDir = g.g_LightDir;
+        pg.g_LightDiffuse = g.g_LightDiffuse, pg.g_LightAmbient = g.g_LightAmbient;
+        pg.g_MatDiffuse = g.g_MatDiffuse, pg.g_MatAmbient = g.g_MatAmbient,
+        pg.g_MatEmissive = g.g_MatEmissive;
+        const typename P::Out o = P{}(pin, pg);
+        const hlsl::float4 t(in.TEXCOORD0, 0, 1);
+        return {o.SV_Position, o.COLOR0, in.COLOR0, t, t, t, t};  // the unused registers still written
+    }
+};
+
+template <typename Draw>
+void frame_benchmark(benchmark::State& state, const Draw& draw_once) {
+    Mesh mesh = scenes::make_uv_sphere(64, 32);
+    mesh.colors.assign(mesh.vertex_count(), hlsl::float4(1));
+    mesh.texcoords.assign(mesh.vertex_count(), hlsl::float2(0.5f));
+    const ObjectState s = lpbench_state(kWidth, kHeight);
+    RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
+    ThreadPool pool(1);
+    Frame frame(target, pool);
+    RasterState raster;
+    raster.cull = kCull;
+    for (auto _ : state) {
+        clear(target, kBackground, 1.0f, pool);
+        draw_once(frame, s, mesh, raster);
+        benchmark::DoNotOptimize(frame.finish());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangle_count()));
+}
+void BM_Frame_Specialised(benchmark::State& state) {
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
+        f.draw<Program, kDefaultRasterOnly>(Program{}, make_globals<Program::Globals>(s), m, r);
+    });
+}
+void BM_Frame_KnobsCompiledIn(benchmark::State& state) {
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
+        f.draw<Program, kRasterConfigs>(Program{}, make_globals<Program::Globals>(s), m, r);
+    });
+}
+void BM_Frame_Generic(benchmark::State& state) {
+    using G = Generic<Program>;
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
+        f.draw<G, kDefaultRasterOnly>(G{}, make_globals<G::Globals>(s), m, r);
+    });
+}
+BENCHMARK(BM_Frame_Specialised)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Frame_KnobsCompiledIn)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Frame_Generic)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
