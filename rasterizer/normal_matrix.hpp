@@ -33,8 +33,28 @@ enum class NormalMatrix {
     world,                     // the lesson's mistake: A itself (right only for rotation x uniform scale)
 };
 
+// A normal matrix scaled by a power of two so that its largest entry is in [1, 2) (the identity stays
+// the identity). The program
+// normalises after the transform, so a uniform factor changes nothing but the range: scaling by 2^k
+// is exact, and mul(n, M) then normalize(.) gives bit for bit the same direction as before *unless*
+// the float computation over- or underflowed. Without it, g_WIT of a world scaled by 1e20 has entries
+// 1e-20, |n g_WIT|^2 = 1e-40 is subnormal, FTZ makes it 0 and normalize returns Inf (a white sphere);
+// scaled by 1e-20 the square overflows to Inf and the normal becomes 0 (no diffuse light); a near-
+// singular world (det 1e-30) fails the same way. Scale-free, g_WIT lights every uniform scale the
+// same (tests/extremes_test.cpp).
+inline hlsl::double3x3 scale_free(const hlsl::double3x3& m) {
+    double largest = 0;
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) largest = std::max(largest, std::fabs(m[c][r]));
+    if (!(largest > 0) || !std::isfinite(largest)) return m;  // zero or non-finite: left as it is
+    int e = 0;
+    std::frexp(largest, &e);  // largest = f * 2^e with f in [0.5, 1)
+    return m * std::ldexp(1.0, 1 - e);
+}
+
 // The world inverse-transpose as a 4x4 whose upper 3x3 is (A^-1)^T and whose last row and column are
-// those of the identity (a normal has w = 0, so they never matter).
+// those of the identity (a normal has w = 0, so they never matter). The exact matrix: normal_matrix()
+// below makes it scale-free before it becomes g_WIT.
 inline hlsl::double4x4 world_inverse_transpose(const hlsl::double4x4& world) {
     const hlsl::double3x3 a(world);
     const hlsl::double3x3 cof = cofactor(a);
@@ -52,7 +72,8 @@ inline hlsl::double4x4 world_inverse_transpose(const hlsl::double4x4& world) {
 namespace softvs {
 
 // g_WIT by the chosen method (the shader normalises after the transform, so a uniform factor such
-// as |det| does not matter; the sign does).
+// as |det| does not matter; the sign does). The two methods computed in double are made scale-free;
+// inverse_transpose_float and world are left as a float-only engine would have them (knobs).
 inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix method) {
     const hlsl::double3x3 a(world);
     switch (method) {
@@ -63,12 +84,12 @@ inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix 
         case NormalMatrix::cofactor_sign: {
             const hlsl::double3x3 cof = cofactor(a);
             const double det = glm::dot(a[0], cof[0]);
-            return hlsl::double4x4(cof * (det < 0 ? -1.0 : 1.0));
+            return hlsl::double4x4(scale_free(cof * (det < 0 ? -1.0 : 1.0)));
         }
         case NormalMatrix::world:
             return hlsl::double4x4(a);
         default:
-            return world_inverse_transpose(world);
+            return hlsl::double4x4(scale_free(hlsl::double3x3(world_inverse_transpose(world))));
     }
 }
 

@@ -164,19 +164,22 @@ std::shared_ptr<const Mesh> read_mesh(const Node& n) {
     if (type == "torus") {
         n.allow_only({"type", "segments", "major_radius", "minor_radius"});
         const auto [u, v] = segments(64, 32, 3);
-        const double R =
-            n.has("major_radius") ? n.at("major_radius").number_in(1e-30, 1e30, "a radius > 0") : 1.0;
-        const double r =
-            n.has("minor_radius") ? n.at("minor_radius").number_in(1e-30, 1e30, "a radius > 0") : 0.35;
+        const double R = n.has("major_radius")
+                             ? n.at("major_radius").number_in(1e-30, 1e30, "a radius from 1e-30 to 1e30")
+                             : 1.0;
+        const double r = n.has("minor_radius")
+                             ? n.at("minor_radius").number_in(1e-30, 1e30, "a radius from 1e-30 to 1e30")
+                             : 0.35;
         return std::make_shared<Mesh>(make_torus(u, v, R, r));
     }
     if (type == "cube") {
         n.allow_only({"type", "size"});
-        return std::make_shared<Mesh>(
-            make_cube(n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size > 0") : 1.0));
+        return std::make_shared<Mesh>(make_cube(
+            n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size from 1e-30 to 1e30") : 1.0));
     }
     n.allow_only({"type", "size", "segments"});
-    const double size = n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size > 0") : 1.0;
+    const double size =
+        n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size from 1e-30 to 1e30") : 1.0;
     const int k = n.has("segments") ? n.at("segments").integer(1, 1 << 12) : 1;
     return std::make_shared<Mesh>(make_plane(size, k));
 }
@@ -239,8 +242,8 @@ Camera read_camera(const Node& n, const std::string& default_name) {
     if (auto v = n.get("target")) target = v->vec3();
     if (auto v = n.get("up")) up = v->vec3();
     if (auto v = n.get("fov_y_degrees")) fov = v->number_in(1e-3, 179.999, "degrees in (0, 180)");
-    if (auto v = n.get("near")) z_near = v->number_in(1e-30, 1e30, "a distance > 0");
-    if (auto v = n.get("far")) z_far = v->number_in(1e-30, 1e30, "a distance > 0");
+    if (auto v = n.get("near")) z_near = v->number_in(1e-30, 1e30, "a distance from 1e-30 to 1e30");
+    if (auto v = n.get("far")) z_far = v->number_in(1e-30, 1e30, "a distance from 1e-30 to 1e30");
     if (auto v = n.get("handedness")) right_handed = v->one_of({"right", "left"}) == "right";
     if (!(z_far > z_near)) n.fail("\"far\" must be greater than \"near\"");
     const double3 view = target - eye;
@@ -307,11 +310,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         scene_has_light = true;
         light->allow_only({"direction", "diffuse", "ambient"});
         if (auto d = light->get("direction")) {
+            // Normalised after dividing by the largest component, so that neither the square of a
+            // 1e-200 nor that of a 1e200 component (both valid directions) leaves double's range.
             const double3 v = d->vec3();
-            const double len = std::sqrt(glm::dot(v, v));
-            if (!(len > 0) || !std::isfinite(len))
+            const double largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+            if (!(largest > 0) || !std::isfinite(largest))
                 d->fail("the light direction must have a non-zero, finite length");
-            s.light.direction = v / len;
+            s.light.direction = glm::normalize(v / largest);
         }
         if (auto c = light->get("diffuse")) s.light.diffuse = c->colour();
         if (auto c = light->get("ambient")) s.light.ambient = c->colour();

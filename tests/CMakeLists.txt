@@ -2,15 +2,17 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One gtest executable per area; every TEST becomes its own ctest test (gtest_discover_tests).
+# softvs_test(name [LABEL extra_label]): the executable's name is always a label too.
 function(softvs_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "" ${ARGN})
+  add_executable(${name} ${name}.cpp ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE softvs_scenes GTest::gtest_main ZLIB::ZLIB)
   target_compile_definitions(${name} PRIVATE
     SOFTVS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SOFTVS_SHARED_DIR="${SOFTVS_SHARED_DIR}"
     SOFTVS_BINARY="$<TARGET_FILE:softvs>"
     SOFTVS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name};${ARG_LABEL}")
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
@@ -24,6 +26,8 @@ softvs_test(llvmpipe_parity_test)
 softvs_test(gltf_test)
 softvs_test(cli_test)
 softvs_test(knobs_test)
+# The numerical extremes (issue #5): ctest -L extremes runs them all.
+softvs_test(extremes_test LABEL extremes)
 add_dependencies(cli_test softvs)
 
 # The JSON Schema of scene files against the shipped scenes and the bad-input corpus.

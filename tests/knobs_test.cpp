@@ -4,8 +4,8 @@
 #include <numbers>
 #include <set>
 
+#include "scene_util.hpp"
 #include "scenes/render.hpp"
-#include "test_util.hpp"
 #include "tools/tradeoff.hpp"
 
 namespace softvs::test {
@@ -176,34 +176,6 @@ TEST(Supersampling, HalfCoveredPixelResolvesToHalf) {
 
 scenes::Scene lpbench() { return scenes::load_scene(source_dir() / "scenes/lpbench_sphere.json"); }
 
-RenderTarget render_with(const scenes::Scene& scene, scenes::Quality q,
-                         const std::string& program = "lambert_wit",
-                         ColorFormat format = ColorFormat::rgba32f) {
-    scenes::RenderOptions o;
-    o.format = format;
-    o.quality = q;
-    o.program = program;
-    o.threads = 2;
-    return std::move(scenes::render(scene, o).target);
-}
-
-struct Diff {
-    double max_abs = 0;
-    long differing = 0;
-};
-Diff diff(const RenderTarget& a, const RenderTarget& b) {
-    Diff d;
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x) {
-            const float4 p = a.pixel(x, y), q = b.pixel(x, y);
-            double m = 0;
-            for (int c = 0; c < 3; ++c) m = std::max(m, double(std::fabs(p[c] - q[c])));
-            d.max_abs = std::max(d.max_abs, m);
-            d.differing += m > 0;
-        }
-    return d;
-}
-
 // Supersampling smooths the silhouette and leaves the inside alone.
 TEST(Supersampling, SixteenSamplesSmoothTheSilhouetteOnly) {
     const scenes::Scene scene = lpbench();
@@ -258,11 +230,14 @@ TEST(NormalMatrix, EachMethodGivesWhatItClaims) {
     const double3x3 w(normal_matrix(world, NormalMatrix::world));
     const double3x3 a(world);
     const double3x3 expected = glm::transpose(glm::inverse(a));
+    // The double methods are scale-free (largest entry in [1, 2), normal_matrix.hpp): here 2.5 is
+    // the largest entry of (A^-1)^T, so g_WIT is (A^-1)^T / 2.
+    const double det = glm::determinant(a);
     for (int c = 0; c < 3; ++c)
         for (int r = 0; r < 3; ++r) {
-            EXPECT_NEAR(wit[c][r], expected[c][r], 1e-12);
+            EXPECT_NEAR(wit[c][r], expected[c][r] / 2, 1e-12);
             EXPECT_NEAR(wit_f[c][r], expected[c][r], 1e-5 * 2.5);  // float: ~1 ulp of entries up to 2.5
-            EXPECT_NEAR(cof[c][r], expected[c][r] * glm::determinant(a), 1e-12);  // det > 0 here
+            EXPECT_NEAR(cof[c][r], scale_free(expected * det)[c][r], 1e-12);
             EXPECT_EQ(w[c][r], a[c][r]);
         }
     // Normals transformed by each: cofactor and inverse-transpose agree in direction; World does not.

@@ -323,14 +323,16 @@ TEST(Globals, LambertWitDeclaredGlobalsInListOrder) {
 
 // Why: make_globals must fill each declared global from the state, rounded to float, with the right value.
 TEST(Globals, MakeGlobalsFillsDeclaredValues) {
-    // g_WIT of scale (1, 0.4, 2) is diag(1, 2.5, 0.5), translation dropped; light and material are copied.
+    // g_WIT of scale (1, 0.4, 2) is diag(1, 2.5, 0.5), made scale-free (largest entry in [1, 2), an
+    // exact power-of-two factor: normal_matrix.hpp) to diag(0.5, 1.25, 0.25); translation dropped;
+    // light and material are copied.
     ObjectState s = material_state();
     s.world = mul(scaling(1, 0.4, 2), translation(5, 6, 7));
     s.light_dir = {0, -1, 0};
     const LambertWit::Globals g = make_globals<LambertWit::Globals>(s);
-    EXPECT_EQ(g.g_WIT[0], float4(1, 0, 0, 0));
-    EXPECT_EQ(g.g_WIT[1], float4(0, 2.5f, 0, 0));
-    EXPECT_EQ(g.g_WIT[2], float4(0, 0, 0.5f, 0));
+    EXPECT_EQ(g.g_WIT[0], float4(0.5f, 0, 0, 0));
+    EXPECT_EQ(g.g_WIT[1], float4(0, 1.25f, 0, 0));
+    EXPECT_EQ(g.g_WIT[2], float4(0, 0, 0.25f, 0));
     EXPECT_EQ(g.g_WIT[3], float4(0, 0, 0, 1));  // translation dropped
     EXPECT_EQ(g.g_WVP[3], float4(5, 6, 7, 1));  // view = proj = identity: WVP = World
     EXPECT_EQ(g.g_LightDir, float3(0, -1, 0));
