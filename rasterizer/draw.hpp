@@ -156,8 +156,10 @@ class Frame {
     // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
     // program cannot read or whose indices are out of range; nothing of that draw is kept then.
     // kConfigs lists the RasterConfigs compiled for P besides the default (raster_config.hpp);
-    // kDefaultRasterOnly compiles just the default (less code, faster builds).
-    template <VertexProgram P, const auto& kConfigs = kRasterConfigs>
+    // kDefaultRasterOnly compiles just the default (less code, faster builds). kAllStates = false
+    // compiles the default configuration only for what scenes draw (Blend::replace, LESS or GREATER)
+    // instead of every depth test and blend (which the rasterization tests use).
+    template <VertexProgram P, const auto& kConfigs = kRasterConfigs, bool kAllStates = true>
     void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
               const RasterState& state) {
         using Out = typename P::Out;
@@ -198,11 +200,22 @@ class Frame {
             }
         };
         if (state.config == kDefaultRaster) {
-            if (state.blend == Blend::add)
-                by_depth.template operator()<kDefaultRaster, Blend::add>();
-            else
-                by_depth.template operator()<kDefaultRaster, Blend::replace>();
-            return;
+            if constexpr (kAllStates) {
+                if (state.blend == Blend::add)
+                    by_depth.template operator()<kDefaultRaster, Blend::add>();
+                else
+                    by_depth.template operator()<kDefaultRaster, Blend::replace>();
+                return;
+            } else if (state.blend == Blend::replace && state.depth_test != DepthTest::always) {
+                if (state.depth_test == DepthTest::less)
+                    by_format.template operator()<kDefaultRaster, DepthTest::less, Blend::replace>();
+                else
+                    by_format.template operator()<kDefaultRaster, DepthTest::greater, Blend::replace>();
+                return;
+            }
+            throw std::invalid_argument(
+                std::string(P::name) +
+                " is compiled for Blend::replace and LESS/GREATER depth only in this variant");
         }
         // The knobs: compiled for the configurations the trade-off study uses, which draws into a
         // float target with Blend::replace and a LESS or GREATER (reversed-Z) depth test.

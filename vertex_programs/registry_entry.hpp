@@ -31,14 +31,16 @@ std::vector<std::string> describe_outputs() {
 }
 
 // One draw of program P (already in its arithmetic), Gouraud or per pixel, with the raster
-// configurations kConfigs compiled in besides the default.
-template <VertexProgram P, const auto& kConfigs>
+// configurations kConfigs compiled in besides the default. Only the lesson's float per-vertex path
+// gets every depth test and blend (the rasterization tests draw through it with additive blending);
+// the others are compiled for what scenes draw (Frame::draw's kAllStates), which halves build time.
+template <VertexProgram P, const auto& kConfigs, bool kAllStatesPerVertex>
 void add_draw(Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r, Shading shading) {
     const auto globals = make_globals<typename P::Globals>(s);
     if (shading == Shading::per_pixel)
-        frame.draw<PerPixel<P>, kConfigs>(PerPixel<P>{}, globals, m, r);
+        frame.draw<PerPixel<P>, kConfigs, false>(PerPixel<P>{}, globals, m, r);
     else
-        frame.draw<P, kConfigs>(P{}, globals, m, r);
+        frame.draw<P, kConfigs, kAllStatesPerVertex>(P{}, globals, m, r);
 }
 
 // The entry of a program template POf<A> (A: hlsl::Float, Double or FastRsqrt). What is compiled:
@@ -63,19 +65,19 @@ ProgramEntry entry() {
                         throw std::invalid_argument(
                             "vertex-coloured meshes are compiled for per-vertex shading in float arithmetic "
                             "only");
-                    frame.draw<WithVertexColor<P>, kDefaultRasterOnly>(
+                    frame.draw<WithVertexColor<P>, kDefaultRasterOnly, false>(
                         WithVertexColor<P>{}, make_globals<typename P::Globals>(s), m, r);
                     return;
                 }
                 switch (arithmetic) {
                     case Arithmetic::float32:
-                        add_draw<P, kRasterConfigs>(frame, s, m, r, shading);
+                        add_draw<P, kRasterConfigs, true>(frame, s, m, r, shading);
                         break;
                     case Arithmetic::float64:
-                        add_draw<POf<hlsl::Double>, kReferenceRasterConfigs>(frame, s, m, r, shading);
+                        add_draw<POf<hlsl::Double>, kReferenceRasterConfigs, false>(frame, s, m, r, shading);
                         break;
                     case Arithmetic::fast_rsqrt:
-                        add_draw<POf<hlsl::FastRsqrt>, kDefaultRasterOnly>(frame, s, m, r, shading);
+                        add_draw<POf<hlsl::FastRsqrt>, kDefaultRasterOnly, false>(frame, s, m, r, shading);
                         break;
                 }
             }};
