@@ -251,6 +251,26 @@ TEST(Cli, TradeoffWritesTableCsvAndPlot) {
         << bad.err;
 }
 
+// info warns about singular and nearly singular world matrices (scale-independent: a uniformly tiny
+// object is not warned about), and says what softvs does with them (docs/extremes.md).
+TEST(Cli, InfoWarnsAboutSingularAndNearlySingularWorlds) {
+    auto info_for_scale = [](const std::string& scale) {
+        const fs::path p =
+            out_file("cli_singular_" + std::to_string(std::hash<std::string>{}(scale)) + ".json");
+        std::ofstream(p) << R"({ "objects": [ { "mesh": { "type": "cube" }, "transform": { "scale": )"
+                         << scale << R"( }, "program": "lambert_wit" } ] })";
+        return softvs("info " + p.string());
+    };
+    const CliRun zero = info_for_scale("[1, 0, 1]"), tiny = info_for_scale("[1, 1e-30, 1]"),
+                 small = info_for_scale("[1e-8, 1e-8, 1e-8]");
+    EXPECT_EQ(zero.exit_code, 0);
+    EXPECT_NE(zero.err.find("the world matrix is singular (det 0): g_WIT falls back to the cofactor"),
+              std::string::npos)
+        << zero.err;
+    EXPECT_NE(tiny.err.find("the world matrix is nearly singular (det 1e-30"), std::string::npos) << tiny.err;
+    EXPECT_EQ(small.err.find("singular"), std::string::npos) << small.err;
+}
+
 TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
     const CliRun r = softvs("info " + scene("lpbench_sphere.json"));
     ASSERT_EQ(r.exit_code, 0) << r.err;

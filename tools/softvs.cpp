@@ -287,11 +287,22 @@ int run_info(const SceneArgs& sa) {
           << (ob.double_sided ? " (double-sided)" : "") << "\n"
           << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x
           << ", " << b.max.y << ", " << b.max.z << ")\n";
+        // How far from singular, independent of a uniform scale: |det| against the cube of the longest
+        // axis (1 for a rotation times a uniform scale, 1e-30 for a 1 : 1e-30 squash, 0 when flat).
+        const hlsl::double3x3 a(ob.world);
+        const double longest = std::max({glm::length(a[0]), glm::length(a[1]), glm::length(a[2])});
+        const double flatness = std::fabs(det) / (longest * longest * longest);
         if (!(std::fabs(det) > 0) || !std::isfinite(det)) {
             ++warnings;
             std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
                       << ": the world matrix is singular (det " << det
                       << "): g_WIT falls back to the cofactor matrix, the flattened surface's normal\n";
+        } else if (flatness < 1e-12) {
+            ++warnings;
+            std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
+                      << ": the world matrix is nearly singular (det " << det << ", " << flatness
+                      << " of its longest axis cubed): the surface is lit as the flattened one "
+                         "(g_WIT is computed in double and scaled into float's range)\n";
         }
     }
     o << "triangles  " << triangles << "\n";

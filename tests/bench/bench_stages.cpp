@@ -20,8 +20,11 @@
 //                     items = pixels, bytes = 8 per pixel (4 colour + 4 depth)
 //   BM_Write          write_color of a 640x480 RGBA8 frame to a PNG in /tmp; includes OpenImageIO's
 //                     PNG (zlib) compression and the atomic rename.                 items = pixels
+//   BM_Interpolate<K> a 1920x1080 quad through the whole pipeline with K = 4, 8, 16, 32 varying
+//                     floats: the interpolator's cost per varying float.    items = pixels x K
 //   BM_Frame_Specialised, BM_Frame_KnobsCompiledIn, BM_Frame_Generic: what modelling only what the
 //                     scene requires is worth (see the comment above them, at the end).
+//   BM_Frame_Denormals the lpbench frame with subnormal colours, FTZ/DAZ on (keep:0) and off (keep:1).
 //   BM_FrameEndToEnd  the whole lpbench sphere frame through Frame: clear, draw, finish, at 640x480
 //                     and 1920x1080 with ThreadPool(1) and ThreadPool(2); wall-clock time.
 //                     items = triangles submitted; "fragments" = fragments written/s
@@ -389,6 +392,56 @@ BENCHMARK(BM_FrameEndToEnd)
     ->UseRealTime()  // the pool's second thread is not in the main thread's CPU time
     ->Unit(benchmark::kMicrosecond);
 
+// ---- interpolation ------------------------------------------------------------------------------
+// BM_Interpolate/K: a screen-filling quad at 1920x1080 (float target, one thread, the whole
+// pipeline) with K perspective-correct varying floats, read by a pixel stage. The slope of time
+// against K is the interpolator's cost per varying float per pixel. items = pixels x K.
+template <std::size_t K>
+struct VaryingFloats {
+    static constexpr const char* name = "bench_varyings";
+    struct In {
+        hlsl::float4 POSITION;
+    };
+    struct Globals {};
+    struct Out {
+        hlsl::float4 SV_Position;
+        std::array<float, K> V;
+    };
+    Out operator()(const In& in, const Globals&) const {
+        Out o{in.POSITION, {}};
+        for (std::size_t k = 0; k < K; ++k) o.V[k] = in.POSITION.x * float(k + 1);
+        return o;
+    }
+    hlsl::float4 pixel(const Out& o, const Globals&) const {
+        float sum = 0;
+        for (float v : o.V) sum += v;  // every varying is read
+        return {sum, 0, 0, 1};
+    }
+};
+template <std::size_t K>
+void BM_Interpolate(benchmark::State& state) {
+    constexpr int kW = 1920, kH = 1080;
+    Mesh quad;
+    quad.positions = {{-1, -1, 0.5f}, {1, -1, 0.5f}, {1, 1, 0.5f}, {-1, 1, 0.5f}};
+    quad.indices = std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3};
+    RenderTarget target(kW, kH, ColorFormat::rgba32f);
+    ThreadPool pool(1);
+    Frame frame(target, pool);
+    RasterState raster;
+    raster.cull = CullMode::none;
+    raster.depth_test = DepthTest::always;
+    for (auto _ : state) {
+        frame.draw<VaryingFloats<K>, kDefaultRasterOnly>(VaryingFloats<K>{}, {}, quad, raster);
+        benchmark::DoNotOptimize(frame.finish());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * kW * kH * std::int64_t(K));
+}
+BENCHMARK(BM_Interpolate<4>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Interpolate<8>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Interpolate<16>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Interpolate<32>)->Unit(benchmark::kMicrosecond);
+
 // ---- what modelling only what a scene requires buys ------------------------------------------------
 //
 // softvs fills only the globals a program declares, fetches only the streams it reads, interpolates
@@ -470,6 +523,31 @@ void BM_Frame_Generic(benchmark::State& state) {
         f.draw<G, kDefaultRasterOnly>(G{}, make_globals<G::Globals>(s), m, r);
     });
 }
+// Denormals: the lpbench frame with a material of 1e-39 (subnormal in float), so that the lighting
+// and every interpolated colour are subnormal, with FTZ/DAZ on (the default in every worker) and
+// off. The images agree in 8 bits (extremes_test); this is what keeping denormals costs.
+void BM_Frame_Denormals(benchmark::State& state) {
+    const Denormals mode = state.range(0) ? Denormals::keep : Denormals::flush;
+    const Mesh mesh = scenes::make_uv_sphere(64, 32);
+    ObjectState s = lpbench_state(kWidth, kHeight);
+    s.mat_diffuse = {1e-39, 1e-39, 1e-39, 1}, s.mat_ambient = {1e-39, 1e-39, 1e-39, 1},
+    s.mat_emissive = {0, 0, 0, 0};
+    RenderTarget target(kWidth, kHeight, ColorFormat::rgba32f);
+    ThreadPool pool(1, mode);
+    ScopedFloatEnvironment env(mode);  // the calling thread takes part in the work too
+    Frame frame(target, pool);
+    RasterState raster;
+    raster.cull = kCull;
+    for (auto _ : state) {
+        clear(target, kBackground, 1.0f, pool);
+        frame.draw<Program, kDefaultRasterOnly>(Program{}, make_globals<Program::Globals>(s), mesh, raster);
+        benchmark::DoNotOptimize(frame.finish());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangle_count()));
+}
+BENCHMARK(BM_Frame_Denormals)->ArgName("keep")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_Frame_Specialised)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_KnobsCompiledIn)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Generic)->Unit(benchmark::kMicrosecond);
