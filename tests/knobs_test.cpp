@@ -70,24 +70,6 @@ TEST(FloatEdges, TopLeftRuleOnExactCentres) {
 
 // ---- interpolation --------------------------------------------------------------------------------
 
-// World x as a perspective varying.
-struct WorldXColor {
-    static constexpr const char* name = "test_world_x_color";
-    struct In {
-        float4 POSITION;
-    };
-    struct Globals {
-        float4x4 g_WVP;
-    };
-    struct Out {
-        float4 SV_Position;
-        float4 COLOR0;
-    };
-    Out operator()(const In& in, const Globals& g) const {
-        return {mul(in.POSITION, g.g_WVP), float4(in.POSITION.x, 0, 0, 1)};
-    }
-};
-
 // The plane z = 1.5 + 0.5 x from the origin (90 degree fov, so x_ndc = x / z): its corners at
 // x = -1 and x = 3 project to x_ndc = -1 and +1. Perspective-correct, the world x at a pixel is the
 // ray-plane intersection t x_ndc with t = 1.5 / (1 - 0.5 x_ndc); affine (screen-linear) it is
@@ -95,10 +77,7 @@ struct WorldXColor {
 // (1 + 2u) - 1.5u / (1 - 0.5u) (u = x_ndc): 0 at the corners, largest at u = 2 - sqrt(3), where it
 // is 1 + (2 - sqrt(3))^2 = 1.0718.
 TEST(Affine, DiffersFromPerspectiveOnATiltedPlaneByTheAnalyticAmount) {
-    Mesh plane;
-    for (auto [x, y] : {std::pair{-1.0, -3.0}, {3.0, -3.0}, {3.0, 3.0}, {-1.0, 3.0}})
-        plane.positions.emplace_back(x, y, 1.5 + 0.5 * x);
-    plane.indices = std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3};
+    const Mesh plane = tilted_plane();
     ObjectState s;
     s.proj = perspective_fov_lh(std::numbers::pi / 2, 1.0, 0.5, 100.0);
     auto render = [&](bool affine) {
@@ -108,7 +87,7 @@ TEST(Affine, DiffersFromPerspectiveOnATiltedPlaneByTheAnalyticAmount) {
         r.cull = CullMode::none;
         r.config.affine = affine;
         ThreadPool pool(1);
-        draw(WorldXColor{}, make_globals<WorldXColor::Globals>(s), plane, r, t, pool);
+        draw(Select<0>{}, make_globals<WorldX::Globals>(s), plane, r, t, pool);  // world x, perspective
         return t;
     };
     const RenderTarget persp = render(false), affine = render(true);

@@ -126,48 +126,6 @@ TEST(PixelCentres, PixelAlignedQuadCoversExactlyItsPixels) {
 
 // ---- interpolation -------------------------------------------------------------------------------
 
-// Outputs the world x coordinate three ways: perspective-correct, noperspective, and flat.
-struct WorldX {
-    static constexpr const char* name = "test_world_x";
-    struct In {
-        float4 POSITION;
-    };
-    struct Globals {
-        float4x4 g_WVP;
-    };
-    struct Out {
-        float4 SV_Position;
-        float4 COLOR0;
-        noperspective<float4> SCREEN0;
-        nointerpolation<float4> FLAT0;
-    };
-    Out operator()(const In& in, const Globals& g) const {
-        Out o;
-        o.SV_Position = mul(in.POSITION, g.g_WVP);
-        o.COLOR0 = float4(in.POSITION.x, 0, 0, 1);
-        o.SCREEN0 = float4(in.POSITION.x, 0, 0, 1);
-        o.FLAT0 = float4(in.POSITION.x, 0, 0, 1);
-        return o;
-    }
-};
-
-// Prints the interpolated COLOR0, SCREEN0 or FLAT0 into the target as the "colour".
-template <int kWhich>
-struct Select : WorldX {
-    struct Out {
-        float4 SV_Position;
-        std::conditional_t<kWhich == 0, float4,
-                           std::conditional_t<kWhich == 1, noperspective<float4>, nointerpolation<float4>>>
-            COLOR0;
-    };
-    Out operator()(const In& in, const Globals& g) const {
-        const WorldX::Out o = WorldX::operator()(in, g);
-        return {o.SV_Position, kWhich == 0   ? float4(o.COLOR0)
-                               : kWhich == 1 ? float4(o.SCREEN0)
-                                             : float4(o.FLAT0)};
-    }
-};
-
 // A plane z = 1.5 + 0.5 x seen from the origin (left-handed, looking along +z), tilted in depth
 // (w from 1 to 3 across it). For each pixel the expected world x is found by intersecting the
 // pixel's ray with the plane in double; perspective-correct interpolation must match it to float
@@ -176,10 +134,7 @@ struct Select : WorldX {
 TEST(Interpolation, PerspectiveCorrectMatchesRayPlaneIntersection) {
     const double fov = std::numbers::pi / 2;  // cot(fov/2) = 1
     const double4x4 proj = perspective_fov_lh(fov, 1.0, 0.5, 100.0);
-    Mesh plane;
-    for (auto [x, y] : {std::pair{-1.0, -3.0}, {3.0, -3.0}, {3.0, 3.0}, {-1.0, 3.0}})
-        plane.positions.emplace_back(x, y, 1.5 + 0.5 * x);
-    plane.indices = std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3};
+    const Mesh plane = tilted_plane();
     ObjectState s;
     s.proj = proj;
     RasterState r;

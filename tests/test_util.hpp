@@ -30,6 +30,58 @@ struct ClipSpaceColor {
     Out operator()(const In& in, const Globals&) const { return {in.POSITION, in.COLOR0}; }
 };
 
+// Outputs the world x coordinate three ways: perspective-correct, noperspective, and flat.
+struct WorldX {
+    static constexpr const char* name = "test_world_x";
+    struct In {
+        float4 POSITION;
+    };
+    struct Globals {
+        float4x4 g_WVP;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+        noperspective<float4> SCREEN0;
+        nointerpolation<float4> FLAT0;
+    };
+    Out operator()(const In& in, const Globals& g) const {
+        Out o;
+        o.SV_Position = mul(in.POSITION, g.g_WVP);
+        o.COLOR0 = float4(in.POSITION.x, 0, 0, 1);
+        o.SCREEN0 = float4(in.POSITION.x, 0, 0, 1);
+        o.FLAT0 = float4(in.POSITION.x, 0, 0, 1);
+        return o;
+    }
+};
+
+// Prints the interpolated COLOR0, SCREEN0 or FLAT0 into the target as the "colour".
+template <int kWhich>
+struct Select : WorldX {
+    struct Out {
+        float4 SV_Position;
+        std::conditional_t<kWhich == 0, float4,
+                           std::conditional_t<kWhich == 1, noperspective<float4>, nointerpolation<float4>>>
+            COLOR0;
+    };
+    Out operator()(const In& in, const Globals& g) const {
+        const WorldX::Out o = WorldX::operator()(in, g);
+        return {o.SV_Position, kWhich == 0   ? float4(o.COLOR0)
+                               : kWhich == 1 ? float4(o.SCREEN0)
+                                             : float4(o.FLAT0)};
+    }
+};
+
+// The plane z = 1.5 + 0.5 x for -1 <= x <= 3, -3 <= y <= 3: from the origin with a 90 degree fov its
+// corners project onto the view's edges (x_ndc = x / z = -1 and +1), with w from 1 to 3 across it.
+inline Mesh tilted_plane() {
+    Mesh plane;
+    for (auto [x, y] : {std::pair{-1.0, -3.0}, {3.0, -3.0}, {3.0, 3.0}, {-1.0, 3.0}})
+        plane.positions.emplace_back(x, y, 1.5 + 0.5 * x);
+    plane.indices = std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3};
+    return plane;
+}
+
 // A pixel-space point (window coordinates, y down) as a clip-space position with w = 1. With a
 // power-of-two viewport the conversion and its inverse in setup are exact.
 inline float3 pixel_to_clip(double x, double y, int width, int height, double z = 0.5) {
