@@ -546,6 +546,24 @@ TEST(ExtremesClip, VertexAtTheEye) {
     EXPECT_LE(extra, 64) << "an edge-on triangle covers at most a line";
 }
 
+// The camera inside a closed mesh (a 64 x 32 sphere of radius 1e3 around the eye, near 1e-6, far
+// 1e6): every view ray leaves the sphere exactly once, so with culling off every pixel is covered
+// exactly once, through triangles that all cross the view's side planes (clipped or guard-banded).
+TEST(ExtremesClip, CameraInsideASphereCoversEveryPixelOnce) {
+    const scenes::Scene s =
+        parse(scene_json(96, 64, camera({0, 0, 0}, {0.3, 0.2, 1}, {0, 1, 0}, 1e-6, 1e6),
+                         sphere(R"({ "scale": [1000, 1000, 1000] })", "ambient_emissive")));
+    const scenes::Camera cam = scenes::choose_camera(s, "", 96.0 / 64);
+    ObjectState state = scenes::object_state(s, cam, s.objects[0], 96, 64);
+    state.light_ambient = {1, 0, 0, 1}, state.mat_ambient = {1, 1, 1, 1}, state.mat_emissive = {0, 0, 0, 0};
+    RenderTarget t(96, 64, ColorFormat::rgba32f);
+    t.clear({0, 0, 0, 0});
+    ThreadPool pool(2);
+    programs::find("ambient_emissive")->draw(state, *s.objects[0].mesh, counting_state(), t, pool);
+    EXPECT_EQ(non_finite_pixels(t), 0);
+    EXPECT_EQ(count_pixels_with(t, 1.0f), 96 * 64);
+}
+
 // Render targets of extreme shapes and the largest size the limits allow: nothing is NaN, and the
 // pixel at (w/2, h/2) is the sphere exactly when its centre's ray meets the sphere (angular radius
 // asin(1/4) = 14.48 degrees seen from 4 units; on a 2-row image no pixel centre is that close to the
