@@ -49,7 +49,12 @@ inline hlsl::double3x3 scale_free(const hlsl::double3x3& m) {
     if (!(largest > 0) || !std::isfinite(largest)) return m;  // zero or non-finite: left as it is
     int e = 0;
     std::frexp(largest, &e);  // largest = f * 2^e with f in [0.5, 1)
-    return m * std::ldexp(1.0, 1 - e);
+    // Entry by entry: 2^(1-e) itself overflows to Inf when `largest` is subnormal (cofactors of a
+    // world scaled by 1e-155 are 1e-310), while each scaled entry is exact and in range.
+    hlsl::double3x3 r;
+    for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < 3; ++k) r[c][k] = std::ldexp(m[c][k], 1 - e);
+    return r;
 }
 
 // The world inverse-transpose as a 4x4 whose upper 3x3 is (A^-1)^T and whose last row and column are
@@ -82,14 +87,18 @@ inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix 
             return hlsl::double4x4(hlsl::double3x3(glm::transpose(glm::inverse(f))));
         }
         case NormalMatrix::cofactor_sign: {
-            const hlsl::double3x3 cof = cofactor(a);
+            const hlsl::double3x3 cof = cofactor(scale_free(a));
             const double det = glm::dot(a[0], cof[0]);
             return hlsl::double4x4(scale_free(cof * (det < 0 ? -1.0 : 1.0)));
         }
         case NormalMatrix::world:
             return hlsl::double4x4(a);
         default:
-            return hlsl::double4x4(scale_free(hlsl::double3x3(world_inverse_transpose(world))));
+            // World made scale-free first too (a uniform factor k gives (kA)^-T = A^-T / k): the
+            // cofactors are products of two entries and det of three, which leave double's range
+            // for worlds scaled by 1e-155 or 1e150 although the normals are perfectly defined.
+            return hlsl::double4x4(
+                scale_free(hlsl::double3x3(world_inverse_transpose(hlsl::double4x4(scale_free(a))))));
     }
 }
 

@@ -76,8 +76,9 @@ const hlsl::double4x4 kReverseZ =
 
 namespace {
 // The box filter: the mean of the samples, into the output's format; depth from the last sample.
-// The sum is kept in double: up to 64 float samples add exactly (24 + 6 bits < 53), so a pixel whose
-// samples all agree resolves to exactly that value, and the mean is rounded to float once.
+// The sum is kept in double: up to 64 float samples of one magnitude add exactly (24 + 6 bits < 53),
+// so a pixel whose samples all agree resolves to exactly that value, and the mean is rounded to
+// float once.
 void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out) {
     const int w = out.width();
     for (int y = 0; y < out.height(); ++y) {

@@ -244,6 +244,13 @@ TEST(Cli, TradeoffWritesTableCsvAndPlot) {
     EXPECT_EQ(rows, 4);  // three configurations and the model error
     const Image plot = read_image(dir / "tradeoff.png");
     EXPECT_GT(plot.width, 400);
+    // A scene with vertex colours is refused before any work (the reference is not compiled for it).
+    const CliRun colours =
+        softvs("tradeoff " + (source_dir() / "tests/gltf_cases/interleaved_u8_colours.gltf").string() +
+               " --runs 1 --out " + (dir / "colours").string());
+    EXPECT_EQ(colours.exit_code, 2);
+    EXPECT_NE(colours.err.find("has vertex colours (COLOR_0)"), std::string::npos) << colours.err;
+    EXPECT_FALSE(fs::exists(dir / "colours" / "tradeoff.csv"));
     // Unknown configuration names are refused, with the known ones listed.
     const CliRun bad = softvs("tradeoff " + scene("lpbench_sphere.json") + " --knobs default,bilinear");
     EXPECT_EQ(bad.exit_code, 2);

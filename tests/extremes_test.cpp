@@ -79,6 +79,22 @@ TEST(ExtremesScale, FloatInverseBreaksWhereDoubleHolds) {
     EXPECT_LE(diff(render_with(scaled_sphere(1e-20)), unit).max_abs, 1e-6);    // double: fine
 }
 
+// At double's own extremes the scene format's camera limits (1e-30 .. 1e30) stop a matched camera,
+// but g_WIT must still be a uniform scale (the normals are perfectly defined): at 1e-155 the
+// cofactors are subnormal (1e-310) and det is 0, at 1e-300 they are 0, at 1e150 det overflows and
+// at 1e300 the cofactors do. The world is made scale-free before inverting and g_WIT after, so every
+// case gives c I with c in [1, 2). (Before, 1e-155 gave NaN, 1e-300 zero and 1e300 Inf.)
+TEST(ExtremesScale, NormalMatrixStaysAUniformScaleAtDoubleExtremes) {
+    for (NormalMatrix method : {NormalMatrix::inverse_transpose_double, NormalMatrix::cofactor_sign})
+        for (double s : {1e-155, 1e-300, 1e150, 1e300}) {
+            const double4x4 m = normal_matrix(scaling(s, s, s), method);
+            EXPECT_GE(m[0][0], 1.0) << s;
+            EXPECT_LT(m[0][0], 2.0) << s;
+            for (int c = 0; c < 3; ++c)
+                for (int r = 0; r < 3; ++r) EXPECT_EQ(m[c][r], c == r ? m[0][0] : 0.0) << s;
+        }
+}
+
 // A sphere squashed by 1:r along y, seen from above at 45 degrees, in float and in double arithmetic.
 scenes::Scene squashed(double r) {
     return parse(scene_json(160, 120, camera({0, 3, -3}, {0, 0, 0}, {0, 1, 0}, 0.1, 100),

@@ -289,10 +289,12 @@ int run_info(const SceneArgs& sa) {
           << ", " << b.max.y << ", " << b.max.z << ")\n";
         // How far from singular, independent of a uniform scale: |det| against the cube of the longest
         // axis (1 for a rotation times a uniform scale, 1e-30 for a 1 : 1e-30 squash, 0 when flat).
+        // (Computed on the matrix divided by its longest axis, so that nothing overflows. The axes
+        // are the images of the unit vectors: HLSL rows, glm columns.)
         const hlsl::double3x3 a(ob.world);
         const double longest = std::max({glm::length(a[0]), glm::length(a[1]), glm::length(a[2])});
-        const double flatness = std::fabs(det) / (longest * longest * longest);
-        if (!(std::fabs(det) > 0) || !std::isfinite(det)) {
+        const double flatness = longest > 0 ? std::fabs(glm::determinant(a / longest)) : 0.0;
+        if (!(flatness > 0) || !std::isfinite(flatness)) {
             ++warnings;
             std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
                       << ": the world matrix is singular (det " << det
@@ -368,22 +370,31 @@ int run_tradeoff(const SceneArgs& sa, const TradeoffArgs& a) {
     }
     if (!a.out.empty()) {
         const std::filesystem::path dir = a.out;
-        auto write_text = [](const std::filesystem::path& p, const std::string& text) {
-            const std::filesystem::path tmp = p.string() + ".tmp";
+        // Everything is written to temporary files first and renamed only when all are complete, so
+        // a failure leaves the directory as it was (no mix of new tables and an old plot).
+        std::vector<std::pair<std::filesystem::path, std::filesystem::path>> outputs;  // temporary, final
+        auto write_text = [&](const std::string& name, const std::string& text) {
+            const std::filesystem::path tmp = dir / (name + ".tmp");
+            outputs.emplace_back(tmp, dir / name);
             std::ofstream f(tmp);
             f << text;
             f.close();
-            if (!f) {
-                std::filesystem::remove(tmp);
-                throw std::runtime_error("cannot write " + p.string());
-            }
-            std::filesystem::rename(tmp, p);
+            if (!f) throw std::runtime_error("cannot write " + (dir / name).string());
         };
-        write_text(dir / "tradeoff.csv", tradeoff::csv(study));
-        write_text(dir / "tradeoff.md", tradeoff::markdown(study));
-        tradeoff::plot(study, dir / "tradeoff.png",
-                       "softvs: " + std::filesystem::path(scene.source).filename().string());
-        if (!sweep.empty()) write_text(dir / "tessellation.md", tradeoff::markdown(sweep));
+        try {
+            write_text("tradeoff.csv", tradeoff::csv(study));
+            write_text("tradeoff.md", tradeoff::markdown(study));
+            if (!sweep.empty()) write_text("tessellation.md", tradeoff::markdown(sweep));
+            const std::filesystem::path png_tmp = dir / "tradeoff.tmp.png";  // OIIO picks PNG by extension
+            outputs.emplace_back(png_tmp, dir / "tradeoff.png");
+            tradeoff::plot(study, png_tmp,
+                           "softvs: " + std::filesystem::path(scene.source).filename().string());
+            for (const auto& [tmp, final_path] : outputs) std::filesystem::rename(tmp, final_path);
+        } catch (...) {
+            std::error_code ignore;
+            for (const auto& [tmp, final_path] : outputs) std::filesystem::remove(tmp, ignore);
+            throw;
+        }
         if (sa.verbose)
             std::cerr << "softvs: wrote tradeoff.csv, tradeoff.md, tradeoff.png into " << a.out << "\n";
     }

@@ -134,6 +134,12 @@ Errors compare(const RenderTarget& a, const RenderTarget& b, float threshold) {
 Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const std::vector<Config>& configs,
           int runs, const std::function<void(std::size_t, std::size_t)>& progress) {
     const int w = base.width > 0 ? base.width : scene.width, h = base.height > 0 ? base.height : scene.height;
+    for (const scenes::Object& o : scene.objects)
+        if (!o.mesh->colors.empty())
+            throw std::invalid_argument(
+                "object \"" + o.name +
+                "\" has vertex colours (COLOR_0): the trade-off study's reference (double, "
+                "per pixel) is not compiled for vertex-coloured meshes");
     const std::size_t steps = configs.size() + 2;
     if (progress) progress(0, steps);
     auto [ref_vertex, ref_vertex_ms] = render_timed(scene, base, reference(Shading::per_vertex, w, h), 1);
@@ -142,6 +148,7 @@ Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const s
     Study s;
     s.model_error = compare(ref_vertex, ref_pixel);
     s.reference_ms = ref_pixel_ms;
+    s.reference_subpixel_bits = reference(Shading::per_pixel, w, h).quality.raster.subpixel_bits;
     std::optional<RenderTarget> lesson;  // the default configuration's image, to show what a knob changes
     {
         Config d;
@@ -167,7 +174,7 @@ std::string markdown(const Study& s) {
           << " | " << r.vs_default.pixels_over_1_255 << " | " << sci(r.vs_default.max_abs) << " |\n";
     o << "\nImplementation error: each configuration against the reference of its shading model "
          "(vertex stage and g_WIT in double, 64 n-rooks samples, "
-      << "16 subpixel bits, float colour; per-vertex or per-pixel).\n"
+      << s.reference_subpixel_bits << " subpixel bits, float colour; per-vertex or per-pixel).\n"
       << "Model error (per-vertex reference against per-pixel reference): max abs "
       << sci(s.model_error.max_abs) << ", RMSE " << sci(s.model_error.rmse) << ", PSNR "
       << psnr_text(s.model_error.psnr) << " dB, " << s.model_error.pixels_over_1_255
@@ -177,22 +184,31 @@ std::string markdown(const Study& s) {
 
 std::string csv(const Study& s) {
     std::ostringstream o;
-    o << "configuration,subpixel_bits,affine,normal_matrix,samples,pattern,shading,reversed_z,color,median_"
-         "ms,"
-         "max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default,max_change_vs_default\n";
+    o << "configuration,arithmetic,normal_matrix,subpixel_bits,float_edges,affine,samples,pattern,shading,"
+         "reversed_z,color,median_ms,max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default,"
+         "max_change_vs_default\n";
+    auto psnr = [](double p) { return std::isinf(p) ? 999.0 : p; };  // 999: identical images
     for (const Row& r : s.rows) {
         const scenes::Quality& q = r.config.quality;
-        o << '"' << r.config.name << "\"," << q.raster.subpixel_bits << ',' << (q.raster.affine ? 1 : 0)
-          << ',' << int(q.normal_matrix) << ',' << q.samples << ','
-          << (q.pattern == scenes::SamplePattern::rotated ? "rotated" : "ordered") << ','
+        const char* arithmetic = q.arithmetic == programs::Arithmetic::float64      ? "double"
+                                 : q.arithmetic == programs::Arithmetic::fast_rsqrt ? "fast_rsqrt"
+                                                                                    : "float";
+        const char* normal = q.normal_matrix == NormalMatrix::inverse_transpose_float ? "wit_float"
+                             : q.normal_matrix == NormalMatrix::cofactor_sign         ? "cofactor"
+                             : q.normal_matrix == NormalMatrix::world                 ? "world"
+                                                                                      : "wit_double";
+        o << '"' << r.config.name << "\"," << arithmetic << ',' << normal << ',' << q.raster.subpixel_bits
+          << ',' << (q.raster.float_edges ? 1 : 0) << ',' << (q.raster.affine ? 1 : 0) << ',' << q.samples
+          << ',' << (q.pattern == scenes::SamplePattern::rotated ? "rotated" : "ordered") << ','
           << (q.shading == Shading::per_pixel ? "per_pixel" : "per_vertex") << ',' << (q.reversed_z ? 1 : 0)
           << ',' << (r.config.color == ColorFormat::rgba8 ? "rgba8" : "rgba32f") << ',' << r.median_ms << ','
-          << r.error.max_abs << ',' << r.error.rmse << ','
-          << (std::isinf(r.error.psnr) ? 999.0 : r.error.psnr) << ',' << r.error.pixels_over_1_255 << ','
-          << r.vs_default.pixels_over_1_255 << ',' << r.vs_default.max_abs << '\n';
+          << r.error.max_abs << ',' << r.error.rmse << ',' << psnr(r.error.psnr) << ','
+          << r.error.pixels_over_1_255 << ',' << r.vs_default.pixels_over_1_255 << ',' << r.vs_default.max_abs
+          << '\n';
     }
-    o << "\"model error (per-vertex vs per-pixel reference)\",,,,,,,,,," << s.model_error.max_abs << ','
-      << s.model_error.rmse << ',' << s.model_error.psnr << ',' << s.model_error.pixels_over_1_255 << '\n';
+    o << "\"model error (per-vertex vs per-pixel reference)\",,,,,,,,,,,," << s.model_error.max_abs << ','
+      << s.model_error.rmse << ',' << psnr(s.model_error.psnr) << ',' << s.model_error.pixels_over_1_255
+      << ",,\n";
     return o.str();
 }
 
@@ -221,7 +237,9 @@ void plot(const Study& s, const std::filesystem::path& png, const std::string& t
         return H - B - int((std::log10(std::max(e, kFloor)) - le0) / std::max(le1 - le0, 1.0) * (H - T - B));
     };
     auto text = [&](int x, int y, const std::string& t, const float* c, int size = 14) {
-        OIIO::ImageBufAlgo::render_text(img, x, y, t, size, font, OIIO::cspan<float>(c, 3));
+        if (!OIIO::ImageBufAlgo::render_text(img, x, y, t, size, font, OIIO::cspan<float>(c, 3)))
+            throw ImageError(png.string() + ": cannot draw the plot's labels with " + font + ": " +
+                             img.geterror() + " (install fonts-dejavu-core)");
     };
     for (double d = lt0; d <= lt1 + 1e-9; ++d) {  // decades, with grid lines
         const int x = px(std::pow(10.0, d));

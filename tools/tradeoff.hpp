@@ -55,9 +55,12 @@ struct Study {
     std::vector<Row> rows;
     Errors model_error;  // per-vertex reference against per-pixel reference
     double reference_ms = 0;
+    int reference_subpixel_bits = 16;  // 12 for images above 4096 px (fixed_point.hpp)
 };
 
-// Renders every configuration `runs` times (after one warm-up frame) and both references.
+// Renders every configuration `runs` times (after one warm-up frame) and both references. Throws
+// std::invalid_argument, before any work, for a scene with vertex-coloured meshes (the reference's
+// double and per-pixel variants are not compiled for them).
 // progress(i, n) is called before configuration i of n.
 Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const std::vector<Config>& configs,
           int runs, const std::function<void(std::size_t, std::size_t)>& progress = {});
@@ -69,8 +72,7 @@ std::string csv(const Study& s);
 void plot(const Study& s, const std::filesystem::path& png, const std::string& title);
 
 // Gouraud's model error as the mesh gets finer: a uv sphere of (u, v) segments replaces every
-// procedural sphere in the scene; per-vertex against per-pixel, both at the default precision, and
-// the time of the per-vertex render.
+// object's mesh; per-vertex against per-pixel, both at the default precision, and the times of both.
 struct TessellationRow {
     int u = 0, v = 0;
     std::size_t triangles = 0;
