@@ -51,6 +51,24 @@ scenes::Scene scaled_sphere(double s) {
                             sphere(R"({ "scale": )" + vec(s, s, s) + " }")));
 }
 
+// The scene's camera and its first object's state, as scenes::render computes them.
+ObjectState first_object_state(const scenes::Scene& s) {
+    const scenes::Camera cam = scenes::choose_camera(s, "", double(s.width) / s.height);
+    return scenes::object_state(s, cam, s.objects[0], s.width, s.height);
+}
+
+// The first object's coverage: drawn with ambient_emissive in red, additively, with culling off
+// (counting_state), so each pixel's red is how many times it was written.
+RenderTarget count_coverage(const scenes::Scene& s) {
+    ObjectState red = first_object_state(s);
+    red.light_ambient = {1, 0, 0, 1}, red.mat_ambient = {1, 1, 1, 1}, red.mat_emissive = {0, 0, 0, 0};
+    RenderTarget t(s.width, s.height, ColorFormat::rgba32f);
+    t.clear({0, 0, 0, 0});
+    ThreadPool pool(2);
+    programs::find("ambient_emissive")->draw(red, *s.objects[0].mesh, counting_state(), t, pool);
+    return t;
+}
+
 // ---- transforms and normals ------------------------------------------------------------------------
 
 // World scale 1e-8 ... 1e8, and 1e-20 / 1e20 past float's square range: lit exactly like the unit
@@ -187,22 +205,17 @@ INSTANTIATE_TEST_SUITE_P(Extremes, Mirror,
 // too is the unmirrored image flipped left to right. Pixel centres are symmetric (even width); the
 // top-left rule is not, so silhouette pixels may differ: interior pixels only, within 1/255.
 TEST(ExtremesMirror, MirrorInXIsTheImageFlipped) {
-    auto img = [](double sx, double lx) {
-        return render_with(parse(scene_json(160, 120, camera({0, 0, -4}, {0, 0, 0}, {0, 1, 0}, 0.1, 100),
-                                            sphere(R"({ "scale": )" + vec(sx, 0.4, 2) +
-                                                   R"(, "rotate": { "axis": [0, 1, 0], "degrees": 30 } })"),
-                                            R"({ "direction": )" + vec(lx, -1, 1) +
-                                                R"(, "diffuse": [1, 1, 1], "ambient": [0.2, 0.2, 0.2] })")));
+    // Mirroring x after the rotation: world = R(30) S(1, 0.4, 2) M is not a TRS; it is the TRS
+    // S(-1, 0.4, 2) R(-30), since M R_y(30) M = R_y(-30). The light (-1, -1, 1) mirrors to (1, -1, 1).
+    auto img = [](double sx, double degrees, double lx) {
+        return render_with(parse(
+            scene_json(160, 120, camera({0, 0, -4}, {0, 0, 0}, {0, 1, 0}, 0.1, 100),
+                       sphere(R"({ "scale": )" + vec(sx, 0.4, 2) +
+                              R"(, "rotate": { "axis": [0, 1, 0], "degrees": )" + num(degrees) + " } }"),
+                       R"({ "direction": )" + vec(lx, -1, 1) +
+                           R"(, "diffuse": [1, 1, 1], "ambient": [0.2, 0.2, 0.2] })")));
     };
-    // Mirroring x after the rotation: world = S(-1,..) R S(1, 0.4, 2) is not a TRS; build it as the
-    // image of the rotated object under x -> -x by rotating the other way (R(-30) = M R(30) M).
-    const RenderTarget a = [&] {
-        return render_with(parse(scene_json(
-            160, 120, camera({0, 0, -4}, {0, 0, 0}, {0, 1, 0}, 0.1, 100),
-            sphere(R"({ "scale": [-1, 0.4, 2], "rotate": { "axis": [0, 1, 0], "degrees": -30 } })"),
-            R"({ "direction": [1, -1, 1], "diffuse": [1, 1, 1], "ambient": [0.2, 0.2, 0.2] })")));
-    }();
-    const RenderTarget b = img(1, -1);
+    const RenderTarget a = img(-1, -30, 1), b = img(1, 30, -1);
     long compared = 0;
     for (int y = 1; y + 1 < 120; ++y)
         for (int x = 1; x + 1 < 160; ++x) {
@@ -278,8 +291,7 @@ TEST(ExtremesTranslation, CameraRelativeDoubleCompositionHoldsFloatJitters) {
     };
     const RenderTarget origin = render_with(scene_at(0));
     auto silhouette = [](const scenes::Scene& sc) {  // the float two-step transform, white on black
-        const scenes::Camera cam = scenes::choose_camera(sc, "", 160.0 / 120);
-        const ObjectState s = scenes::object_state(sc, cam, sc.objects[0], 160, 120);
+        const ObjectState s = first_object_state(sc);
         RenderTarget t(160, 120, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 1});
         RasterState r;
@@ -473,15 +485,7 @@ TEST_P(GrazingGround, NoCracksNoSpikes) {
     const scenes::Scene s = parse(scene_json(
         W, H, camera({0, h, 0}, {0, h, 10}, {0, 1, 0}, near, far),
         R"({ "mesh": { "type": "plane", "size": 200, "segments": 64 }, "program": "ambient_emissive" })"));
-    const scenes::Camera cam = scenes::choose_camera(s, "", double(W) / H);
-    const ObjectState state = scenes::object_state(s, cam, s.objects[0], W, H);
-    RenderTarget t(W, H, ColorFormat::rgba32f);
-    t.clear({0, 0, 0, 0});
-    ThreadPool pool(2);
-    RasterState counting = counting_state();
-    ObjectState red = state;  // each write adds 1 to red
-    red.light_ambient = {1, 0, 0, 1}, red.mat_ambient = {1, 1, 1, 1}, red.mat_emissive = {0, 0, 0, 0};
-    programs::find("ambient_emissive")->draw(red, *s.objects[0].mesh, counting, t, pool);
+    const RenderTarget t = count_coverage(s);
     EXPECT_EQ(non_finite_pixels(t), 0);
     const double tan_half = std::tan(std::numbers::pi / 6), aspect = double(W) / H;
     auto expected = [&](int px, int py) {
@@ -569,13 +573,7 @@ TEST(ExtremesClip, CameraInsideASphereCoversEveryPixelOnce) {
     const scenes::Scene s =
         parse(scene_json(96, 64, camera({0, 0, 0}, {0.3, 0.2, 1}, {0, 1, 0}, 1e-6, 1e6),
                          sphere(R"({ "scale": [1000, 1000, 1000] })", "ambient_emissive")));
-    const scenes::Camera cam = scenes::choose_camera(s, "", 96.0 / 64);
-    ObjectState state = scenes::object_state(s, cam, s.objects[0], 96, 64);
-    state.light_ambient = {1, 0, 0, 1}, state.mat_ambient = {1, 1, 1, 1}, state.mat_emissive = {0, 0, 0, 0};
-    RenderTarget t(96, 64, ColorFormat::rgba32f);
-    t.clear({0, 0, 0, 0});
-    ThreadPool pool(2);
-    programs::find("ambient_emissive")->draw(state, *s.objects[0].mesh, counting_state(), t, pool);
+    const RenderTarget t = count_coverage(s);
     EXPECT_EQ(non_finite_pixels(t), 0);
     EXPECT_EQ(count_pixels_with(t, 1.0f), 96 * 64);
 }
