@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(SOFTVS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with models/ and anchors/ (tests that need it skip loudly without it)")
 option(SOFTVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOFTVS_FUZZ "Build only the libraries and the libFuzzer targets (clang; tests/fuzz)" OFF)
 
 # Determinism: IEEE semantics only. No -ffast-math (it would also set FTZ/DAZ process-wide through
 # crtfastmath.o); no fused multiply-add contraction (results would depend on compiler and target).
@@ -54,26 +55,41 @@ add_library(softvs_programs
 target_link_libraries(softvs_programs PUBLIC softvs_rasterizer)
 
 add_library(softvs_scenes
+  scenes/limits.cpp
+  scenes/input_file.cpp
   scenes/procedural.cpp
   scenes/camera.cpp
   scenes/json_locate.cpp
+  scenes/gltf_container.cpp
   scenes/gltf.cpp
   scenes/scene.cpp
   scenes/render.cpp
+  tools/interrupt.cpp
+  tools/output_files.cpp
   tools/image_io.cpp
   tools/tradeoff.cpp)
 target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::OIIO)
 
+add_library(softvs_cli tools/command_line.cpp)
+target_link_libraries(softvs_cli PUBLIC softvs_scenes CLI11::CLI11)
+target_compile_definitions(softvs_cli PRIVATE SOFTVS_VERSION="${PROJECT_VERSION}")
+
 add_executable(softvs tools/softvs.cpp)
-target_link_libraries(softvs PRIVATE softvs_scenes CLI11::CLI11)
-target_compile_definitions(softvs PRIVATE SOFTVS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(softvs PRIVATE softvs_cli)
 
 # ---- tests ----------------------------------------------------------------------------------------
 include(CTest)
-if(BUILD_TESTING)
+if(BUILD_TESTING AND NOT SOFTVS_FUZZ)
   add_subdirectory(tests)
 endif()
 
 # ---- benchmarks (Google Benchmark; not part of ctest) ----------------------------------------------
-find_package(benchmark REQUIRED)
-add_subdirectory(tests/bench)
+if(NOT SOFTVS_FUZZ)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()
+
+# ---- fuzz targets (libFuzzer; the fuzz preset, tools/fuzz.sh) -------------------------------------
+if(SOFTVS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -8,6 +8,13 @@
 #include <map>
 #include <set>
 
+#include "gltf_container.hpp"
+#include "json_locate.hpp"
+
+#include <sys/stat.h>
+
+#include <nlohmann/json.hpp>
+
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -20,16 +27,21 @@ using hlsl::double4;
 using hlsl::double4x4;
 
 // Every check names the file and the JSON path of what is wrong.
+// Every allocation sized by the file is charged to the budget first, under its JSON path.
 class Checker {
   public:
-    explicit Checker(std::string file) : file_(std::move(file)) {}
+    Checker(std::string file, MemoryBudget& budget) : file_(std::move(file)), budget_(budget) {}
     [[noreturn]] void fail(const std::string& path, const std::string& what) const {
         throw SceneError(file_ + ": " + path + ": " + what);
+    }
+    void charge(std::uint64_t bytes, const std::string& path) const {
+        budget_.charge(bytes, file_ + ": " + path);
     }
     const std::string& file() const { return file_; }
 
   private:
     std::string file_;
+    MemoryBudget& budget_;
 };
 
 std::string at(const char* array, std::size_t i) {
@@ -165,13 +177,14 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         const std::string bv_path = at("bufferViews", std::size_t(bv_index));
         if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
             check.fail(bv_path + ".buffer", "buffer " + std::to_string(bv.buffer) + " does not exist");
-        const std::size_t buffer_size = m.buffers[std::size_t(bv.buffer)].data.size();
-        if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset)
-            check.fail(bv_path + ".byteLength", "bytes " + std::to_string(bv.byteOffset) + ".." +
-                                                    std::to_string(bv.byteOffset + bv.byteLength) +
-                                                    " run past the end of " +
-                                                    at("buffers", std::size_t(bv.buffer)) + " (" +
-                                                    std::to_string(buffer_size) + " bytes)");
+        // Offsets and lengths are at most 2^53 (checked in the raw JSON), so their sum fits 64 bits.
+        const std::uint64_t buffer_size = m.buffers[std::size_t(bv.buffer)].data.size();
+        const std::uint64_t bv_offset = bv.byteOffset, bv_length = bv.byteLength;
+        if (bv_offset > buffer_size || bv_length > buffer_size - bv_offset)
+            check.fail(bv_path + ".byteLength",
+                       "bytes " + std::to_string(bv_offset) + ".." + std::to_string(bv_offset + bv_length) +
+                           " run past the end of " + at("buffers", std::size_t(bv.buffer)) + " (" +
+                           std::to_string(buffer_size) + " bytes)");
         std::size_t stride = size;
         if (strided && bv.byteStride != 0) {
             if (bv.byteStride < 4 || bv.byteStride > 252 || bv.byteStride % 4 != 0)
@@ -187,17 +200,24 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
                          std::pair{stride, bv.byteLength}};
     };
 
-    std::vector<double> values(a.count * std::size_t(ncomp), 0.0);  // no buffer view: zeros (spec)
+    // count <= 2^31 and stride <= 252, so (count - 1) * stride + element_size < 2^40: no wrap.
     if (a.bufferView >= 0) {
         const auto [data, layout] = view(a.bufferView, path, element_size, true);
         const auto [stride, length] = layout;
-        if (a.byteOffset > length || (a.count - 1) * stride + element_size > length - a.byteOffset)
+        if (a.byteOffset > length ||
+            (std::uint64_t(a.count) - 1) * stride + element_size > length - a.byteOffset)
             check.fail(path + ".count", std::to_string(a.count) + " elements of " +
                                             std::to_string(element_size) + " bytes at stride " +
                                             std::to_string(stride) + " from byteOffset " +
                                             std::to_string(a.byteOffset) + " run past the end of " +
                                             at("bufferViews", std::size_t(a.bufferView)) + " (" +
                                             std::to_string(length) + " bytes)");
+    }
+    check.charge(std::uint64_t(a.count) * std::uint64_t(ncomp) * sizeof(double), path);
+    std::vector<double> values(a.count * std::size_t(ncomp), 0.0);  // no buffer view: zeros (spec)
+    if (a.bufferView >= 0) {
+        const auto [data, layout] = view(a.bufferView, path, element_size, true);
+        const std::size_t stride = layout.first;
         for (std::size_t e = 0; e < a.count; ++e)
             for (int c = 0; c < ncomp; ++c)
                 values[e * std::size_t(ncomp) + std::size_t(c)] =
@@ -212,13 +232,24 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         if (icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
             icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
             check.fail(sp_path + ".indices.componentType", "must be an unsigned integer type");
-        const std::size_t isize = std::size_t(component_size(icomp)), n = std::size_t(sp.count);
+        const std::uint64_t isize = std::uint64_t(component_size(icomp)), n = std::uint64_t(sp.count);
+        // Offsets are ints in tinygltf: a negative one would read before the buffer view.
+        if (sp.indices.byteOffset < 0) check.fail(sp_path + ".indices.byteOffset", "must not be negative");
+        if (sp.values.byteOffset < 0) check.fail(sp_path + ".values.byteOffset", "must not be negative");
         const auto [idata, ilayout] = view(sp.indices.bufferView, sp_path + ".indices", isize, false);
-        if (std::size_t(sp.indices.byteOffset) + n * isize > ilayout.second)
-            check.fail(sp_path + ".indices", "run past the end of their buffer view");
+        if (std::uint64_t(sp.indices.byteOffset) + n * isize > ilayout.second)
+            check.fail(sp_path + ".indices", std::to_string(n) + " indices of " + std::to_string(isize) +
+                                                 " bytes from byteOffset " +
+                                                 std::to_string(sp.indices.byteOffset) +
+                                                 " run past the end of their buffer view (" +
+                                                 std::to_string(ilayout.second) + " bytes)");
         const auto [vdata, vlayout] = view(sp.values.bufferView, sp_path + ".values", element_size, false);
-        if (std::size_t(sp.values.byteOffset) + n * element_size > vlayout.second)
-            check.fail(sp_path + ".values", "run past the end of their buffer view");
+        if (std::uint64_t(sp.values.byteOffset) + n * element_size > vlayout.second)
+            check.fail(sp_path + ".values", std::to_string(n) + " values of " + std::to_string(element_size) +
+                                                " bytes from byteOffset " +
+                                                std::to_string(sp.values.byteOffset) +
+                                                " run past the end of their buffer view (" +
+                                                std::to_string(vlayout.second) + " bytes)");
         for (std::size_t k = 0; k < n; ++k) {
             std::uint32_t idx = 0;
             std::memcpy(&idx, idata + sp.indices.byteOffset + k * isize, isize);  // little-endian
@@ -269,6 +300,9 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
     const AccessorData p = read_accessor(m, pos->second, attr_path + "POSITION", float3_only, check);
     const std::size_t n = p.count;
+    // The mesh itself: at most position, normal, colour and texture coordinate per vertex.
+    check.charge(std::uint64_t(n) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
+                 attr_path + "POSITION");
     Mesh mesh;
     mesh.positions.resize(n);
     for (std::size_t e = 0; e < n; ++e)
@@ -334,6 +368,9 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
     if (mesh.normals.empty()) {  // flat normals: every triangle gets its own three vertices
         Mesh flat;
         const std::size_t corners = indices.empty() ? n : indices.size();
+        check.charge(
+            std::uint64_t(corners) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
+            path + " (flat normals)");
         for (std::size_t k = 0; k < corners; k += 3) {
             std::uint32_t v[3];
             for (int j = 0; j < 3; ++j) v[j] = indices.empty() ? std::uint32_t(k + j) : indices[k + j];
@@ -401,39 +438,131 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
     return true;
 }
 
+// The files a glTF file refers to (buffers, images) are read as the model itself is: regular files
+// only, within the size limit, charged to the budget, recorded as inputs.
+struct FileAccess {
+    const Limits& limits;
+    const Checker& check;
+    std::vector<FileId>& inputs;
+};
+
+bool file_exists(const std::string& path, void*) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0;
+}
+
+// tinygltf's own expands the path with wordexp(3): a URI is a file name, never a shell word.
+std::string path_as_is(const std::string& path, void*) { return path; }
+
+bool read_referenced_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                          void* user) {
+    const FileAccess& access = *static_cast<const FileAccess*>(user);
+    try {
+        InputFile f = read_input_file(path, access.limits.max_file_bytes, "a file the model refers to");
+        access.check.charge(f.bytes.size(), excerpt(path, 200));
+        out->assign(f.bytes.begin(), f.bytes.end());
+        access.inputs.push_back(f.id);
+        return true;
+    } catch (const SceneError& e) {
+        const std::string what = e.what();  // tinygltf names the path already
+        *err = what.compare(0, path.size() + 2, path + ": ") == 0 ? what.substr(path.size() + 2) : what;
+        return false;
+    }
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    *err = "softvs does not write glTF files";
+    return false;
+}
+
+// tinygltf's messages can quote a whole data URI: each line is cut short.
+std::string short_lines(const std::string& text) {
+    std::string out, line;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+        if (i == text.size() || text[i] == '\n') {
+            if (!line.empty()) out += (out.empty() ? "" : "; ") + excerpt(line, 120);
+            line.clear();
+        } else {
+            line += text[i];
+        }
+    }
+    return out;
+}
+
+// Charged per byte of JSON text before it is parsed: nlohmann's and tinygltf's trees of it (a
+// value of 16 bytes for as little as 2 bytes of text: "0,"), which exist at the same time.
+constexpr std::uint64_t kParsedBytesPerTextByte = 16;
+
 }  // namespace
 
 GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
-    const Checker check(file.string());
-    tinygltf::TinyGLTF loader;
-    int images = 0;
-    loader.SetImageLoader(skip_image, &images);
-    tinygltf::Model m;
-    std::string err, warn;
+    InputFile in = read_input_file(file, options.limits.max_file_bytes, "the glTF file");
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
-    if (!fs::is_regular_file(file)) throw SceneError(file.string() + ": no such file");
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&m, &err, &warn, file.string())
-                                  : loader.LoadASCIIFromFile(&m, &err, &warn, file.string());
-    if (!ok) {
-        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw SceneError(file.string() +
-                         ": not a valid glTF file: " + (err.empty() ? "tinygltf refused it" : err));
-    }
+    const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+    GltfContent out = load_gltf_bytes(in.bytes, file.string(), dir, ext == ".glb", options);
+    out.inputs.insert(out.inputs.begin(), in.id);
+    return out;
+}
+
+GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, const fs::path& base_dir,
+                            bool binary, const GltfOptions& options) {
+    MemoryBudget own_budget(options.limits.max_memory);
+    MemoryBudget& budget = options.budget ? *options.budget : own_budget;
+    const Checker check(source, budget);
     GltfContent out;
-    if (!warn.empty()) out.notes.push_back(file.string() + ": tinygltf: " + warn);
+
+    // The raw JSON first, before tinygltf narrows or trusts anything in it.
+    const GlbChunks glb = binary ? check_glb(bytes, source) : GlbChunks{bytes, bytes};
+    if (const std::size_t at = find_nesting_deeper_than(glb.json, options.limits.max_json_depth);
+        at != std::string_view::npos) {
+        const TextPosition p = position_of(glb.json, at);
+        throw SceneError(
+            source + (binary ? "" : ":" + std::to_string(p.line) + ":" + std::to_string(p.column)) +
+            ": the JSON nests deeper than " + std::to_string(options.limits.max_json_depth) + " levels");
+    }
+    check.charge(glb.json.size() * kParsedBytesPerTextByte, "parsing the JSON");
+    {
+        nlohmann::json raw;
+        try {
+            raw = nlohmann::json::parse(glb.json);
+        } catch (const nlohmann::json::exception& e) {
+            throw SceneError(source + ": not valid JSON: " + excerpt(e.what(), 200));
+        }
+        check_gltf_json(raw, source, options.limits);
+    }
+
+    tinygltf::TinyGLTF loader;
+    int images = 0;
+    loader.SetImageLoader(skip_image, &images);
+    FileAccess access{options.limits, check, out.inputs};
+    loader.SetFsCallbacks({file_exists, path_as_is, read_referenced_file, refuse_write, &access});
+    tinygltf::Model m;
+    std::string err, warn;
+    const std::string dir = base_dir.string();
+    const bool ok = binary ? loader.LoadBinaryFromMemory(
+                                 &m, &err, &warn, reinterpret_cast<const unsigned char*>(glb.file.data()),
+                                 static_cast<unsigned int>(glb.file.size()), dir)
+                           : loader.LoadASCIIFromString(&m, &err, &warn, glb.json.data(),
+                                                        static_cast<unsigned int>(glb.json.size()), dir);
+    if (!ok)
+        throw SceneError(
+            source + ": not a valid glTF file: " + (err.empty() ? "tinygltf refused it" : short_lines(err)));
+    if (!warn.empty()) out.notes.push_back(source + ": tinygltf: " + short_lines(warn));
+    const std::string file_name = fs::path(source).filename().string();
     for (const std::string& required : m.extensionsRequired)
         if (required != "KHR_lights_punctual")
-            check.fail("extensionsRequired", "softvs does not support the required extension " + required);
+            check.fail("extensionsRequired",
+                       "softvs does not support the required extension " + excerpt(required));
     if (images > 0 || !m.textures.empty())
-        out.notes.push_back(file.string() + ": " + std::to_string(m.images.size()) +
+        out.notes.push_back(source + ": " + std::to_string(m.images.size()) +
                             " image(s) not applied: textures are out of scope, materials use their factors");
 
     int scene = options.scene >= 0 ? options.scene : (m.defaultScene >= 0 ? m.defaultScene : 0);
     std::vector<int> roots;
     if (m.scenes.empty()) {
-        if (options.scene > 0) check.fail("scenes", "the file has no scenes");
+        if (options.scene > 0) throw GltfOptionError(GltfOptionError::Field::scene, "the file has no scenes");
         // No scene: the spec leaves it to the application; draw the nodes that are no node's child.
         std::vector<bool> child(m.nodes.size(), false);
         for (const auto& n : m.nodes)
@@ -442,9 +571,12 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
         for (std::size_t i = 0; i < m.nodes.size(); ++i)
             if (!child[i]) roots.push_back(int(i));
     } else {
-        if (std::size_t(scene) >= m.scenes.size())
-            check.fail("scenes", "scene " + std::to_string(scene) + " does not exist (there are " +
-                                     std::to_string(m.scenes.size()) + ")");
+        if (std::size_t(scene) >= m.scenes.size()) {
+            const std::string what = "scene " + std::to_string(scene) + " does not exist (there are " +
+                                     std::to_string(m.scenes.size()) + ")";
+            if (options.scene >= 0) throw GltfOptionError(GltfOptionError::Field::scene, what);
+            check.fail("scene", what);
+        }
         roots = m.scenes[std::size_t(scene)].nodes;
     }
 
@@ -464,7 +596,7 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
         if (visiting.size() > 256) check.fail(path, "the node hierarchy is deeper than 256");
         const tinygltf::Node& node = m.nodes[std::size_t(index)];
         const double4x4 world = parent * local_matrix(node, path, check);
-        const std::string node_name = node.name.empty() ? path : "\"" + node.name + "\"";
+        const std::string node_name = node.name.empty() ? path : "\"" + excerpt(node.name) + "\"";
 
         if (node.mesh >= 0) {
             if (std::size_t(node.mesh) >= m.meshes.size())
@@ -476,15 +608,14 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
                 if (mode != TINYGLTF_MODE_TRIANGLES) {
                     if (noted_modes.insert(ppath).second)
-                        out.notes.push_back(file.string() + ": " + ppath + ": mode " + std::to_string(mode) +
-                                            " (" + mode_name(mode) +
-                                            ") skipped: softvs draws triangle lists only");
+                        out.notes.push_back(source + ": " + ppath + ": mode " + std::to_string(mode) + " (" +
+                                            mode_name(mode) + ") skipped: softvs draws triangle lists only");
                     continue;
                 }
                 auto& cached = meshes[{node.mesh, int(p)}];
                 if (!cached) cached = std::make_shared<const Mesh>(read_primitive(m, prim, ppath, check));
                 Object o;
-                o.name = file.filename().string() + " " + node_name + " " + ppath;
+                o.name = file_name + " " + node_name + " " + ppath;
                 o.mesh = cached;
                 o.world = world;
                 o.program = options.program;
@@ -504,6 +635,10 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 }
                 o.material = mat;
                 out.objects.push_back(std::move(o));
+                if (out.objects.size() > options.limits.max_objects)
+                    throw LimitError(source + ": " + path + ": more than " +
+                                     std::to_string(options.limits.max_objects) +
+                                     " primitives to draw; raise the limit with --max-objects");
             }
         }
         if (node.camera >= 0) {
@@ -543,7 +678,7 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                     check.fail(cpath + ".orthographic", "needs 0 <= znear < zfar");
             } else {
                 check.fail(cpath + ".type",
-                           "\"" + gc.type + "\" is neither \"perspective\" nor \"orthographic\"");
+                           "\"" + excerpt(gc.type) + "\" is neither \"perspective\" nor \"orthographic\"");
             }
             out.cameras.push_back(c);
         }
@@ -564,7 +699,7 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
                 l.diffuse = colour * gl.intensity;
                 out.light = l;
             } else {
-                out.notes.push_back(file.string() + ": " + path + ": " + gl.type +
+                out.notes.push_back(source + ": " + path + ": " + excerpt(gl.type) +
                                     " light ignored: the lesson's programs take one directional light");
             }
         }
@@ -579,7 +714,9 @@ GltfContent load_gltf(const fs::path& file, const GltfOptions& options) {
         int found = -1;
         for (std::size_t i = 0; i < m.nodes.size(); ++i)
             if (m.nodes[i].name == options.node) found = int(i);
-        if (found < 0) check.fail("nodes", "no node is named \"" + options.node + "\"");
+        if (found < 0)
+            throw GltfOptionError(GltfOptionError::Field::node,
+                                  "no node is named \"" + excerpt(options.node) + "\" in " + source);
         // Its parents' transforms: walk up through the unique parent of each node.
         std::vector<int> parent(m.nodes.size(), -1);
         for (std::size_t i = 0; i < m.nodes.size(); ++i)

@@ -13,14 +13,19 @@
 //     (one note says so);
 //   - cameras: perspective (infinite when zfar is absent) and orthographic, from camera nodes;
 //   - KHR_lights_punctual directional lights: the first becomes the scene's light.
-// Everything is validated before use: accessor, buffer view and buffer bounds, component types and
-// element types against the spec, index values against the vertex count, NaN/Inf positions, node
-// cycles. A bad file is a SceneError naming the file and the JSON path ("accessors[3].count").
+// Everything is validated before use: the raw JSON first (nesting depth, every index, offset, length
+// and count an integer in range before tinygltf narrows it to int; the .glb container's chunks
+// inside the file), then accessor, buffer view and buffer bounds in 64-bit arithmetic, component
+// types and element types against the spec, index values against the vertex count, NaN/Inf
+// positions, node cycles. Files (the model, its buffers and images) are read only if regular and
+// within Limits; decoded data is charged to the memory budget before it is allocated. A bad file is
+// a SceneError naming the file and the JSON path ("accessors[3].count").
 #pragma once
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene.hpp"
@@ -31,6 +36,8 @@ struct GltfOptions {
     int scene = -1;    // -1: the file's default scene (or scene 0)
     std::string node;  // non-empty: only this node (by name) and its children
     std::string program = "lambert_wit";
+    Limits limits;
+    MemoryBudget* budget = nullptr;  // shared with the scene loading it; null: a budget of its own
 };
 
 struct GltfContent {
@@ -38,8 +45,20 @@ struct GltfContent {
     std::vector<Camera> cameras;  // in node order
     std::optional<Light> light;   // the first directional KHR_lights_punctual light
     std::vector<std::string> notes;
+    std::vector<FileId> inputs;  // the model and every buffer and image file it read
+};
+
+// An option does not fit the file (no node of that name, no such scene): the caller blames its own
+// field (a scene file's objects[i].node), not the glTF file.
+struct GltfOptionError : SceneError {
+    enum class Field { node, scene } field;
+    GltfOptionError(Field f, const std::string& what) : SceneError(what), field(f) {}
 };
 
 GltfContent load_gltf(const std::filesystem::path& file, const GltfOptions& options);
+// The same from bytes already read: `source` names them in messages, `base_dir` resolves URIs,
+// `binary` says .glb.
+GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source,
+                            const std::filesystem::path& base_dir, bool binary, const GltfOptions& options);
 
 }  // namespace softvs::scenes

@@ -1,10 +1,15 @@
-// json_locate.hpp — where a key path sits in JSON text, as line and column.
+// json_locate.hpp — where a key path sits in JSON text, as line and column; and the guards that run
+// on JSON text before it is parsed.
 //
 // nlohmann::json reports positions only for syntax errors; a scene error found after parsing (a wrong
 // type, a bad number, an unknown key) is located by walking the original text along the same path.
+// The walk is iterative and reads keys with their escapes decoded, so no nesting depth or spelling of
+// a key loses the position.
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -17,7 +22,18 @@ struct TextPosition {
 };
 
 // The position of the value at `path` in `text` (which must be valid JSON), or of the key itself when
-// `at_key` is set and the last step is a key.
-TextPosition locate_json(const std::string& text, const std::vector<JsonStep>& path, bool at_key = false);
+// `at_key` is set and the last step is a key. A UTF-8 byte-order mark at the start is skipped.
+TextPosition locate_json(std::string_view text, const std::vector<JsonStep>& path, bool at_key = false);
+
+// Line and column of a byte offset (columns count bytes, from 1).
+TextPosition position_of(std::string_view text, std::size_t offset);
+
+// The offset of the first bracket that nests deeper than `max_depth`, or npos. Runs before any
+// parser, all of which recurse (or build values that are destroyed recursively) per level.
+std::size_t find_nesting_deeper_than(std::string_view text, int max_depth);
+
+// At most `max_chars` of `text`, with "..." and the full length when it was cut: messages quote
+// what they refuse, never all of a 100 KB value.
+std::string excerpt(std::string_view text, std::size_t max_chars = 60);
 
 }  // namespace softvs::scenes

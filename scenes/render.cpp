@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <variant>
 
 #include "vertex_programs/registry.hpp"
 
@@ -95,10 +96,85 @@ void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& 
 }
 }  // namespace
 
+namespace {
+// Bounds per element of what a draw allocates (rasterizer/stage1..4): a shaded vertex is at most 16
+// floats (position + 12 varyings, per-pixel shading's included); a set-up triangle at most 224
+// bytes (stage3_setup.hpp's SetupTriangle with 12 varyings), twice that for vector growth, plus a
+// band index.
+constexpr std::uint64_t kShadedVertexBytes = 16 * sizeof(float);
+constexpr std::uint64_t kBinnedTriangleBytes = 2 * 224 + 2 * sizeof(std::uint32_t);
+
+// The subpixel grid's range check (fixed_point.hpp) for a runtime number of bits.
+void check_viewport(const RasterConfig& c, int width, int height) {
+    switch (c.subpixel_bits) {
+        case 4:
+            return fixed::Grid<4>::check_viewport(width, height);
+        case 8:
+            return fixed::Grid<8>::check_viewport(width, height);
+        case 12:
+            return fixed::Grid<12>::check_viewport(width, height);
+        case 16:
+            return fixed::Grid<16>::check_viewport(width, height);
+        default:
+            throw std::invalid_argument("subpixel bits must be 4, 8, 12 or 16");
+    }
+}
+
+std::uint64_t mesh_bytes(const Mesh& m) {
+    const std::uint64_t streams =
+        m.positions.size() * sizeof(hlsl::float3) + m.normals.size() * sizeof(hlsl::float3) +
+        m.colors.size() * sizeof(hlsl::float4) + m.texcoords.size() * sizeof(hlsl::float2);
+    const std::uint64_t index_bytes = std::holds_alternative<std::vector<std::uint16_t>>(m.indices)   ? 2
+                                      : std::holds_alternative<std::vector<std::uint32_t>>(m.indices) ? 4
+                                                                                                      : 0;
+    return streams + m.index_count() * index_bytes;
+}
+}  // namespace
+
+std::uint64_t MemoryEstimate::total() const {
+    return saturating_add(saturating_add(targets, meshes), saturating_add(shaded, binned));
+}
+
+std::string MemoryEstimate::to_string() const {
+    return format_bytes(total()) + " (targets " + format_bytes(targets) + ", meshes " + format_bytes(meshes) +
+           ", shaded vertices " + format_bytes(shaded) + ", set-up triangles " + format_bytes(binned) + ")";
+}
+
+MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options) {
+    const std::uint64_t width = std::uint64_t(options.width > 0 ? options.width : scene.width);
+    const std::uint64_t height = std::uint64_t(options.height > 0 ? options.height : scene.height);
+    const std::uint64_t pixels = width * height;
+    const Quality& q = options.quality;
+    MemoryEstimate e;
+    const std::uint64_t colour = options.format == ColorFormat::rgba32f ? 16 : 4;
+    e.targets = pixels * (colour + sizeof(float));  // colour and depth
+    const bool sampled =
+        q.samples > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f);
+    if (sampled) e.targets += pixels * (16 + sizeof(float) + 4 * sizeof(double));  // float target + sum
+    std::vector<const Mesh*> seen;
+    for (const Object& o : scene.objects) {
+        const Mesh& m = *o.mesh;
+        if (std::find(seen.begin(), seen.end(), &m) == seen.end())
+            seen.push_back(&m), e.meshes = saturating_add(e.meshes, mesh_bytes(m));
+        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), kShadedVertexBytes));
+        e.binned = saturating_add(e.binned, saturating_mul(m.triangle_count(), kBinnedTriangleBytes));
+    }
+    return e;
+}
+
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     const int width = options.width > 0 ? options.width : scene.width;
     const int height = options.height > 0 ? options.height : scene.height;
     const Quality& q = options.quality;
+    if (width < 1 || height < 1 || width > RenderTarget::kMaxSide || height > RenderTarget::kMaxSide ||
+        static_cast<long long>(width) * height > RenderTarget::kMaxPixels)
+        throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                    " is outside 1.." + std::to_string(RenderTarget::kMaxSide) + " per side");
+    check_viewport(q.raster, width, height);  // the subpixel grid's range, before the targets exist
+    if (const MemoryEstimate e = estimate_memory(scene, options); e.total() > options.max_memory)
+        throw LimitError(scene.source + ": this render needs about " + e.to_string() +
+                         ", more than the limit of " + format_bytes(options.max_memory) +
+                         "; raise it with --max-memory");
     // Resolve every program and the per-object state before touching the target.
     struct Draw {
         const programs::ProgramEntry* program;

@@ -1,6 +1,7 @@
 // render.hpp — a whole scene through the pipeline: one draw per object, in order.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,20 @@ struct RenderOptions {
     Denormals denormals = Denormals::flush;
     int frames = 1;  // > 1: render the same frame again into the same target, to time warm frames
     Quality quality;
+    std::uint64_t max_memory = Limits{}.max_memory;  // render() refuses an estimate above this
 };
+
+// What a render will allocate, estimated from the scene and the options before anything is: an
+// upper bound, not an exact figure (vectors grow by doubling; clipping can add triangles).
+struct MemoryEstimate {
+    std::uint64_t targets = 0;  // colour and depth, per-sample targets and the resolve sum
+    std::uint64_t meshes = 0;   // the scene's meshes (each shared mesh once)
+    std::uint64_t shaded = 0;   // the vertex stage's outputs, per draw
+    std::uint64_t binned = 0;   // set-up triangles and their band lists, per draw
+    std::uint64_t total() const;
+    std::string to_string() const;  // "2.1 GiB (targets 1.9 GiB, meshes ...)"
+};
+MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options);
 
 struct RenderResult {
     RenderTarget target;           // the image (resolved, for supersampling; depth is the last sample's)
@@ -43,7 +57,8 @@ struct RenderResult {
     std::vector<double> frame_ms;  // each frame: clear + all draws, wall clock
 };
 
-// Throws SceneError for an unknown program, std::invalid_argument for a bad size or mesh.
+// Throws SceneError for an unknown program, LimitError when estimate_memory passes
+// options.max_memory, std::invalid_argument for a bad size or mesh; all before any allocation.
 RenderResult render(const Scene& scene, const RenderOptions& options);
 
 // The object's state as its program will see it: matrices from the scene's camera, composed in

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <iomanip>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -29,6 +32,14 @@ struct Source {
     std::string file;
     std::string text;
 };
+
+// A refused value as a message quotes it: scalars briefly, containers by their size (never a dump
+// of all of a large or deep value).
+std::string describe(const json& j) {
+    if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
+    if (j.is_object()) return "an object with " + std::to_string(j.size()) + " keys";
+    return excerpt(j.dump());
+}
 
 // A JSON value together with where it is: every error names the file, the line and column, and the
 // key path ("scene.json:12:18: objects[0].material.difuse: unknown key; expected one of: ...").
@@ -95,17 +106,18 @@ class Node {
     }
     double number_in(double lo, double hi, const char* what) const {
         const double v = number();
-        if (!(v >= lo && v <= hi)) fail("expected " + std::string(what) + ", got " + j_.dump());
+        if (!(v >= lo && v <= hi)) fail("expected " + std::string(what) + ", got " + describe(j_));
         return v;
     }
     int integer(int lo, int hi) const {
-        if (!j_.is_number_integer())
-            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
-                 j_.dump());
+        const std::string expected =
+            "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+        if (!j_.is_number_integer()) fail(expected + ", got " + describe(j_));
+        // An unsigned value above INT64_MAX would wrap as long long: compare it as unsigned.
+        if (j_.is_number_unsigned() && j_.get<std::uint64_t>() > std::uint64_t(hi))
+            fail(expected + ", got " + describe(j_));
         const long long v = j_.get<long long>();
-        if (v < lo || v > hi)
-            fail("expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
-                 j_.dump());
+        if (v < lo || v > hi) fail(expected + ", got " + describe(j_));
         return int(v);
     }
     std::string string() const {
@@ -119,7 +131,7 @@ class Node {
             if (s == o) return s;
             list += (list.empty() ? "" : ", ") + std::string("\"") + o + "\"";
         }
-        fail("expected one of " + list + ", got \"" + s + "\"");
+        fail("expected one of " + list + ", got \"" + excerpt(s) + "\"");
     }
     double3 vec3() const {
         array(3, 3);
@@ -136,7 +148,8 @@ class Node {
     Node child(const std::string& key) const {
         std::vector<JsonStep> steps = steps_;
         steps.emplace_back(key);
-        return Node(j_.at(key), path_.empty() ? key : path_ + "." + key, std::move(steps), src_);
+        const std::string shown = excerpt(key);
+        return Node(j_.at(key), path_.empty() ? shown : path_ + "." + shown, std::move(steps), src_);
     }
 
     const json& j_;
@@ -147,7 +160,24 @@ class Node {
 
 constexpr double kDegrees = std::numbers::pi / 180.0;
 
-std::shared_ptr<const Mesh> read_mesh(const Node& n) {
+// What loading a scene file shares: the limits, the memory budget, and one copy of each mesh and
+// glTF model however many objects use it.
+struct Loader {
+    const Limits& limits;
+    MemoryBudget budget;
+    std::map<std::string, std::shared_ptr<const Mesh>> meshes;           // by type and parameters
+    std::map<std::tuple<FileId, std::string, int>, GltfContent> models;  // by file, node, scene
+};
+
+// A procedural mesh's bytes, before it is made: (u + 1)(v + 1) vertices of position and normal,
+// 6uv 32-bit indices.
+std::uint64_t grid_mesh_bytes(int u, int v) {
+    const std::uint64_t vertices = std::uint64_t(u + 1) * std::uint64_t(v + 1),
+                        quads = std::uint64_t(u) * std::uint64_t(v);
+    return vertices * 2 * sizeof(hlsl::float3) + quads * 6 * sizeof(std::uint32_t);
+}
+
+std::shared_ptr<const Mesh> read_mesh(const Node& n, Loader& loader) {
     n.object();
     const std::string type = n.at("type").one_of({"uv_sphere", "torus", "cube", "plane"});
     auto segments = [&](int default_u, int default_v, int min_v) {
@@ -156,32 +186,47 @@ std::shared_ptr<const Mesh> read_mesh(const Node& n) {
         s.array(2, 2);
         return std::pair{s.element(0).integer(3, 1 << 14), s.element(1).integer(min_v, 1 << 14)};
     };
+    auto shared = [&](const std::string& key, std::uint64_t bytes, auto make) {
+        auto& mesh = loader.meshes[key];
+        if (!mesh) {
+            loader.budget.charge(bytes, n.source().file + ": " + n.path() + " (" + key + ")");
+            mesh = std::make_shared<const Mesh>(make());
+        }
+        return mesh;
+    };
+    auto radius = [&](const char* key, double fallback) {
+        return n.has(key) ? n.at(key).number_in(1e-30, 1e30, "a radius from 1e-30 to 1e30") : fallback;
+    };
+    auto size = [&] {
+        return n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size from 1e-30 to 1e30") : 1.0;
+    };
     if (type == "uv_sphere") {
         n.allow_only({"type", "segments"});
         const auto [u, v] = segments(64, 32, 2);
-        return std::make_shared<Mesh>(make_uv_sphere(u, v));
+        const std::string key = "uv_sphere " + std::to_string(u) + "x" + std::to_string(v);
+        return shared(key, grid_mesh_bytes(u, v), [&] { return make_uv_sphere(u, v); });
     }
     if (type == "torus") {
         n.allow_only({"type", "segments", "major_radius", "minor_radius"});
         const auto [u, v] = segments(64, 32, 3);
-        const double R = n.has("major_radius")
-                             ? n.at("major_radius").number_in(1e-30, 1e30, "a radius from 1e-30 to 1e30")
-                             : 1.0;
-        const double r = n.has("minor_radius")
-                             ? n.at("minor_radius").number_in(1e-30, 1e30, "a radius from 1e-30 to 1e30")
-                             : 0.35;
-        return std::make_shared<Mesh>(make_torus(u, v, R, r));
+        const double R = radius("major_radius", 1.0), r = radius("minor_radius", 0.35);
+        std::ostringstream key;
+        key << std::setprecision(17) << "torus " << u << "x" << v << " R " << R << " r " << r;
+        return shared(key.str(), grid_mesh_bytes(u, v), [&] { return make_torus(u, v, R, r); });
     }
     if (type == "cube") {
         n.allow_only({"type", "size"});
-        return std::make_shared<Mesh>(make_cube(
-            n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size from 1e-30 to 1e30") : 1.0));
+        const double edge = size();
+        std::ostringstream key;
+        key << std::setprecision(17) << "cube " << edge;
+        return shared(key.str(), grid_mesh_bytes(6, 4), [&] { return make_cube(edge); });
     }
     n.allow_only({"type", "size", "segments"});
-    const double size =
-        n.has("size") ? n.at("size").number_in(1e-30, 1e30, "a size from 1e-30 to 1e30") : 1.0;
+    const double edge = size();
     const int k = n.has("segments") ? n.at("segments").integer(1, 1 << 12) : 1;
-    return std::make_shared<Mesh>(make_plane(size, k));
+    std::ostringstream key;
+    key << std::setprecision(17) << "plane " << edge << " " << k;
+    return shared(key.str(), grid_mesh_bytes(k, k), [&] { return make_plane(edge, k); });
 }
 
 // World = scale, then rotate, then translate (HLSL order S * R * T; glm T * R * S), or a matrix.
@@ -263,13 +308,28 @@ Light default_light() {
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& source, const std::filesystem::path& base_dir) {
+// Charged per byte of JSON text before it is parsed: nlohmann's tree of it (a value of 16 bytes for
+// as little as 2 bytes of text: "0,").
+constexpr std::uint64_t kParsedBytesPerTextByte = 8;
+
+Scene parse_scene(const std::string& text, const std::string& source, const std::filesystem::path& base_dir,
+                  const Limits& limits) {
+    // Every parser recurses per level, so the depth is bounded before any of them runs.
+    if (const std::size_t at = find_nesting_deeper_than(text, limits.max_json_depth);
+        at != std::string::npos) {
+        const TextPosition p = position_of(text, at);
+        throw SceneError(source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
+                         ": the JSON nests deeper than " + std::to_string(limits.max_json_depth) + " levels");
+    }
+    Loader loader{limits, MemoryBudget(limits.max_memory), {}, {}};
+    loader.budget.charge(text.size() * kParsedBytesPerTextByte, source + ": parsing the JSON");
     json root;
     try {
         root = json::parse(text);
-    } catch (const json::parse_error& e) {
-        // nlohmann's message already says "at line L, column C".
-        throw SceneError(source + ": not valid JSON: " + e.what());
+    } catch (const json::exception& e) {
+        // nlohmann's message says "at line L, column C" for syntax errors; a number too large for
+        // double ("1e309") is an out_of_range error, bad input all the same.
+        throw SceneError(source + ": not valid JSON: " + excerpt(e.what(), 200));
     }
     const Source src{source, text};
     const Node top(root, "", {}, src);
@@ -327,14 +387,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     }
 
     const Node objects = top.at("objects");
-    const std::size_t count = objects.array(1, 1 << 16);
+    const std::size_t count =
+        objects.array(1, std::size_t(std::min<std::uint64_t>(limits.max_objects, 1 << 20)));
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
         o.allow_only({"name", "mesh", "gltf", "node", "scene", "transform", "material", "program"});
         const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";
         if (!programs::find(program))
-            o.at("program").fail("unknown program \"" + program + "\"; known: " + programs::names());
+            o.at("program").fail("unknown program \"" + excerpt(program) + "\"; known: " + programs::names());
         const double4x4 transform = o.has("transform") ? read_transform(o.at("transform")) : double4x4(1.0);
         std::optional<Material> material;
         if (auto m = o.get("material")) material = read_material(*m);
@@ -346,7 +407,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             if (o.has("node") || o.has("scene")) o.fail("\"node\" and \"scene\" go with \"gltf\"");
             Object obj;
             obj.name = name;
-            obj.mesh = read_mesh(o.at("mesh"));
+            obj.mesh = read_mesh(o.at("mesh"), loader);
             obj.world = transform;
             if (material) obj.material = *material;
             obj.program = program;
@@ -357,12 +418,33 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         // placed by this object's transform (applied after the file's own node transforms).
         const Node g = o.at("gltf");
         const std::filesystem::path file = base_dir / g.string();
-        if (!std::filesystem::is_regular_file(file)) g.fail("no such file: " + file.string());
+        FileId id;
+        try {
+            if (!regular_file_id(file, id)) g.fail("no such file: " + excerpt(file.string(), 200));
+        } catch (const SceneError& e) {
+            g.fail(e.what());
+        }
         GltfOptions opt;
-        opt.program = program;
         if (auto n = o.get("node")) opt.node = n->string();
         if (auto sc = o.get("scene")) opt.scene = sc->integer(0, 1 << 20);
-        GltfContent content = load_gltf(file, opt);
+        opt.limits = limits;
+        opt.budget = &loader.budget;
+        // One model, loaded once, however many objects place it: the objects share its meshes.
+        const auto key = std::tuple{id, opt.node, opt.scene};
+        auto cached = loader.models.find(key);
+        if (cached == loader.models.end()) {
+            try {
+                cached = loader.models.emplace(key, load_gltf(file, opt)).first;
+            } catch (const GltfOptionError& e) {
+                (e.field == GltfOptionError::Field::node ? o.at("node") : o.at("scene")).fail(e.what());
+            }
+            s.inputs.insert(s.inputs.end(), cached->second.inputs.begin(), cached->second.inputs.end());
+        }
+        GltfContent content = cached->second;  // objects hold shared meshes: copying them is cheap
+        for (Object& obj : content.objects) obj.program = program;
+        if (s.objects.size() + content.objects.size() > limits.max_objects)
+            o.fail("the scene draws more than " + std::to_string(limits.max_objects) +
+                   " objects in all; raise the limit with --max-objects");
         if (content.objects.empty())
             s.notes.push_back(source + ": " + o.path() + ": " + file.string() + " has no triangles to draw");
         for (Object& obj : content.objects) {
@@ -392,23 +474,29 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     return s;
 }
 
-Scene load_scene(const std::filesystem::path& file, int gltf_scene) {
+Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits& limits) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
     if (ext == ".gltf" || ext == ".glb") {
         GltfOptions options;
         options.scene = gltf_scene;
-        return scene_from_gltf(file, options);
+        options.limits = limits;
+        try {
+            return scene_from_gltf(file, options);
+        } catch (const GltfOptionError& e) {
+            throw SceneError(file.string() + ": --gltf-scene " + std::to_string(gltf_scene) + ": " +
+                             e.what());
+        }
     }
     if (gltf_scene >= 0)
         throw SceneError(file.string() + ": --gltf-scene applies to a .gltf/.glb file, not a scene file");
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw SceneError(file.string() + ": cannot open the scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw SceneError(file.string() + ": cannot read the scene file");
-    return parse_scene(text.str(), file.string(), file.parent_path());
+    const InputFile in = read_input_file(file, limits.max_file_bytes, "the scene file");
+    const std::filesystem::path dir =
+        file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    Scene s = parse_scene(in.bytes, file.string(), dir, limits);
+    s.inputs.insert(s.inputs.begin(), in.id);
+    return s;
 }
 
 Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options) {
@@ -421,6 +509,7 @@ Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& opti
     s.auto_camera_by_default = true;
     s.light = content.light ? *content.light : default_light();
     s.notes = std::move(content.notes);
+    s.inputs = std::move(content.inputs);
     if (s.objects.empty()) s.notes.push_back(file.string() + ": nothing to draw (no triangle primitives)");
     return s;
 }

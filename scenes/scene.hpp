@@ -9,14 +9,12 @@
 #include <vector>
 
 #include "camera.hpp"
+#include "input_file.hpp"
+#include "limits.hpp"
 #include "rasterizer/draw.hpp"
+#include "scene_error.hpp"
 
 namespace softvs::scenes {
-
-// A bad scene file: the message names the file and the key path, and says what was expected.
-struct SceneError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 struct Light {
     hlsl::double3 direction{0, 0, 1};  // the direction the light travels, normalised at load
@@ -52,14 +50,16 @@ struct Scene {
     Cull cull = Cull::back;
     std::vector<Object> objects;
     std::vector<std::string> notes;  // things the user should know (skipped primitives, textures)
+    std::vector<FileId> inputs;      // every file read: no output may replace one of them
 };
 
 // Loads a scene file (.json) or a glTF model (.gltf, .glb) as a scene of its own; `gltf_scene`
 // picks the glTF scene of a bare model (-1: its default scene).
-Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1);
+// Throws SceneError (LimitError past `limits`).
+Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1, const Limits& limits = {});
 // `base_dir` resolves relative paths (glTF files) in the scene.
 Scene parse_scene(const std::string& json_text, const std::string& source_name,
-                  const std::filesystem::path& base_dir = ".");
+                  const std::filesystem::path& base_dir = ".", const Limits& limits = {});
 
 struct GltfOptions;
 // A glTF model as a scene of its own: its objects and cameras, its first directional light (or a

@@ -164,9 +164,9 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/gltf_missing_buffer_file.gltf -o OUT",
             "gltf_missing_buffer_file.gltf: not a valid glTF file: File not found : no_such_file.bin"},
         Bad{"BAD/gltf_index_normalized.gltf -o OUT", "accessors[2].normalized: must not be true"},
-        Bad{"BAD/gltf_missing_scene.gltf -o OUT", "scenes: scene 3 does not exist"},
-        Bad{"BAD/gltf_truncated.gltf -o OUT", "gltf_truncated.gltf: not a valid glTF file:"},
-        Bad{"BAD/gltf_garbage.glb -o OUT", "gltf_garbage.glb: not a valid glTF file: Invalid glTF binary"},
+        Bad{"BAD/gltf_missing_scene.gltf -o OUT", "gltf_missing_scene.gltf: scene: scene 3 does not exist"},
+        Bad{"BAD/gltf_truncated.gltf -o OUT", "gltf_truncated.gltf: not valid JSON: "},
+        Bad{"BAD/gltf_garbage.glb -o OUT", "gltf_garbage.glb: not a valid .glb file: the header says"},
         Bad{"BAD/scene_gltf_missing.json -o OUT",
             "scene_gltf_missing.json:1:23: objects[0].gltf: no such file"},
         Bad{"BAD/scene_mesh_and_gltf.json -o OUT", "objects[0]: give exactly one of \"mesh\""},
@@ -361,13 +361,42 @@ TEST(Cli, FailedRunDoesNotClobberExistingOutput) {
     EXPECT_EQ(content, "precious");
 }
 
-// Writing into a directory that does not exist fails with exit code 1 and leaves nothing behind.
-TEST(Cli, UnwritableOutputFailsWithExitOne) {
+// An output in a directory that does not exist is refused before any work: exit code 2, nothing
+// created.
+TEST(Cli, OutputInAMissingDirectoryIsBadInput) {
     const fs::path out = output_dir() / "no_such_dir" / "x.png";
     const CliRun r = softvs("render " + scene("lpbench_sphere.json") + " -o " + out.string());
-    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out.parent_path()));
+}
+
+// A full disk (here: a file-size limit of 10 KiB, which makes write(2) fail with EFBIG as ENOSPC
+// would) fails with exit code 1, names the file, replaces nothing and leaves no temporary file.
+TEST(Cli, FailedWriteExitsOneAndKeepsTheOldFile) {
+    for (const char* ext : {".png", ".jpg", ".exr", ".tif"}) {
+        const fs::path dir = output_dir() / (std::string("cli_full_disk") + ext);
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const fs::path out = dir / (std::string("keep") + ext);
+        std::ofstream(out) << "precious";
+        const std::string cmd = "sh -c 'ulimit -f 10; trap \"\" XFSZ; exec " + std::string(SOFTVS_BINARY) +
+                                " render " + scene("lpbench_sphere.json") + " -o " + out.string() + "' 2>" +
+                                (dir / "err.txt").string();
+        const int status = std::system(cmd.c_str());
+        EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << ext;
+        std::ifstream err_in(dir / "err.txt");
+        std::stringstream err;
+        err << err_in.rdbuf();
+        EXPECT_NE(err.str().find(out.string() + ": writing failed"), std::string::npos) << err.str();
+        std::ifstream in(out);
+        std::string content;
+        in >> content;
+        EXPECT_EQ(content, "precious") << ext;
+        for (const auto& entry : fs::directory_iterator(dir))
+            EXPECT_EQ(entry.path().filename().string().rfind(".softvs-", 0), std::string::npos)
+                << entry.path();
+    }
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #include "image_io.hpp"
 
 #include <algorithm>
-#include <random>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
@@ -21,36 +21,21 @@ std::string lower_extension(const fs::path& file) {
     return ext;
 }
 
-// Writes with `write` into a temporary sibling of `file`, then renames it into place.
+// Encodes with `write` into memory (OpenImageIO's IOVecOutput): no codec touches the file system, so
+// none can fail half-way through a file (or end the process, as libjpeg does on a full disk).
 template <typename Write>
-void write_atomically(const fs::path& file, const ImageSpec& spec, Write write) {
-    const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir))
-        throw ImageError(file.string() + ": the directory " + dir.string() + " does not exist");
-    std::random_device rd;
-    // Same extension, so that OpenImageIO picks the same format.
-    std::string name = ".";  // (built step by step: GCC 12 warns falsely on "." + string, -Wrestrict)
-    name += file.stem().string();
-    name += ".softvs-";
-    name += std::to_string(rd());
-    name += file.extension().string();
-    const fs::path tmp = dir / name;
-    auto out = ImageOutput::create(tmp.string());
-    if (!out) throw ImageError(file.string() + ": OpenImageIO cannot write this format: " + OIIO::geterror());
-    bool ok = out->open(tmp.string(), spec) && write(*out);
+std::string encode(const fs::path& name, const ImageSpec& base, Write write) {
+    auto out = ImageOutput::create(name.string());
+    if (!out) throw ImageError(name.string() + ": OpenImageIO cannot write this format: " + OIIO::geterror());
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    ImageSpec spec = base;
+    void* proxy = &memory;
+    spec.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
+    bool ok = out->open(name.string(), spec) && write(*out);
     ok = out->close() && ok;
-    if (!ok) {
-        const std::string why = out->geterror();
-        std::error_code ignore;
-        fs::remove(tmp, ignore);
-        throw ImageError(file.string() + ": writing failed: " + why);
-    }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw ImageError(file.string() + ": cannot move the finished image into place: " + ec.message());
-    }
+    if (!ok) throw ImageError(name.string() + ": encoding failed: " + out->geterror());
+    return std::string(bytes.begin(), bytes.end());
 }
 
 }  // namespace
@@ -64,7 +49,7 @@ ColorFormat color_format_for(const fs::path& file) {
                      "\"; softvs writes .png, .exr, .tif/.tiff, .jpg/.jpeg");
 }
 
-void write_color(const fs::path& file, const RenderTarget& target) {
+std::string encode_color(const fs::path& file, const RenderTarget& target) {
     const std::string ext = lower_extension(file);
     const bool jpeg = ext == ".jpg" || ext == ".jpeg";  // JPEG has no alpha channel
     const int channels = jpeg ? 3 : 4;
@@ -72,7 +57,7 @@ void write_color(const fs::path& file, const RenderTarget& target) {
     ImageSpec spec(target.width(), target.height(), channels, as_float ? TypeDesc::FLOAT : TypeDesc::UINT8);
     spec.attribute("Software", "softvs");
     if (as_float) spec.attribute("compression", "zip");
-    write_atomically(file, spec, [&](ImageOutput& out) {
+    return encode(file, spec, [&](ImageOutput& out) {
         const OIIO::stride_t pixel_stride = (target.format() == ColorFormat::rgba32f ? 4 : 1) * 4;
         if (target.format() == ColorFormat::rgba32f) {
             if (as_float) return out.write_image(TypeDesc::FLOAT, target.color_f32().data(), pixel_stride);
@@ -87,16 +72,29 @@ void write_color(const fs::path& file, const RenderTarget& target) {
     });
 }
 
-void write_depth(const fs::path& file, const RenderTarget& target) {
+std::string encode_depth(const fs::path& file, const RenderTarget& target) {
     if (lower_extension(file) != ".exr")
         throw ImageError(file.string() + ": depth is written as EXR; use a .exr name");
     ImageSpec spec(target.width(), target.height(), 1, TypeDesc::FLOAT);
     spec.channelnames = {"Z"};
     spec.attribute("compression", "zip");
-    write_atomically(file, spec, [&](ImageOutput& out) {
-        return out.write_image(TypeDesc::FLOAT, target.depth().data());
-    });
+    return encode(file, spec,
+                  [&](ImageOutput& out) { return out.write_image(TypeDesc::FLOAT, target.depth().data()); });
 }
+
+void write_color(const fs::path& file, const RenderTarget& target) {
+    OutputSet out;
+    out.write(out.add(file), encode_color(file, target));
+    out.commit();
+}
+
+void write_depth(const fs::path& file, const RenderTarget& target) {
+    OutputSet out;
+    out.write(out.add(file), encode_depth(file, target));
+    out.commit();
+}
+
+bool is_depth_format(const fs::path& file) { return lower_extension(file) == ".exr"; }
 
 Image read_image(const fs::path& file) {
     auto in = OIIO::ImageInput::open(file.string());

@@ -1,7 +1,7 @@
 // image_io.hpp — images in and out through OpenImageIO.
 //
-// Writing never leaves a half-written or clobbered file: the image goes to a temporary file in the
-// same directory, which is renamed over the destination only once it is complete.
+// Images are encoded in memory, then written through an OutputSet (output_files.hpp): never a
+// half-written or clobbered file, never an input overwritten.
 #pragma once
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rasterizer/target.hpp"
+#include "tools/output_files.hpp"
 
 namespace softvs {
 
@@ -21,9 +22,16 @@ struct ImageError : std::runtime_error {
 // Throws ImageError for an extension softvs does not write.
 ColorFormat color_format_for(const std::filesystem::path& file);
 
-// Writes the colour buffer (PNG, TIFF, JPEG: 8-bit; EXR: 32-bit float, unclamped).
+// The colour buffer in the format `file`'s extension names (PNG, TIFF, JPEG: 8-bit; EXR: 32-bit
+// float, unclamped), as the bytes of that file.
+std::string encode_color(const std::filesystem::path& file, const RenderTarget& target);
+// The depth buffer as a one-channel float EXR file's bytes.
+std::string encode_depth(const std::filesystem::path& file, const RenderTarget& target);
+// Whether `file`'s extension (in any case: .exr, .EXR) is the depth buffer's format.
+bool is_depth_format(const std::filesystem::path& file);
+
+// Encodes and writes one file (an OutputSet of one; throws ImageError, OutputError, WriteError).
 void write_color(const std::filesystem::path& file, const RenderTarget& target);
-// Writes the depth buffer as a one-channel float EXR.
 void write_depth(const std::filesystem::path& file, const RenderTarget& target);
 
 struct Image {

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "scenes/render.hpp"
+#include "tools/command_line.hpp"
 #include "tools/image_io.hpp"
 #include "tools/tradeoff.hpp"
 #include "vertex_programs/registry.hpp"
@@ -30,143 +31,10 @@ using namespace softvs;
 constexpr int kExitRenderFailed = 1;
 constexpr int kExitBadInput = 2;
 
-// Options that render and info share: they decide what is drawn.
-struct SceneArgs {
-    std::string scene, size, program, camera;
-    int gltf_scene = -1;
-    bool quiet = false, verbose = false;
-};
-
-// The speed/accuracy knobs (issue #4), as `render` options. Defaults: the lesson's pipeline.
-struct KnobArgs {
-    std::string arithmetic = "float", normal_matrix = "wit-double", edges = "fixed",
-                interpolation = "perspective", shading = "vertex", pattern = "ordered", depth = "forward",
-                color_buffer = "auto";
-    int subpixel_bits = 8, samples = 1;
-};
-
-struct RenderArgs {
-    std::string output, depth_out;
-    unsigned threads = 0;
-    int frames = 1;
-    bool stats = false;
-    KnobArgs knobs;
-};
-
-void add_knob_options(CLI::App* cmd, KnobArgs& k) {
-    const std::string group = "Speed/accuracy knobs (defaults: the lesson's pipeline; see README)";
-    auto choice = [&](const char* name, std::string& value, std::vector<std::string> allowed,
-                      const std::string& help) {
-        cmd->add_option(name, value, help)
-            ->check(CLI::IsMember(std::move(allowed)))
-            ->group(group)
-            ->capture_default_str();
-    };
-    choice("--arithmetic", k.arithmetic, {"float", "double", "fast-rsqrt"},
-           "vertex-stage arithmetic: float (D3D9), double, or float with a fast rsqrt + 1 Newton step in "
-           "normalize");
-    choice("--normal-matrix", k.normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
-           "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
-           "World 3x3");
-    cmd->add_option("--subpixel-bits", k.subpixel_bits, "setup's snapping grid, 1/2^B px")
-        ->check(CLI::IsMember({4, 8, 12, 16}))
-        ->group(group)
-        ->capture_default_str();
-    choice("--edges", k.edges, {"fixed", "float"},
-           "edge functions: exact fixed point (snapped), or float (unsnapped, as a naive rasterizer)");
-    choice("--interpolation", k.interpolation, {"perspective", "affine"},
-           "perspective-correct varyings, or affine (screen-linear, the PS1 look)");
-    cmd->add_option("--samples", k.samples, "samples per pixel, resolved with a box filter")
-        ->check(CLI::IsMember({1, 4, 16, 64}))
-        ->group(group)
-        ->capture_default_str();
-    choice("--sample-pattern", k.pattern, {"ordered", "rotated"},
-           "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)");
-    choice("--shading", k.shading, {"vertex", "pixel"},
-           "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs");
-    choice("--depth", k.depth, {"forward", "reversed"},
-           "float depth: forward (LESS, 0 at near) or reversed-Z");
-    choice("--color-buffer", k.color_buffer, {"auto", "float", "rgba8"},
-           "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced");
-}
-
-// The knobs as a Quality, refusing combinations that are not compiled in before any work is done.
-scenes::Quality to_quality(const KnobArgs& k) {
-    scenes::Quality q;
-    q.arithmetic = k.arithmetic == "double"       ? programs::Arithmetic::float64
-                   : k.arithmetic == "fast-rsqrt" ? programs::Arithmetic::fast_rsqrt
-                                                  : programs::Arithmetic::float32;
-    q.normal_matrix = k.normal_matrix == "wit-float"  ? NormalMatrix::inverse_transpose_float
-                      : k.normal_matrix == "cofactor" ? NormalMatrix::cofactor_sign
-                      : k.normal_matrix == "world"    ? NormalMatrix::world
-                                                      : NormalMatrix::inverse_transpose_double;
-    q.raster = {k.subpixel_bits, k.interpolation == "affine", k.edges == "float"};
-    q.samples = k.samples;
-    q.pattern = k.pattern == "rotated" ? scenes::SamplePattern::rotated : scenes::SamplePattern::ordered;
-    q.shading = k.shading == "pixel" ? programs::Shading::per_pixel : programs::Shading::per_vertex;
-    q.reversed_z = k.depth == "reversed";
-    auto compiled = [&](const auto& list) {
-        return std::find(std::begin(list), std::end(list), q.raster) != std::end(list);
-    };
-    const bool ok = q.raster == kDefaultRaster ||
-                    (q.arithmetic == programs::Arithmetic::float32 && compiled(kRasterConfigs)) ||
-                    (q.arithmetic == programs::Arithmetic::float64 && compiled(kReferenceRasterConfigs));
-    if (!ok) {
-        std::string list;
-        for (const RasterConfig& c : kRasterConfigs)
-            if (c != kDefaultRaster) list += (list.empty() ? "" : "; ") + to_string(c);
-        throw CLI::ValidationError("--subpixel-bits/--edges/--interpolation",
-                                   "\"" + to_string(q.raster) + "\" with --arithmetic " + k.arithmetic +
-                                       " is not compiled in. One knob at a time: with float arithmetic " +
-                                       list +
-                                       "; with double, subpixel 12 or 16; with fast-rsqrt, the default only");
-    }
-    return q;
-}
-
-void add_scene_options(CLI::App* cmd, SceneArgs& a) {
-    cmd->add_option("scene", a.scene, "scene file (.json, see scenes/README.md) or glTF model (.gltf, .glb)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--size", a.size, "image size WxH, overriding the scene's");
-    cmd->add_option("--program", a.program,
-                    "draw every object with this vertex program (see `softvs programs`)");
-    cmd->add_option("--camera", a.camera, "camera by name or index (see `softvs info`), or \"auto\"");
-    cmd->add_option("--gltf-scene", a.gltf_scene,
-                    "for a .gltf/.glb: which of its scenes (default: its default)")
-        ->check(CLI::Range(0, 1 << 20));
-    cmd->add_flag("-q,--quiet", a.quiet, "print no notes, only errors");
-    cmd->add_flag("-v,--verbose", a.verbose, "say what is loaded and which camera is used");
-}
-
-// "WxH" with two positive decimal integers and nothing else.
-bool parse_size(const std::string& s, int& w, int& h) {
-    const char* end = s.data() + s.size();
-    auto [p, ec] = std::from_chars(s.data(), end, w);
-    if (ec != std::errc() || p == end || *p != 'x') return false;
-    auto [q, ec2] = std::from_chars(p + 1, end, h);
-    return ec2 == std::errc() && q == end;
-}
-
-// Loads the scene and fills the options both subcommands need; prints the notes unless quiet.
-scenes::Scene load(const SceneArgs& a, scenes::RenderOptions& opt) {
-    if (!a.size.empty()) {
-        if (!parse_size(a.size, opt.width, opt.height))
-            throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got \"" + a.size + "\"");
-        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
-            opt.height > RenderTarget::kMaxSide ||
-            static_cast<long long>(opt.width) * opt.height > RenderTarget::kMaxPixels)
-            throw CLI::ValidationError(
-                "--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) + ", at most " +
-                              std::to_string(RenderTarget::kMaxPixels) + " pixels in all");
-    }
-    if (!a.program.empty() && !programs::find(a.program))
-        throw CLI::ValidationError("--program",
-                                   "unknown program \"" + a.program + "\"; known: " + programs::names());
-    opt.program = a.program;
-    opt.camera = a.camera;
-    scenes::Scene scene = scenes::load_scene(a.scene, a.gltf_scene);
-    if (!a.quiet)
+// Loads the scene; prints the notes unless quiet.
+scenes::Scene load(const cli::Command& c) {
+    scenes::Scene scene = scenes::load_scene(c.scene.scene, c.scene.gltf_scene, c.limits);
+    if (!c.scene.quiet)
         for (const std::string& note : scene.notes) std::cerr << "softvs: note: " << note << "\n";
     return scene;
 }
@@ -182,21 +50,16 @@ std::string format_matrix_rows(const hlsl::double4x4& m, const std::string& inde
     return s.str();
 }
 
-int run_render(const SceneArgs& sa, const RenderArgs& a) {
-    scenes::RenderOptions opt;
-    try {
-        opt.format = color_format_for(a.output);  // fails before any work for an unknown extension
-    } catch (const ImageError& e) {
-        throw CLI::ValidationError("--output", e.what());
-    }
-    if (!a.depth_out.empty() && std::filesystem::path(a.depth_out).extension() != ".exr")
-        throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
-    if (a.knobs.color_buffer == "float") opt.format = ColorFormat::rgba32f;
-    if (a.knobs.color_buffer == "rgba8") opt.format = ColorFormat::rgba8;
-    opt.quality = to_quality(a.knobs);
-    opt.threads = a.threads;
-    opt.frames = a.frames;
-    const scenes::Scene scene = load(sa, opt);
+int run_render(const cli::Command& c) {
+    const cli::SceneArgs& sa = c.scene;
+    const cli::RenderArgs& a = c.render;
+    scenes::RenderOptions opt = c.options;
+    opt.max_memory = c.limits.max_memory;
+    const scenes::Scene scene = load(c);
+    // Every output is checked against the inputs and the others before the render starts.
+    OutputSet outputs(scene.inputs);
+    const std::size_t colour = outputs.add(a.output, "-o");
+    const std::size_t depth = a.depth_out.empty() ? 0 : outputs.add(a.depth_out, "--depth-out");
     const int width = opt.width > 0 ? opt.width : scene.width,
               height = opt.height > 0 ? opt.height : scene.height;
     if (sa.verbose) {
@@ -206,8 +69,9 @@ int run_render(const SceneArgs& sa, const RenderArgs& a) {
                   << cam.eye.z << ")\n";
     }
     const scenes::RenderResult r = scenes::render(scene, opt);
-    write_color(a.output, r.target);
-    if (!a.depth_out.empty()) write_depth(a.depth_out, r.target);
+    outputs.write(colour, encode_color(a.output, r.target));
+    if (!a.depth_out.empty()) outputs.write(depth, encode_depth(a.depth_out, r.target));
+    outputs.commit();  // both appear together, or neither
     if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
     if (a.stats) {
         std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
@@ -229,9 +93,9 @@ int run_render(const SceneArgs& sa, const RenderArgs& a) {
 
 // What will be drawn: cameras, light, and per object its mesh, program, globals, world matrix,
 // mirror flag, cull mode and bounds. Nothing is rasterized.
-int run_info(const SceneArgs& sa) {
-    scenes::RenderOptions opt;
-    const scenes::Scene scene = load(sa, opt);
+int run_info(const cli::Command& c) {
+    const scenes::RenderOptions& opt = c.options;
+    const scenes::Scene scene = load(c);
     const int width = opt.width > 0 ? opt.width : scene.width,
               height = opt.height > 0 ? opt.height : scene.height;
     const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
@@ -241,9 +105,10 @@ int run_info(const SceneArgs& sa) {
       << "cameras    " << scene.cameras.size()
       << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "") << "\n";
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
-        const scenes::Camera& c = scene.cameras[i];
-        o << "  [" << i << "] \"" << c.name << "\" " << (c.orthographic ? "orthographic" : "perspective")
-          << ", eye (" << c.eye.x << ", " << c.eye.y << ", " << c.eye.z << ")\n";
+        const scenes::Camera& listed = scene.cameras[i];
+        o << "  [" << i << "] \"" << listed.name << "\" "
+          << (listed.orthographic ? "orthographic" : "perspective") << ", eye (" << listed.eye.x << ", "
+          << listed.eye.y << ", " << listed.eye.z << ")\n";
     }
     o << "using      \"" << cam.name << "\" (" << (cam.right_handed ? "right" : "left") << "-handed, "
       << (cam.orthographic ? "orthographic"
@@ -311,29 +176,28 @@ int run_info(const SceneArgs& sa) {
     return 0;
 }
 
-struct TradeoffArgs {
-    std::string knobs, out, tessellation;
-    int runs = 5;
-    unsigned threads = 0;
-};
-
-// "8x4,16x8,..." into segment pairs.
-std::vector<std::pair<int, int>> parse_segments(const std::string& list) {
-    std::vector<std::pair<int, int>> out;
-    std::stringstream in(list);
-    for (std::string item; std::getline(in, item, ',');) {
-        int u = 0, v = 0;
-        if (!parse_size(item, u, v) || u < 3 || v < 2 || u > 4096 || v > 4096)
-            throw CLI::ValidationError("--tessellation",
-                                       "expected segment pairs like 8x4,16x8, got \"" + item + "\"");
-        out.emplace_back(u, v);
+// The directories of `dir` that do not exist yet, outermost first (`mkdir -p` would create them).
+std::vector<std::filesystem::path> missing_directories(const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> missing;
+    for (std::filesystem::path p = dir; !p.empty(); p = p.parent_path()) {
+        std::error_code ec;
+        const auto status = std::filesystem::status(p, ec);
+        if (std::filesystem::exists(status)) {
+            if (!std::filesystem::is_directory(status))
+                throw CLI::ValidationError("--out", "\"" + p.string() + "\" exists and is not a directory");
+            break;
+        }
+        missing.insert(missing.begin(), p);
+        if (p == p.parent_path()) break;
     }
-    return out;
+    return missing;
 }
 
-int run_tradeoff(const SceneArgs& sa, const TradeoffArgs& a) {
-    scenes::RenderOptions opt;
-    opt.threads = a.threads;
+int run_tradeoff(const cli::Command& c) {
+    const cli::SceneArgs& sa = c.scene;
+    const cli::TradeoffArgs& a = c.tradeoff;
+    scenes::RenderOptions opt = c.options;
+    opt.max_memory = c.limits.max_memory;
     const std::vector<tradeoff::Config> configs = [&] {
         try {
             return a.knobs.empty() ? tradeoff::standard_configs() : tradeoff::select(a.knobs);
@@ -341,16 +205,11 @@ int run_tradeoff(const SceneArgs& sa, const TradeoffArgs& a) {
             throw CLI::ValidationError("--knobs", e.what());
         }
     }();
-    const auto segments =
-        a.tessellation.empty() ? std::vector<std::pair<int, int>>{} : parse_segments(a.tessellation);
-    // The directory is created if missing (like `mkdir -p`); an existing non-directory is an error.
-    if (!a.out.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(a.out, ec);
-        if (!std::filesystem::is_directory(a.out))
-            throw CLI::ValidationError("--out", "\"" + a.out + "\" is not a directory and cannot be created");
-    }
-    const scenes::Scene scene = load(sa, opt);
+    // The directory is created (like `mkdir -p`) only when the results are ready, and removed again
+    // if writing them fails: a failed run leaves nothing behind.
+    const std::vector<std::filesystem::path> to_create =
+        a.out.empty() ? std::vector<std::filesystem::path>{} : missing_directories(a.out);
+    const scenes::Scene scene = load(c);
     const bool tty = isatty(2) && !sa.quiet;
     auto progress = [&](std::size_t i, std::size_t n) {
         if (!tty) return;
@@ -362,42 +221,41 @@ int run_tradeoff(const SceneArgs& sa, const TradeoffArgs& a) {
     if (tty) std::cerr << "\r" << std::string(50, ' ') << "\r";
     std::cout << tradeoff::markdown(study);
     std::vector<tradeoff::TessellationRow> sweep;
-    if (!segments.empty()) {
-        sweep = tradeoff::tessellation_sweep(scene, opt, segments, a.runs);
+    if (!a.segments.empty()) {
+        sweep = tradeoff::tessellation_sweep(scene, opt, a.segments, a.runs);
         std::cout << "\nGouraud's model error against tessellation (every object a uv sphere of these "
                      "segments):\n\n"
                   << tradeoff::markdown(sweep);
     }
-    if (!a.out.empty()) {
-        const std::filesystem::path dir = a.out;
-        // Everything is written to temporary files first and renamed only when all are complete, so
-        // a failure leaves the directory as it was (no mix of new tables and an old plot).
-        std::vector<std::pair<std::filesystem::path, std::filesystem::path>> outputs;  // temporary, final
-        auto write_text = [&](const std::string& name, const std::string& text) {
-            const std::filesystem::path tmp = dir / (name + ".tmp");
-            outputs.emplace_back(tmp, dir / name);
-            std::ofstream f(tmp);
-            f << text;
-            f.close();
-            if (!f) throw std::runtime_error("cannot write " + (dir / name).string());
-        };
-        try {
-            write_text("tradeoff.csv", tradeoff::csv(study));
-            write_text("tradeoff.md", tradeoff::markdown(study));
-            if (!sweep.empty()) write_text("tessellation.md", tradeoff::markdown(sweep));
-            const std::filesystem::path png_tmp = dir / "tradeoff.tmp.png";  // OIIO picks PNG by extension
-            outputs.emplace_back(png_tmp, dir / "tradeoff.png");
-            tradeoff::plot(study, png_tmp,
-                           "softvs: " + std::filesystem::path(scene.source).filename().string());
-            for (const auto& [tmp, final_path] : outputs) std::filesystem::rename(tmp, final_path);
-        } catch (...) {
-            std::error_code ignore;
-            for (const auto& [tmp, final_path] : outputs) std::filesystem::remove(tmp, ignore);
-            throw;
-        }
-        if (sa.verbose)
-            std::cerr << "softvs: wrote tradeoff.csv, tradeoff.md, tradeoff.png into " << a.out << "\n";
+    if (a.out.empty()) return 0;
+    const std::filesystem::path dir = a.out;
+    try {
+        for (const auto& d : to_create)
+            if (!std::filesystem::create_directory(d) && !std::filesystem::is_directory(d))
+                throw WriteError(d.string() + ": cannot create the directory");
+        // All files appear together, or none: no mix of new tables and an old plot.
+        OutputSet outputs(scene.inputs);
+        std::vector<std::pair<std::size_t, std::string>> files;
+        files.emplace_back(outputs.add(dir / "tradeoff.csv", "--out"), tradeoff::csv(study));
+        files.emplace_back(outputs.add(dir / "tradeoff.md", "--out"), tradeoff::markdown(study));
+        if (!sweep.empty())
+            files.emplace_back(outputs.add(dir / "tessellation.md", "--out"), tradeoff::markdown(sweep));
+        const std::filesystem::path png = dir / "tradeoff.png";
+        files.emplace_back(
+            outputs.add(png, "--out"),
+            encode_color(
+                png,
+                tradeoff::plot(study, "softvs: " + std::filesystem::path(scene.source).filename().string())));
+        for (const auto& [index, bytes] : files) outputs.write(index, bytes);
+        outputs.commit();
+    } catch (...) {
+        std::error_code ignore;
+        for (auto d = to_create.rbegin(); d != to_create.rend(); ++d)
+            std::filesystem::remove(*d, ignore);  // if empty
+        throw;
     }
+    if (sa.verbose)
+        std::cerr << "softvs: wrote tradeoff.csv, tradeoff.md, tradeoff.png into " << a.out << "\n";
     return 0;
 }
 
@@ -419,70 +277,48 @@ int run_programs() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"softvs — a CPU rasterizer that runs D3D9-style vertex programs written in C++"};
-    app.set_version_flag("--version", std::string("softvs ") + SOFTVS_VERSION);
-    app.require_subcommand(1);
-
-    SceneArgs render_scene, info_scene;
-    RenderArgs ra;
-    CLI::App* render = app.add_subcommand("render", "render a scene file or a glTF model to an image");
-    add_scene_options(render, render_scene);
-    render->add_option("-o,--output", ra.output, "output image: .png, .exr (float), .tif, .jpg")->required();
-    render->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")
-        ->check(CLI::Range(1u, 256u));
-    render->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
-    render
-        ->add_option("--frames", ra.frames,
-                     "render N times (1 warm-up + N-1 timed), report the median frame time")
-        ->check(CLI::Range(1, 100000));
-    render->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
-    add_knob_options(render, ra.knobs);
-
-    CLI::App* info =
-        app.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
-    add_scene_options(info, info_scene);
-
-    SceneArgs tradeoff_scene;
-    TradeoffArgs ta;
-    CLI::App* trade = app.add_subcommand(
-        "tradeoff", "time each knob configuration and measure its error against a reference");
-    add_scene_options(trade, tradeoff_scene);
-    trade->add_option(
-        "--knobs", ta.knobs,
-        "configurations to study, comma separated (default: all of them; names as in the table)");
-    trade->add_option("--runs", ta.runs, "timed frames per configuration, after one warm-up (default 5)")
-        ->check(CLI::Range(1, 1000));
-    trade->add_option("--out", ta.out, "directory to write tradeoff.csv, tradeoff.md and tradeoff.png into");
-    trade->add_option("--tessellation", ta.tessellation,
-                      "also sweep sphere segments, e.g. 8x4,16x8,32x16,64x32");
-    trade->add_option("--threads", ta.threads, "worker threads (default: all cores)")
-        ->check(CLI::Range(1u, 256u));
-
-    app.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
-
+    cli::CommandLine command_line;
+    cli::Command c;
     try {
-        app.parse(argc, argv);
+        c = command_line.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);  // prints help/version (code 0) or the error
+        const int code = command_line.exit(e);  // prints help/version (code 0) or the error
         return code == 0 ? 0 : kExitBadInput;
     }
     try {
-        if (render->parsed()) return run_render(render_scene, ra);
-        if (info->parsed()) return run_info(info_scene);
-        if (trade->parsed()) return run_tradeoff(tradeoff_scene, ta);
-        return run_programs();
+        switch (c.subcommand) {
+            case cli::Subcommand::render:
+                return run_render(c);
+            case cli::Subcommand::info:
+                return run_info(c);
+            case cli::Subcommand::tradeoff:
+                return run_tradeoff(c);
+            case cli::Subcommand::programs:
+                return run_programs();
+        }
+        return kExitRenderFailed;
     } catch (const CLI::ValidationError& e) {
         std::cerr << "softvs: " << e.what() << "\n";
         return kExitBadInput;
     } catch (const scenes::SceneError& e) {
         std::cerr << "softvs: " << e.what() << "\n";
         return kExitBadInput;
-    } catch (const ImageError& e) {
+    } catch (const OutputError& e) {
         std::cerr << "softvs: " << e.what() << "\n";
-        return kExitRenderFailed;
+        return kExitBadInput;
     } catch (const std::invalid_argument& e) {
         std::cerr << "softvs: " << e.what() << "\n";
         return kExitBadInput;
+    } catch (const ImageError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitRenderFailed;
+    } catch (const WriteError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitRenderFailed;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "softvs: rendering failed: out of memory (the estimate was within --max-memory; "
+                     "the machine has less free)\n";
+        return kExitRenderFailed;
     } catch (const std::exception& e) {
         std::cerr << "softvs: rendering failed: " << e.what() << "\n";
         return kExitRenderFailed;

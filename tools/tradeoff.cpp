@@ -212,7 +212,7 @@ std::string csv(const Study& s) {
     return o.str();
 }
 
-void plot(const Study& s, const std::filesystem::path& png, const std::string& title) {
+RenderTarget plot(const Study& s, const std::string& title) {
     constexpr int W = 1100, H = 720, L = 90, R = 260, T = 70, B = 70;            // margins: labels go right
     const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
     OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
@@ -238,7 +238,7 @@ void plot(const Study& s, const std::filesystem::path& png, const std::string& t
     };
     auto text = [&](int x, int y, const std::string& t, const float* c, int size = 14) {
         if (!OIIO::ImageBufAlgo::render_text(img, x, y, t, size, font, OIIO::cspan<float>(c, 3)))
-            throw ImageError(png.string() + ": cannot draw the plot's labels with " + font + ": " +
+            throw ImageError("the trade-off plot: cannot draw its labels with " + font + ": " +
                              img.geterror() + " (install fonts-dejavu-core)");
     };
     for (double d = lt0; d <= lt1 + 1e-9; ++d) {  // decades, with grid lines
@@ -292,7 +292,7 @@ void plot(const Study& s, const std::filesystem::path& png, const std::string& t
             for (int c = 0; c < 3; ++c) p[c] = to_unorm8(rgb[(std::size_t(y) * W + x) * 3 + c]);
             p[3] = 255;
         }
-    write_color(png, out);
+    return out;
 }
 
 std::vector<TessellationRow> tessellation_sweep(const scenes::Scene& scene, const scenes::RenderOptions& base,

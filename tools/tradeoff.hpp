@@ -69,7 +69,7 @@ std::string markdown(const Study& s);
 std::string csv(const Study& s);
 // Time (x, log) against RMSE (y, log), each point labelled, the Pareto front (nothing both faster
 // and more accurate) joined and marked. Written through OpenImageIO as PNG.
-void plot(const Study& s, const std::filesystem::path& png, const std::string& title);
+RenderTarget plot(const Study& s, const std::string& title);
 
 // Gouraud's model error as the mesh gets finer: a uv sphere of (u, v) segments replaces every
 // object's mesh; per-vertex against per-pixel, both at the default precision, and the times of both.

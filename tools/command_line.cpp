@@ -1,0 +1,261 @@
+#include "command_line.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <sstream>
+
+#include "scenes/json_locate.hpp"
+#include "tools/image_io.hpp"
+#include "vertex_programs/registry.hpp"
+
+#ifndef SOFTVS_VERSION
+#define SOFTVS_VERSION "unknown"
+#endif
+
+namespace softvs::cli {
+namespace {
+
+void add_knob_options(CLI::App* cmd, KnobArgs& k) {
+    const std::string group = "Speed/accuracy knobs (defaults: the lesson's pipeline; see README)";
+    auto choice = [&](const char* name, std::string& value, std::vector<std::string> allowed,
+                      const std::string& help) {
+        cmd->add_option(name, value, help)
+            ->check(CLI::IsMember(std::move(allowed)))
+            ->group(group)
+            ->capture_default_str();
+    };
+    choice("--arithmetic", k.arithmetic, {"float", "double", "fast-rsqrt"},
+           "vertex-stage arithmetic: float (D3D9), double, or float with a fast rsqrt + 1 Newton step in "
+           "normalize");
+    choice("--normal-matrix", k.normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
+           "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
+           "World 3x3");
+    cmd->add_option("--subpixel-bits", k.subpixel_bits, "setup's snapping grid, 1/2^B px")
+        ->check(CLI::IsMember({4, 8, 12, 16}))
+        ->group(group)
+        ->capture_default_str();
+    choice("--edges", k.edges, {"fixed", "float"},
+           "edge functions: exact fixed point (snapped), or float (unsnapped, as a naive rasterizer)");
+    choice("--interpolation", k.interpolation, {"perspective", "affine"},
+           "perspective-correct varyings, or affine (screen-linear, the PS1 look)");
+    cmd->add_option("--samples", k.samples, "samples per pixel, resolved with a box filter")
+        ->check(CLI::IsMember({1, 4, 16, 64}))
+        ->group(group)
+        ->capture_default_str();
+    choice("--sample-pattern", k.pattern, {"ordered", "rotated"},
+           "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)");
+    choice("--shading", k.shading, {"vertex", "pixel"},
+           "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs");
+    choice("--depth", k.depth, {"forward", "reversed"},
+           "float depth: forward (LESS, 0 at near) or reversed-Z");
+    choice("--color-buffer", k.color_buffer, {"auto", "float", "rgba8"},
+           "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced");
+}
+
+// The knobs as a Quality, refusing combinations that are not compiled in before any work is done.
+scenes::Quality to_quality(const KnobArgs& k) {
+    scenes::Quality q;
+    q.arithmetic = k.arithmetic == "double"       ? programs::Arithmetic::float64
+                   : k.arithmetic == "fast-rsqrt" ? programs::Arithmetic::fast_rsqrt
+                                                  : programs::Arithmetic::float32;
+    q.normal_matrix = k.normal_matrix == "wit-float"  ? NormalMatrix::inverse_transpose_float
+                      : k.normal_matrix == "cofactor" ? NormalMatrix::cofactor_sign
+                      : k.normal_matrix == "world"    ? NormalMatrix::world
+                                                      : NormalMatrix::inverse_transpose_double;
+    q.raster = {k.subpixel_bits, k.interpolation == "affine", k.edges == "float"};
+    q.samples = k.samples;
+    q.pattern = k.pattern == "rotated" ? scenes::SamplePattern::rotated : scenes::SamplePattern::ordered;
+    q.shading = k.shading == "pixel" ? programs::Shading::per_pixel : programs::Shading::per_vertex;
+    q.reversed_z = k.depth == "reversed";
+    auto compiled = [&](const auto& list) {
+        return std::find(std::begin(list), std::end(list), q.raster) != std::end(list);
+    };
+    const bool ok = q.raster == kDefaultRaster ||
+                    (q.arithmetic == programs::Arithmetic::float32 && compiled(kRasterConfigs)) ||
+                    (q.arithmetic == programs::Arithmetic::float64 && compiled(kReferenceRasterConfigs));
+    if (!ok) {
+        std::string list;
+        for (const RasterConfig& c : kRasterConfigs)
+            if (c != kDefaultRaster) list += (list.empty() ? "" : "; ") + to_string(c);
+        throw CLI::ValidationError("--subpixel-bits/--edges/--interpolation",
+                                   "\"" + to_string(q.raster) + "\" with --arithmetic " + k.arithmetic +
+                                       " is not compiled in. One knob at a time: with float arithmetic " +
+                                       list +
+                                       "; with double, subpixel 12 or 16; with fast-rsqrt, the default only");
+    }
+    return q;
+}
+
+void add_scene_options(CLI::App* cmd, SceneArgs& a) {
+    cmd->add_option("scene", a.scene, "scene file (.json, see scenes/README.md) or glTF model (.gltf, .glb)")
+        ->required();
+    cmd->add_option("--size", a.size, "image size WxH, overriding the scene's");
+    cmd->add_option("--program", a.program,
+                    "draw every object with this vertex program (see `softvs programs`)");
+    cmd->add_option("--camera", a.camera, "camera by name or index (see `softvs info`), or \"auto\"");
+    cmd->add_option("--gltf-scene", a.gltf_scene,
+                    "for a .gltf/.glb: which of its scenes (default: its default)")
+        ->check(CLI::Range(0, 1 << 20));
+    cmd->add_flag("-q,--quiet", a.quiet, "print no notes, only errors");
+    cmd->add_flag("-v,--verbose", a.verbose, "say what is loaded and which camera is used");
+}
+
+// "8x4,16x8,..." into segment pairs.
+std::vector<std::pair<int, int>> parse_segments(const std::string& list) {
+    std::vector<std::pair<int, int>> out;
+    std::stringstream in(list);
+    for (std::string item; std::getline(in, item, ',');) {
+        int u = 0, v = 0;
+        if (!parse_size(item, u, v) || u < 3 || v < 2 || u > 4096 || v > 4096)
+            throw CLI::ValidationError("--tessellation",
+                                       "expected segment pairs like 8x4,16x8, got \"" + item + "\"");
+        out.emplace_back(u, v);
+    }
+    return out;
+}
+
+void add_limit_options(CLI::App* cmd, LimitArgs& l) {
+    const std::string group = "Limits (what one run may ask of the machine; see docs/reliability.md)";
+    cmd->add_option("--max-memory", l.max_memory,
+                    "refuse a load or render estimated to need more memory than this (default 4G)")
+        ->group(group);
+    cmd->add_option("--max-file-size", l.max_file_size,
+                    "refuse any input file larger than this (default 256M)")
+        ->group(group);
+    cmd->add_option("--max-nodes", l.max_nodes, "refuse a glTF file with more nodes than this")
+        ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 32))
+        ->group(group)
+        ->capture_default_str();
+    cmd->add_option("--max-objects", l.max_objects, "refuse a scene that draws more objects than this")
+        ->check(CLI::Range(std::uint64_t(1), std::uint64_t(1) << 32))
+        ->group(group)
+        ->capture_default_str();
+}
+
+scenes::Limits to_limits(const LimitArgs& l) {
+    scenes::Limits limits;
+    auto bytes = [](const std::string& text, const char* flag, std::uint64_t& v) {
+        if (text.empty()) return;
+        if (!scenes::parse_bytes(text, v) || v == 0)
+            throw CLI::ValidationError(
+                flag, "expected a size such as 512M, 8G or 100000, got \"" + scenes::excerpt(text) + "\"");
+    };
+    bytes(l.max_memory, "--max-memory", limits.max_memory);
+    bytes(l.max_file_size, "--max-file-size", limits.max_file_bytes);
+    limits.max_nodes = l.max_nodes;
+    limits.max_objects = l.max_objects;
+    return limits;
+}
+
+// The options shared by render, info and tradeoff, converted and checked.
+void check_scene_args(const SceneArgs& a, scenes::RenderOptions& opt) {
+    if (!a.size.empty()) {
+        if (!parse_size(a.size, opt.width, opt.height))
+            throw CLI::ValidationError("--size",
+                                       "expected WxH, e.g. 640x480, got \"" + scenes::excerpt(a.size) + "\"");
+        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
+            opt.height > RenderTarget::kMaxSide ||
+            static_cast<long long>(opt.width) * opt.height > RenderTarget::kMaxPixels)
+            throw CLI::ValidationError(
+                "--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) + ", at most " +
+                              std::to_string(RenderTarget::kMaxPixels) + " pixels in all");
+    }
+    if (!a.program.empty() && !programs::find(a.program))
+        throw CLI::ValidationError("--program", "unknown program \"" + scenes::excerpt(a.program) +
+                                                    "\"; known: " + programs::names());
+    opt.program = a.program;
+    opt.camera = a.camera;
+}
+
+void check_render_args(const RenderArgs& a, scenes::RenderOptions& opt) {
+    try {
+        opt.format = color_format_for(a.output);  // fails before any work for an unknown extension
+    } catch (const ImageError& e) {
+        throw CLI::ValidationError("--output", e.what());
+    }
+    if (!a.depth_out.empty() && !is_depth_format(a.depth_out))
+        throw CLI::ValidationError("--depth-out", "depth is written as EXR; give a .exr file name");
+    if (a.knobs.color_buffer == "float") opt.format = ColorFormat::rgba32f;
+    if (a.knobs.color_buffer == "rgba8") opt.format = ColorFormat::rgba8;
+    opt.quality = to_quality(a.knobs);
+    opt.threads = a.threads;
+    opt.frames = a.frames;
+}
+
+}  // namespace
+
+bool parse_size(const std::string& s, int& w, int& h) {
+    const char* end = s.data() + s.size();
+    auto [p, ec] = std::from_chars(s.data(), end, w);
+    if (ec != std::errc() || p == end || *p != 'x') return false;
+    auto [q, ec2] = std::from_chars(p + 1, end, h);
+    return ec2 == std::errc() && q == end;
+}
+
+CommandLine::CommandLine()
+    : app_("softvs — a CPU rasterizer that runs D3D9-style vertex programs written in C++") {
+    app_.set_version_flag("--version", std::string("softvs ") + SOFTVS_VERSION);
+    app_.require_subcommand(1);
+
+    render_ = app_.add_subcommand("render", "render a scene file or a glTF model to an image");
+    add_scene_options(render_, c_.scene);
+    RenderArgs& ra = c_.render;
+    render_->add_option("-o,--output", ra.output, "output image: .png, .exr (float), .tif, .jpg")->required();
+    render_->add_option("--threads", ra.threads, "worker threads, caller included (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+    render_->add_option("--depth-out", ra.depth_out, "also write the depth buffer as a float EXR");
+    render_
+        ->add_option("--frames", ra.frames,
+                     "render N times (1 warm-up + N-1 timed), report the median frame time")
+        ->check(CLI::Range(1, 100000));
+    render_->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
+    add_knob_options(render_, ra.knobs);
+    add_limit_options(render_, limits_);
+
+    info_ = app_.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
+    add_scene_options(info_, c_.scene);
+    add_limit_options(info_, limits_);
+
+    TradeoffArgs& ta = c_.tradeoff;
+    tradeoff_ = app_.add_subcommand("tradeoff",
+                                    "time each knob configuration and measure its error against a reference");
+    add_scene_options(tradeoff_, c_.scene);
+    tradeoff_->add_option(
+        "--knobs", ta.knobs,
+        "configurations to study, comma separated (default: all of them; names as in the table)");
+    tradeoff_->add_option("--runs", ta.runs, "timed frames per configuration, after one warm-up (default 5)")
+        ->check(CLI::Range(1, 1000));
+    tradeoff_->add_option("--out", ta.out,
+                          "directory to write tradeoff.csv, tradeoff.md and tradeoff.png into");
+    tradeoff_->add_option("--tessellation", ta.tessellation,
+                          "also sweep sphere segments, e.g. 8x4,16x8,32x16,64x32");
+    tradeoff_->add_option("--threads", ta.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+    add_limit_options(tradeoff_, limits_);
+
+    programs_ = app_.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
+}
+
+Command CommandLine::parse(int argc, const char* const* argv) {
+    app_.parse(argc, argv);
+    c_.limits = to_limits(limits_);
+    if (render_->parsed()) {
+        c_.subcommand = Subcommand::render;
+        check_render_args(c_.render, c_.options);
+    } else if (info_->parsed()) {
+        c_.subcommand = Subcommand::info;
+    } else if (tradeoff_->parsed()) {
+        c_.subcommand = Subcommand::tradeoff;
+        c_.options.threads = c_.tradeoff.threads;
+        if (!c_.tradeoff.tessellation.empty())
+            c_.tradeoff.segments = parse_segments(c_.tradeoff.tessellation);
+    } else {
+        c_.subcommand = Subcommand::programs;
+    }
+    if (c_.subcommand != Subcommand::programs) check_scene_args(c_.scene, c_.options);
+    return c_;
+}
+
+Command parse_command_line(int argc, const char* const* argv) { return CommandLine().parse(argc, argv); }
+
+}  // namespace softvs::cli

@@ -1,0 +1,88 @@
+// command_line.hpp — softvs's command line, parsed and checked, before anything is read or written.
+//
+// Parsing is separate from running so that every argument is validated up front (and so that the
+// parser can be fuzzed on its own): a Command holds what to do, with the render options and the
+// limits already converted and range-checked.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "scenes/limits.hpp"
+#include "scenes/render.hpp"
+
+namespace softvs::cli {
+
+// Options that render, info and tradeoff share: they decide what is drawn.
+struct SceneArgs {
+    std::string scene, size, program, camera;
+    int gltf_scene = -1;
+    bool quiet = false, verbose = false;
+};
+
+// The speed/accuracy knobs, as `render` options. Defaults: the lesson's pipeline.
+struct KnobArgs {
+    std::string arithmetic = "float", normal_matrix = "wit-double", edges = "fixed",
+                interpolation = "perspective", shading = "vertex", pattern = "ordered", depth = "forward",
+                color_buffer = "auto";
+    int subpixel_bits = 8, samples = 1;
+};
+
+struct RenderArgs {
+    std::string output, depth_out;
+    unsigned threads = 0;
+    int frames = 1;
+    bool stats = false;
+    KnobArgs knobs;
+};
+
+struct TradeoffArgs {
+    std::string knobs, out, tessellation;
+    int runs = 5;
+    unsigned threads = 0;
+    std::vector<std::pair<int, int>> segments;  // --tessellation, parsed
+};
+
+// The limits as given on the command line ("4G", "512M", a plain number of bytes).
+struct LimitArgs {
+    std::string max_memory, max_file_size;
+    std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
+};
+
+enum class Subcommand { render, info, tradeoff, programs };
+
+struct Command {
+    Subcommand subcommand = Subcommand::programs;
+    SceneArgs scene;
+    RenderArgs render;
+    TradeoffArgs tradeoff;
+    scenes::RenderOptions options;  // size, program, camera, threads, format and knobs, checked
+    scenes::Limits limits;
+};
+
+// The parser. parse() throws CLI::ParseError (help and version requests included: exit() prints
+// them and returns 0) for anything the arguments get wrong.
+class CommandLine {
+  public:
+    CommandLine();
+    Command parse(int argc, const char* const* argv);
+    int exit(const CLI::ParseError& e) { return app_.exit(e); }
+
+  private:
+    CLI::App app_;
+    Command c_;
+    LimitArgs limits_;
+    CLI::App *render_, *info_, *tradeoff_, *programs_;
+};
+
+// A CommandLine's parse, for callers that need no help text printed.
+Command parse_command_line(int argc, const char* const* argv);
+
+// "WxH" with two positive decimal integers and nothing else.
+bool parse_size(const std::string& s, int& w, int& h);
+
+}  // namespace softvs::cli
