@@ -97,12 +97,12 @@ void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& 
 }  // namespace
 
 namespace {
-// Bounds per element of what a draw allocates (rasterizer/stage1..4): a shaded vertex is at most 16
-// floats (position + 12 varyings, per-pixel shading's included); a set-up triangle at most 224
-// bytes (stage3_setup.hpp's SetupTriangle with 12 varyings), twice that for vector growth, plus a
-// band index.
-constexpr std::uint64_t kShadedVertexBytes = 16 * sizeof(float);
-constexpr std::uint64_t kBinnedTriangleBytes = 2 * 224 + 2 * sizeof(std::uint32_t);
+// A set-up triangle is kept in a vector that grows by doubling (at most twice its size), plus one
+// index per band it touches (two, for all but large triangles); every triangle is counted as drawn,
+// since culling is not known before the vertex stage.
+std::uint64_t binned_bytes_per_triangle(const programs::ProgramEntry& p) {
+    return 2 * p.set_up_triangle_bytes + 2 * sizeof(std::uint32_t);
+}
 
 // The subpixel grid's range check (fixed_point.hpp) for a runtime number of bits.
 void check_viewport(const RasterConfig& c, int width, int height) {
@@ -156,8 +156,12 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
         const Mesh& m = *o.mesh;
         if (std::find(seen.begin(), seen.end(), &m) == seen.end())
             seen.push_back(&m), e.meshes = saturating_add(e.meshes, mesh_bytes(m));
-        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), kShadedVertexBytes));
-        e.binned = saturating_add(e.binned, saturating_mul(m.triangle_count(), kBinnedTriangleBytes));
+        const programs::ProgramEntry* p =
+            programs::find(options.program.empty() ? o.program : options.program);
+        if (!p) continue;  // render() refuses it
+        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), p->shaded_vertex_bytes));
+        e.binned =
+            saturating_add(e.binned, saturating_mul(m.triangle_count(), binned_bytes_per_triangle(*p)));
     }
     return e;
 }

@@ -399,5 +399,39 @@ TEST(Cli, FailedWriteExitsOneAndKeepsTheOldFile) {
     }
 }
 
+// SIGINT or SIGTERM at any moment, rendering or writing: exit 130 or 143 (or 0 when the image was
+// already in place), no temporary left, and the old file either untouched or wholly replaced.
+TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
+    const fs::path dir = output_dir() / "cli_interrupt";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path out = dir / "big.exr";
+    int interrupted = 0;
+    for (int k = 0; k < 8; ++k) {
+        std::ofstream(out) << "precious";
+        const char* signal = k % 2 ? "TERM" : "INT";
+        const std::string delay = std::to_string(0.15 + 0.3 * k);
+        const std::string cmd = "sh -c '" + std::string(SOFTVS_BINARY) + " render " +
+                                scene("lpbench_sphere.json") + " -o " + out.string() +
+                                " --size 4096x4096 --threads 2 2>/dev/null & p=$!; sleep " + delay +
+                                "; kill -" + signal + " $p; wait $p'";
+        const int status = std::system(cmd.c_str());
+        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        EXPECT_TRUE(code == 0 || code == (k % 2 ? 143 : 130)) << "after " << delay << " s: exit " << code;
+        interrupted += code != 0;
+        std::ifstream in(out, std::ios::binary);
+        std::string head(8, '\0');
+        in.read(head.data(), 8);
+        if (code == 0)
+            EXPECT_EQ(head.substr(0, 4), "\x76\x2f\x31\x01") << "not a whole EXR";  // OpenEXR's magic
+        else
+            EXPECT_EQ(head, "precious") << "after " << delay << " s";
+        for (const auto& entry : fs::directory_iterator(dir))
+            EXPECT_EQ(entry.path().filename().string().rfind(".softvs-", 0), std::string::npos)
+                << entry.path() << " after " << delay << " s";
+    }
+    EXPECT_GE(interrupted, 4) << "the renders finished before the signals: make the image larger";
+}
+
 }  // namespace
 }  // namespace softvs::test

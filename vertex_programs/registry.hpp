@@ -20,6 +20,9 @@ struct ProgramEntry {
     std::vector<std::string> inputs;   // the In semantics it reads
     std::vector<std::string> globals;  // the globals it declares (the only ones computed for it)
     std::vector<std::string> outputs;  // SV_Position and its varyings, with interpolation
+    // The most one shaded vertex and one set-up triangle of a draw with it take (its Out type's
+    // layout, per vertex or per pixel): what memory estimates multiply the mesh by.
+    std::size_t shaded_vertex_bytes = 0, set_up_triangle_bytes = 0;
     // Adds a draw of the mesh with this program to a frame (stages 1-4 now, 5 at Frame::finish),
     // lit per vertex (Gouraud, the lesson) or per pixel (the program run on interpolated inputs),
     // with the vertex stage in the given arithmetic. Throws std::invalid_argument for a combination

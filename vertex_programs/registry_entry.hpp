@@ -3,6 +3,7 @@
 // pipeline's templates compile in parallel, one translation unit per program.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -49,14 +50,28 @@ void add_draw(Frame& frame, const ObjectState& s, const Mesh& m, const RasterSta
 //                          knobs are studied on the lesson's programs as written);
 //   double:                the default and the reference's configurations, per vertex and per pixel;
 //   fast rsqrt:            the default configuration, per vertex and per pixel.
+template <typename Out>
+constexpr std::size_t shaded_vertex_bytes() {
+    return sizeof(ClipVertex<OutputLayout<Out>::floats>);
+}
+template <typename Out>
+constexpr std::size_t set_up_triangle_bytes() {
+    constexpr std::size_t V = OutputLayout<Out>::varying_floats;
+    return std::max(sizeof(SetupTriangle<V, false>), sizeof(SetupTriangle<V, true>));
+}
+
 template <template <typename> typename POf>
 ProgramEntry entry() {
     using P = POf<hlsl::Float>;
+    using Gouraud = typename P::Out;
+    using PerPixelOut = typename PerPixel<P>::Out;
     return {P::name,
             P::summary,
             declared_inputs<typename P::In>(),
             declared_globals<typename P::Globals>(),
             describe_outputs<typename P::Out>(),
+            std::max(shaded_vertex_bytes<Gouraud>(), shaded_vertex_bytes<PerPixelOut>()),
+            std::max(set_up_triangle_bytes<Gouraud>(), set_up_triangle_bytes<PerPixelOut>()),
             [](Frame& frame, const ObjectState& s, const Mesh& m, const RasterState& r, Shading shading,
                Arithmetic arithmetic) {
                 constexpr bool reads_color = requires(typename P::In in) { in.COLOR0; };
