@@ -155,7 +155,7 @@ constexpr auto determinant(const M& m) {
     return glm::determinant(m);
 }
 
-// ---- the vertex stage's arithmetic (a precision knob, issue #4) --------------------------------------
+// ---- the vertex stage's arithmetic (a precision knob) --------------------------------------
 // A program is written once, as a template on one of these, and reads as HLSL in each: inside it,
 // SOFTVS_ARITHMETIC(A) makes float2 ... float4x4 vectors and matrices of A::real, `real` its scalar
 // type, and normalize() A's normalize. In, Globals and Out then hold A::real too: the pipeline fills

@@ -25,7 +25,7 @@ inline hlsl::double3x3 cofactor(const hlsl::double3x3& a) {
     return hlsl::double3x3(glm::cross(a[1], a[2]), glm::cross(a[2], a[0]), glm::cross(a[0], a[1]));
 }
 
-// How g_WIT is computed: a precision knob (issue #4) and a teaching device.
+// How g_WIT is computed: a precision knob and a teaching device.
 enum class NormalMatrix {
     inverse_transpose_double,  // the reference: (A^-1)^T in double, rounded to float once
     inverse_transpose_float,   // the same computed in float (what a float-only engine gets)

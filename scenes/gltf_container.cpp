@@ -1,5 +1,6 @@
 #include "gltf_container.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -123,14 +124,14 @@ class RawChecker {
         for (const Rule& r : kRules) {
             if (!matches(r.pattern, pattern_)) continue;
             const std::int64_t hi = r.kind == Kind::bytes ? kMaxBytes : r.kind == Kind::mode ? 6 : kMaxIndex;
-            const bool integer =
-                j.is_number_integer() ||
-                (j.is_number_float() && j.get<double>() == double(std::int64_t(j.get<double>())));
+            // 3.0 is an integer in JSON; 1e30 is not in range (and must never be cast to one).
             bool ok = false;
-            if (j.is_number_unsigned())
+            if (j.is_number_unsigned()) {
                 ok = j.get<std::uint64_t>() <= std::uint64_t(hi);
-            else if (integer)
-                ok = j.get<double>() >= 0 && j.get<double>() <= double(hi);
+            } else if (j.is_number()) {
+                const double d = j.get<double>();
+                ok = d >= 0 && d <= double(hi) && d == std::floor(d);
+            }
             if (!ok)
                 throw SceneError(source_ + ": " + path_ + ": expected an integer from 0 to " +
                                  std::to_string(hi) + (r.kind == Kind::mode ? " (a primitive mode)" : "") +

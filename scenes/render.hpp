@@ -12,7 +12,7 @@ namespace softvs::scenes {
 
 enum class SamplePattern { ordered, rotated };
 
-// The speed/accuracy knobs (issue #4), chosen per render. The defaults are the lesson's pipeline.
+// The speed/accuracy knobs, chosen per render. The defaults are the lesson's pipeline.
 struct Quality {
     RasterConfig raster;  // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
     programs::Shading shading = programs::Shading::per_vertex;        // Gouraud, or the program per pixel

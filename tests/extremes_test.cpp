@@ -1,4 +1,4 @@
-// extremes_test — numerical stability at the extremes (issue #5). Every case renders or computes
+// extremes_test — numerical stability at the extremes. Every case renders or computes
 // something and asserts a bound; docs/extremes.md lists each case with what softvs does and why.
 // All are labelled `extremes`: `ctest --preset release -L extremes`.
 #include <cfloat>

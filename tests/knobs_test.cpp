@@ -1,4 +1,4 @@
-// knobs_test — each speed/accuracy knob (issue #4) changes what it claims, by the amount it should,
+// knobs_test — each speed/accuracy knob changes what it claims, by the amount it should,
 // and the trade-off study's reference matches analytic images within a stated bound.
 #include <cmath>
 #include <numbers>

@@ -131,15 +131,28 @@ Errors compare(const RenderTarget& a, const RenderTarget& b, float threshold) {
     return {r.maxerror, r.rms_error, r.PSNR, long(r.nfail)};
 }
 
-Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const std::vector<Config>& configs,
-          int runs, const std::function<void(std::size_t, std::size_t)>& progress) {
-    const int w = base.width > 0 ? base.width : scene.width, h = base.height > 0 ? base.height : scene.height;
+Study run(const scenes::Scene& scene, const scenes::RenderOptions& base_in,
+          const std::vector<Config>& configs, int runs,
+          const std::function<void(std::size_t, std::size_t)>& progress) {
+    const int w = base_in.width > 0 ? base_in.width : scene.width,
+              h = base_in.height > 0 ? base_in.height : scene.height;
     for (const scenes::Object& o : scene.objects)
         if (!o.mesh->colors.empty())
             throw std::invalid_argument(
                 "object \"" + o.name +
                 "\" has vertex colours (COLOR_0): the trade-off study's reference (double, "
                 "per pixel) is not compiled for vertex-coloured meshes");
+    // The study holds four float images at once (the two references, the default's, the one being
+    // judged: RGBA + depth) and compare()'s two OpenImageIO copies; each render gets what is left.
+    constexpr std::uint64_t kHeldBytesPerPixel = 4 * (16 + 4) + 2 * 16;
+    const std::uint64_t held = std::uint64_t(w) * std::uint64_t(h) * kHeldBytesPerPixel;
+    if (held >= base_in.max_memory)
+        throw scenes::LimitError(scene.source + ": the trade-off study at " + std::to_string(w) + "x" +
+                                 std::to_string(h) + " holds about " + scenes::format_bytes(held) +
+                                 " of images, more than the limit of " +
+                                 scenes::format_bytes(base_in.max_memory) + "; raise it with --max-memory");
+    scenes::RenderOptions base = base_in;
+    base.max_memory -= held;
     const std::size_t steps = configs.size() + 2;
     if (progress) progress(0, steps);
     auto [ref_vertex, ref_vertex_ms] = render_timed(scene, base, reference(Shading::per_vertex, w, h), 1);
