@@ -30,6 +30,7 @@ std::string encode(const fs::path& name, const ImageSpec& base, Write write) {
     std::vector<unsigned char> bytes;
     OIIO::Filesystem::IOVecOutput memory(bytes);
     ImageSpec spec = base;
+    spec.attribute("DateTime", "");  // no time stamp (OpenEXR's capDate): the same image, the same bytes
     void* proxy = &memory;
     spec.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
     bool ok = out->open(name.string(), spec) && write(*out);
