@@ -204,6 +204,12 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
     if (a.bufferView >= 0) {
         const auto [data, layout] = view(a.bufferView, path, element_size, true);
         const auto [stride, length] = layout;
+        // The spec: an accessor's start in its buffer is aligned to its component size.
+        const std::uint64_t start = m.bufferViews[std::size_t(a.bufferView)].byteOffset + std::uint64_t(a.byteOffset);
+        if (start % std::uint64_t(csize) != 0)
+            check.fail(path + ".byteOffset", "the accessor starts at byte " + std::to_string(start) +
+                                                 " of its buffer, not a multiple of its component size (" +
+                                                 std::to_string(csize) + ")");
         if (a.byteOffset > length ||
             (std::uint64_t(a.count) - 1) * stride + element_size > length - a.byteOffset)
             check.fail(path + ".count", std::to_string(a.count) + " elements of " +
@@ -441,6 +447,7 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 // The files a glTF file refers to (buffers, images) are read as the model itself is: regular files
 // only, within the size limit, charged to the budget, recorded as inputs.
 struct FileAccess {
+    std::string base_dir;  // as tinygltf was given it
     const Limits& limits;
     const Checker& check;
     std::vector<FileId>& inputs;
@@ -451,8 +458,16 @@ bool file_exists(const std::string& path, void*) {
     return ::stat(path.c_str(), &st) == 0;
 }
 
-// tinygltf's own expands the path with wordexp(3): a URI is a file name, never a shell word.
-std::string path_as_is(const std::string& path, void*) { return path; }
+// tinygltf's own expands the path with wordexp(3): a URI is a file name, never a shell word. An
+// absolute URI arrives joined to the model's directory ("dir//abs"): it is taken as it is.
+std::string resolve_path(const std::string& joined, void* user) {
+    const std::string& dir = static_cast<const FileAccess*>(user)->base_dir;
+    const std::string prefix = !dir.empty() && dir.back() == '/' ? dir : dir + "/";
+    if (!dir.empty() && joined.size() > prefix.size() && joined.compare(0, prefix.size(), prefix) == 0 &&
+        joined[prefix.size()] == '/')
+        return joined.substr(prefix.size());
+    return joined;
+}
 
 bool read_referenced_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                           void* user) {
@@ -475,12 +490,12 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
     return false;
 }
 
-// tinygltf's messages can quote a whole data URI: each line is cut short.
+// tinygltf's messages can quote a whole data URI: long words are cut short, lines joined.
 std::string short_lines(const std::string& text) {
     std::string out, line;
     for (std::size_t i = 0; i <= text.size(); ++i) {
         if (i == text.size() || text[i] == '\n') {
-            if (!line.empty()) out += (out.empty() ? "" : "; ") + excerpt(line, 120);
+            if (!line.empty()) out += (out.empty() ? "" : "; ") + shorten_words(line);
             line.clear();
         } else {
             line += text[i];
@@ -514,14 +529,8 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
     GltfContent out;
 
     // The raw JSON first, before tinygltf narrows or trusts anything in it.
-    const GlbChunks glb = binary ? check_glb(bytes, source) : GlbChunks{bytes, bytes};
-    if (const std::size_t at = find_nesting_deeper_than(glb.json, options.limits.max_json_depth);
-        at != std::string_view::npos) {
-        const TextPosition p = position_of(glb.json, at);
-        throw SceneError(
-            source + (binary ? "" : ":" + std::to_string(p.line) + ":" + std::to_string(p.column)) +
-            ": the JSON nests deeper than " + std::to_string(options.limits.max_json_depth) + " levels");
-    }
+    const GlbChunks glb = binary ? check_glb(bytes, source) : GlbChunks{bytes, bytes, std::nullopt};
+    guard_json_before_parsing(glb.json, source, options.limits.max_json_depth, !binary);
     check.charge(glb.json.size() * kParsedBytesPerTextByte, "parsing the JSON");
     {
         nlohmann::json raw;
@@ -530,17 +539,19 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         } catch (const nlohmann::json::exception& e) {
             throw SceneError(source + ": not valid JSON: " + excerpt(e.what(), 200));
         }
+        guard_json_after_parsing(glb.json, source, !binary);
         check_gltf_json(raw, source, options.limits);
+        check_gltf_buffers(raw, source, base_dir, glb.bin_bytes, options.limits);
     }
 
     tinygltf::TinyGLTF loader;
     int images = 0;
     loader.SetImageLoader(skip_image, &images);
-    FileAccess access{options.limits, check, out.inputs};
-    loader.SetFsCallbacks({file_exists, path_as_is, read_referenced_file, refuse_write, &access});
+    const std::string dir = base_dir.string();
+    FileAccess access{dir, options.limits, check, out.inputs};
+    loader.SetFsCallbacks({file_exists, resolve_path, read_referenced_file, refuse_write, &access});
     tinygltf::Model m;
     std::string err, warn;
-    const std::string dir = base_dir.string();
     const bool ok = binary ? loader.LoadBinaryFromMemory(
                                  &m, &err, &warn, reinterpret_cast<const unsigned char*>(glb.file.data()),
                                  static_cast<unsigned int>(glb.file.size()), dir)

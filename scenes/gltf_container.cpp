@@ -1,11 +1,16 @@
 #include "gltf_container.hpp"
 
+#include <sys/stat.h>
+
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "input_file.hpp"
 #include "json_locate.hpp"
 
 namespace softvs::scenes {
@@ -171,6 +176,7 @@ GlbChunks check_glb(std::string_view glb, const std::string& source) {
         fail("the header says " + std::to_string(length) + " bytes, the file has " +
              std::to_string(glb.size()));
     std::string_view json_chunk;
+    std::optional<std::uint64_t> bin_bytes;
     int chunk = 0;
     for (std::uint64_t at = 12; at < length; ++chunk) {
         if (length - at < 8)
@@ -187,13 +193,14 @@ GlbChunks check_glb(std::string_view glb, const std::string& source) {
         if (chunk == 0) {
             if (type != 0x4E4F534A) fail("the first chunk is not JSON");
             json_chunk = glb.substr(std::size_t(at + 8), std::size_t(size));
-        } else if (chunk == 1 && type != 0x004E4942) {
-            fail("the second chunk is not BIN");
+        } else if (chunk == 1) {
+            if (type != 0x004E4942) fail("the second chunk is not BIN");
+            bin_bytes = size;
         }
         at += 8 + size;
     }
     if (chunk == 0) fail("there is no JSON chunk");
-    return {glb.substr(0, std::size_t(length)), json_chunk};
+    return {glb.substr(0, std::size_t(length)), json_chunk, bin_bytes};
 }
 
 void check_gltf_json(const json& root, const std::string& source, const Limits& limits) {
@@ -214,6 +221,104 @@ void check_gltf_json(const json& root, const std::string& source, const Limits& 
                          " nodes, more than the limit of " + std::to_string(limits.max_nodes) +
                          "; raise it with --max-nodes");
     RawChecker(source).walk(root);
+}
+
+std::string decode_uri(const std::string& uri) {
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+        if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) && hex(uri[i + 2])) {
+            out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            out += uri[i];
+        }
+    }
+    return out;
+}
+
+namespace {
+
+// The bytes a base64 payload decodes to, or nullopt when it is not base64.
+std::optional<std::uint64_t> base64_bytes(std::string_view payload) {
+    if (payload.size() % 4 != 0) return std::nullopt;
+    for (std::size_t i = 0; i < payload.size(); ++i) {
+        const char c = payload[i];
+        const bool padding = c == '=' && i + 2 >= payload.size();
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '/' || padding)) return std::nullopt;
+    }
+    std::uint64_t bytes = payload.size() / 4 * 3;
+    if (payload.size() >= 1 && payload.back() == '=') --bytes;
+    if (payload.size() >= 2 && payload[payload.size() - 2] == '=') --bytes;
+    return bytes;
+}
+
+}  // namespace
+
+void check_gltf_buffers(const json& root, const std::string& source, const std::filesystem::path& base_dir,
+                        const std::optional<std::uint64_t>& glb_bin_bytes, const Limits& limits) {
+    auto fail = [&](const std::string& path, const std::string& what) -> void {
+        throw SceneError(source + ": " + path + ": " + what);
+    };
+    if (root.contains("bufferViews"))
+        for (std::size_t i = 0; i < root["bufferViews"].size(); ++i) {
+            const json& v = root["bufferViews"][i];
+            const std::string path = "bufferViews[" + std::to_string(i) + "]";
+            if (!v.is_object()) fail(path, "expected an object");
+            if (!v.contains("byteLength")) fail(path + ".byteLength", "missing (it is required)");
+            if (v.contains("byteStride")) {
+                const std::uint64_t stride = v["byteStride"].get<std::uint64_t>();  // an integer: checked
+                if (stride < 4 || stride > 252 || stride % 4 != 0)
+                    fail(path + ".byteStride", std::to_string(stride) + " is not a multiple of 4 from 4 to 252");
+            }
+        }
+    if (!root.contains("buffers")) return;
+    for (std::size_t i = 0; i < root["buffers"].size(); ++i) {
+        const json& b = root["buffers"][i];
+        const std::string path = "buffers[" + std::to_string(i) + "]";
+        if (!b.is_object()) fail(path, "expected an object");
+        if (!b.contains("byteLength")) fail(path + ".byteLength", "missing (it is required)");
+        const std::uint64_t length = b["byteLength"].get<std::uint64_t>();
+        if (!b.contains("uri")) {
+            if (!glb_bin_bytes || i != 0)
+                fail(path + ".uri", "missing (only the first buffer of a .glb, held by its BIN chunk, has none)");
+            if (length > *glb_bin_bytes)
+                fail(path + ".byteLength", std::to_string(length) + " bytes, but the .glb's BIN chunk holds " +
+                                               std::to_string(*glb_bin_bytes));
+            continue;
+        }
+        if (!b["uri"].is_string()) fail(path + ".uri", std::string("expected a string, got ") + b["uri"].type_name());
+        const std::string uri = b["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) == 0) {
+            const std::size_t comma = uri.find(',');
+            const std::string header = uri.substr(0, comma);
+            if (comma == std::string::npos ||
+                (header != "data:application/octet-stream;base64" && header != "data:application/gltf-buffer;base64"))
+                fail(path + ".uri", "a data URI other than base64 application/octet-stream or "
+                                    "application/gltf-buffer: " + excerpt(header));
+            const auto bytes = base64_bytes(std::string_view(uri).substr(comma + 1));
+            if (!bytes) fail(path + ".uri", "the data URI is not valid base64");
+            if (*bytes != length)
+                fail(path + ".uri", "the data URI holds " + std::to_string(*bytes) + " bytes; byteLength says " +
+                                        std::to_string(length) + " (they must agree)");
+            continue;
+        }
+        const std::filesystem::path name = decode_uri(uri);
+        const std::filesystem::path file = name.is_absolute() ? name : base_dir / name;
+        struct stat st {};
+        if (::stat(file.c_str(), &st) != 0)
+            fail(path + ".uri", "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string()) + ")");
+        if (!S_ISREG(st.st_mode))
+            fail(path + ".uri", "\"" + excerpt(uri) + "\" is " + describe_file_type(st.st_mode) +
+                                    "; softvs reads only regular files");
+        if (std::uint64_t(st.st_size) > limits.max_file_bytes)
+            throw LimitError(source + ": " + path + ".uri: \"" + excerpt(uri) + "\" is " +
+                             format_bytes(std::uint64_t(st.st_size)) + ", more than the limit of " +
+                             format_bytes(limits.max_file_bytes) + "; raise it with --max-file-size");
+        if (std::uint64_t(st.st_size) != length)
+            fail(path + ".uri", "\"" + excerpt(uri) + "\" has " + std::to_string(st.st_size) +
+                                    " bytes; byteLength says " + std::to_string(length) + " (they must agree)");
+    }
 }
 
 }  // namespace softvs::scenes

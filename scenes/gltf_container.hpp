@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -20,6 +22,7 @@ namespace softvs::scenes {
 struct GlbChunks {
     std::string_view file;  // the bytes the header's length covers (anything after is ignored)
     std::string_view json;  // the JSON chunk's text
+    std::optional<std::uint64_t> bin_bytes;  // the BIN chunk's length, if there is one
 };
 // Checks a .glb file's header and that every chunk, header included, lies inside the file; throws
 // SceneError naming `source` and the byte offset.
@@ -29,5 +32,17 @@ GlbChunks check_glb(std::string_view glb, const std::string& source);
 // spec (and of KHR_lights_punctual) at its place, a non-negative integer in range; primitive modes
 // 0 to 6; at most `limits.max_nodes` nodes. Throws SceneError with the JSON path.
 void check_gltf_json(const nlohmann::json& root, const std::string& source, const Limits& limits);
+
+// Checks what the buffers and buffer views of the raw JSON claim before tinygltf loads them, so that
+// every message has its JSON path: each buffer has a uri (but a .glb's first, which the BIN chunk
+// holds, at least byteLength bytes); a data URI is base64 of exactly byteLength bytes (tinygltf's
+// rule); an external file (relative to `base_dir`, or absolute) exists, is a regular file within the
+// size limit and has exactly byteLength bytes; a byteStride is a multiple of 4 from 4 to 252.
+void check_gltf_buffers(const nlohmann::json& root, const std::string& source,
+                        const std::filesystem::path& base_dir, const std::optional<std::uint64_t>& glb_bin_bytes,
+                        const Limits& limits);
+
+// A URI's file name: %XX escapes decoded, as tinygltf decodes them.
+std::string decode_uri(const std::string& uri);
 
 }  // namespace softvs::scenes

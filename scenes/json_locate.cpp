@@ -2,6 +2,9 @@
 
 #include <cctype>
 #include <cstdint>
+#include <set>
+
+#include "scene_error.hpp"
 
 namespace softvs::scenes {
 namespace {
@@ -127,6 +130,7 @@ class Walker {
         return true;
     }
     std::size_t pos() const { return i_; }
+    void seek(std::size_t i) { i_ = i; }
 
   private:
     std::uint32_t hex4() {
@@ -148,7 +152,8 @@ class Walker {
 
 TextPosition position_of(std::string_view text, std::size_t offset) {
     TextPosition p{1, 1};
-    for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    const std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a BOM is not a column
+    for (std::size_t i = start; i < offset && i < text.size(); ++i) {
         if (text[i] == '\n')
             ++p.line, p.column = 1;
         else
@@ -191,6 +196,73 @@ std::size_t find_nesting_deeper_than(std::string_view text, int max_depth) {
         }
     }
     return std::string_view::npos;
+}
+
+std::size_t find_nul(std::string_view text) { return text.find('\0'); }
+
+std::size_t find_duplicate_key(std::string_view text, std::string& key) {
+    struct Frame {
+        bool object, want_key;
+        std::set<std::string> keys;
+    };
+    std::vector<Frame> stack;
+    Walker w(text);
+    for (std::size_t i = w.pos(); i < text.size();) {
+        const char c = text[i];
+        if (c == '"') {
+            const std::size_t at = i;
+            Walker s(text);
+            s.seek(i);
+            std::string value = s.string();
+            i = s.pos();
+            if (!stack.empty() && stack.back().object && stack.back().want_key) {
+                stack.back().want_key = false;
+                if (!stack.back().keys.insert(value).second) return key = std::move(value), at;
+            }
+            continue;
+        }
+        if (c == '{' || c == '[') stack.push_back({c == '{', c == '{', {}});
+        if ((c == '}' || c == ']') && !stack.empty()) stack.pop_back();
+        if (c == ',' && !stack.empty() && stack.back().object) stack.back().want_key = true;
+        ++i;
+    }
+    return std::string_view::npos;
+}
+
+std::string shorten_words(std::string_view text, std::size_t max_chars) {
+    std::string out;
+    std::size_t i = 0;
+    while (i < text.size()) {
+        std::size_t j = i;
+        while (j < text.size() && !is_space(text[j])) ++j;
+        out += excerpt(text.substr(i, j - i), max_chars);
+        while (j < text.size() && is_space(text[j])) out += text[j++];
+        i = j;
+    }
+    return out;
+}
+
+namespace {
+std::string where(std::string_view text, const std::string& source, std::size_t at, bool positions) {
+    if (!positions) return source + ": at byte " + std::to_string(at) + " of the JSON";
+    const TextPosition p = position_of(text, at);
+    return source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column);
+}
+}  // namespace
+
+void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth, bool positions) {
+    if (const std::size_t at = find_nesting_deeper_than(text, max_depth); at != std::string_view::npos)
+        throw SceneError(where(text, source, at, positions) + ": the JSON nests deeper than " +
+                         std::to_string(max_depth) + " levels");
+    if (const std::size_t at = find_nul(text); at != std::string_view::npos)
+        throw SceneError(where(text, source, at, positions) + ": a NUL byte; JSON text cannot hold one");
+}
+
+void guard_json_after_parsing(std::string_view text, const std::string& source, bool positions) {
+    std::string key;
+    if (const std::size_t at = find_duplicate_key(text, key); at != std::string_view::npos)
+        throw SceneError(where(text, source, at, positions) + ": the key \"" + excerpt(key) +
+                         "\" appears twice in one object; which value was meant?");
 }
 
 std::string excerpt(std::string_view text, std::size_t max_chars) {

@@ -32,6 +32,24 @@ TextPosition position_of(std::string_view text, std::size_t offset);
 // parser, all of which recurse (or build values that are destroyed recursively) per level.
 std::size_t find_nesting_deeper_than(std::string_view text, int max_depth);
 
+// The offset of the first NUL byte, or npos: nlohmann stops reading there, so text after one would
+// be ignored without a word.
+std::size_t find_nul(std::string_view text);
+
+// The offset of the first key that repeats a key of the same object (valid JSON text), with the key
+// in `key`, or npos. JSON parsers keep one of the two values silently.
+std::size_t find_duplicate_key(std::string_view text, std::string& key);
+
+// `text` with each run of more than `max_chars` non-space characters (a data URI, a long path) cut
+// by excerpt(): the words of a message survive, its long values do not.
+std::string shorten_words(std::string_view text, std::size_t max_chars = 60);
+
+// The guards a JSON file passes before it is parsed (nesting at most `max_depth`, no NUL byte) and
+// after (no duplicate key); each throws SceneError naming `source` and, if `positions`, the line and
+// column.
+void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth, bool positions);
+void guard_json_after_parsing(std::string_view text, const std::string& source, bool positions);
+
 // At most `max_chars` of `text`, with "..." and the full length when it was cut: messages quote
 // what they refuse, never all of a 100 KB value.
 std::string excerpt(std::string_view text, std::size_t max_chars = 60);

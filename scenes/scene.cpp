@@ -6,6 +6,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -315,12 +316,7 @@ constexpr std::uint64_t kParsedBytesPerTextByte = 8;
 Scene parse_scene(const std::string& text, const std::string& source, const std::filesystem::path& base_dir,
                   const Limits& limits) {
     // Every parser recurses per level, so the depth is bounded before any of them runs.
-    if (const std::size_t at = find_nesting_deeper_than(text, limits.max_json_depth);
-        at != std::string::npos) {
-        const TextPosition p = position_of(text, at);
-        throw SceneError(source + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) +
-                         ": the JSON nests deeper than " + std::to_string(limits.max_json_depth) + " levels");
-    }
+    guard_json_before_parsing(text, source, limits.max_json_depth, true);
     Loader loader{limits, MemoryBudget(limits.max_memory), {}, {}};
     loader.budget.charge(text.size() * kParsedBytesPerTextByte, source + ": parsing the JSON");
     json root;
@@ -331,6 +327,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         // double ("1e309") is an out_of_range error, bad input all the same.
         throw SceneError(source + ": not valid JSON: " + excerpt(e.what(), 200));
     }
+    guard_json_after_parsing(text, source, true);
     const Source src{source, text};
     const Node top(root, "", {}, src);
     Scene s;
@@ -387,8 +384,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     }
 
     const Node objects = top.at("objects");
-    const std::size_t count =
-        objects.array(1, std::size_t(std::min<std::uint64_t>(limits.max_objects, 1 << 20)));
+    const std::size_t count = objects.array(1, std::numeric_limits<std::size_t>::max());
+    if (count > limits.max_objects)
+        objects.fail(std::to_string(count) + " objects, more than the limit of " + std::to_string(limits.max_objects) +
+                     "; raise it with --max-objects");
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
@@ -420,9 +419,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         const std::filesystem::path file = base_dir / g.string();
         FileId id;
         try {
-            if (!regular_file_id(file, id)) g.fail("no such file: " + excerpt(file.string(), 200));
+            if (!regular_file_id(file, id)) g.fail("no such file: " + excerpt(file.string()));
         } catch (const SceneError& e) {
-            g.fail(e.what());
+            g.fail(shorten_words(e.what()));
         }
         GltfOptions opt;
         if (auto n = o.get("node")) opt.node = n->string();

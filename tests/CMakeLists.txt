@@ -26,7 +26,8 @@ softvs_test(llvmpipe_parity_test)
 softvs_test(gltf_test)
 softvs_test(cli_test)
 softvs_test(knobs_test)
-# The numerical extremes (issue #5): ctest -L extremes runs them all.
+softvs_test(reliability_test)
+# The numerical extremes: ctest -L extremes runs them all.
 softvs_test(extremes_test LABEL extremes)
 add_dependencies(cli_test softvs)
 
@@ -36,3 +37,9 @@ find_program(SOFTVS_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIR
 add_test(NAME SceneSchema COMMAND ${SOFTVS_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py
          ${CMAKE_SOURCE_DIR} $<TARGET_FILE:softvs>)
 set_tests_properties(SceneSchema PROPERTIES LABELS schema)
+
+# Bit-identical images for any thread count, every run, with every core kept busy: ctest -L stress.
+add_test(NAME DeterminismUnderStress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stress_determinism.sh $<TARGET_FILE:softvs> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/stress)
+set_tests_properties(DeterminismUnderStress PROPERTIES LABELS "stress" RUN_SERIAL TRUE TIMEOUT 900)
+softvs_test(bad_input_test)
+add_dependencies(bad_input_test softvs)

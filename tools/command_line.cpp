@@ -134,11 +134,11 @@ void add_limit_options(CLI::App* cmd, LimitArgs& l) {
 
 scenes::Limits to_limits(const LimitArgs& l) {
     scenes::Limits limits;
-    auto bytes = [](const std::string& text, const char* flag, std::uint64_t& v) {
-        if (text.empty()) return;
-        if (!scenes::parse_bytes(text, v) || v == 0)
+    auto bytes = [](const std::optional<std::string>& text, const char* flag, std::uint64_t& v) {
+        if (!text) return;
+        if (!scenes::parse_bytes(*text, v) || v == 0)
             throw CLI::ValidationError(
-                flag, "expected a size such as 512M, 8G or 100000, got \"" + scenes::excerpt(text) + "\"");
+                flag, "expected a size such as 512M, 8G or 100000, got \"" + scenes::excerpt(*text) + "\"");
     };
     bytes(l.max_memory, "--max-memory", limits.max_memory);
     bytes(l.max_file_size, "--max-file-size", limits.max_file_bytes);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +50,7 @@ struct TradeoffArgs {
 
 // The limits as given on the command line ("4G", "512M", a plain number of bytes).
 struct LimitArgs {
-    std::string max_memory, max_file_size;
+    std::optional<std::string> max_memory, max_file_size;  // absent: the default
     std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
 };
 

@@ -90,10 +90,12 @@ std::size_t OutputSet::add(const fs::path& file, const std::string& role) {
                                   " is also an input of this run; softvs never overwrites its inputs");
     }
     std::error_code ec;
-    const fs::path canonical = fs::weakly_canonical(o->target, ec);
+    // Absolute first: weakly_canonical keeps a relative path relative, so "x.exr" and "./x.exr"
+    // would not compare equal.
+    const fs::path canonical = fs::weakly_canonical(fs::absolute(o->target, ec), ec);
     for (const auto& other : outputs_) {
         const bool same_file = o->existed && other->existed && other->id == o->id;
-        if (same_file || (!ec && fs::weakly_canonical(other->target, ec) == canonical))
+        if (same_file || (!ec && fs::weakly_canonical(fs::absolute(other->target, ec), ec) == canonical))
             throw OutputError(name + ": " + role + " is the same file as " + other->shown.string() +
                               "; give each output its own name");
     }

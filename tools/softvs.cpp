@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -210,6 +211,17 @@ int run_tradeoff(const cli::Command& c) {
     const std::vector<std::filesystem::path> to_create =
         a.out.empty() ? std::vector<std::filesystem::path>{} : missing_directories(a.out);
     const scenes::Scene scene = load(c);
+    // The outputs are checked before the study when their directory exists (when it does not,
+    // nothing in it can be an input or another output).
+    std::optional<OutputSet> outputs;
+    std::vector<std::pair<std::size_t, std::string>> files;  // output index, file name
+    auto declare = [&] {
+        outputs.emplace(scene.inputs);
+        for (const char* name : {"tradeoff.csv", "tradeoff.md", "tessellation.md", "tradeoff.png"})
+            if (std::string(name) != "tessellation.md" || !a.segments.empty())
+                files.emplace_back(outputs->add(std::filesystem::path(a.out) / name, "--out"), name);
+    };
+    if (!a.out.empty() && to_create.empty()) declare();
     const bool tty = isatty(2) && !sa.quiet;
     auto progress = [&](std::size_t i, std::size_t n) {
         if (!tty) return;
@@ -228,30 +240,26 @@ int run_tradeoff(const cli::Command& c) {
                   << tradeoff::markdown(sweep);
     }
     if (a.out.empty()) return 0;
-    const std::filesystem::path dir = a.out;
     try {
         for (const auto& d : to_create)
             if (!std::filesystem::create_directory(d) && !std::filesystem::is_directory(d))
                 throw WriteError(d.string() + ": cannot create the directory");
+        if (!outputs) declare();
         // All files appear together, or none: no mix of new tables and an old plot.
-        OutputSet outputs(scene.inputs);
-        std::vector<std::pair<std::size_t, std::string>> files;
-        files.emplace_back(outputs.add(dir / "tradeoff.csv", "--out"), tradeoff::csv(study));
-        files.emplace_back(outputs.add(dir / "tradeoff.md", "--out"), tradeoff::markdown(study));
-        if (!sweep.empty())
-            files.emplace_back(outputs.add(dir / "tessellation.md", "--out"), tradeoff::markdown(sweep));
-        const std::filesystem::path png = dir / "tradeoff.png";
-        files.emplace_back(
-            outputs.add(png, "--out"),
-            encode_color(
-                png,
-                tradeoff::plot(study, "softvs: " + std::filesystem::path(scene.source).filename().string())));
-        for (const auto& [index, bytes] : files) outputs.write(index, bytes);
-        outputs.commit();
+        const std::string title = "softvs: " + std::filesystem::path(scene.source).filename().string();
+        for (const auto& [index, name] : files) {
+            if (name == "tradeoff.png")
+                outputs->write(index, encode_color(outputs->path(index), tradeoff::plot(study, title)));
+            else
+                outputs->write(index, name == "tradeoff.csv"  ? tradeoff::csv(study)
+                                      : name == "tradeoff.md" ? tradeoff::markdown(study)
+                                                              : tradeoff::markdown(sweep));
+        }
+        outputs->commit();
     } catch (...) {
+        outputs.reset();  // its temporaries first, then the directories (removed only if empty)
         std::error_code ignore;
-        for (auto d = to_create.rbegin(); d != to_create.rend(); ++d)
-            std::filesystem::remove(*d, ignore);  // if empty
+        for (auto d = to_create.rbegin(); d != to_create.rend(); ++d) std::filesystem::remove(*d, ignore);
         throw;
     }
     if (sa.verbose)

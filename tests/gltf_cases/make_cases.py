@@ -113,6 +113,7 @@ def good_cases():
         g["accessors"][0]["bufferView"] = None
         base = pack("fff", [(0, 0, 0), (1, 0, 0), (5, 5, 0)])
         sp_idx, sp_val = pack("H", [2]) + b"\0\0", pack("fff", [(0, 1, 0)])
+        blob += b"\0" * (-len(blob) % 4)  # floats start on a multiple of 4 (the spec's alignment rule)
         off = len(blob)
         blob += base + sp_idx + sp_val
         g["bufferViews"] += [{"buffer": 0, "byteOffset": off, "byteLength": 36},
