@@ -203,13 +203,15 @@ std::shared_ptr<const Mesh> read_mesh(const Node& n, Loader& loader) {
     };
     if (type == "uv_sphere") {
         n.allow_only({"type", "segments"});
-        const auto [u, v] = segments(64, 32, 2);
+        const auto [su, sv] = segments(64, 32, 2);
+        const int u = su, v = sv;  // (clang 14 cannot capture structured bindings in lambdas)
         const std::string key = "uv_sphere " + std::to_string(u) + "x" + std::to_string(v);
         return shared(key, grid_mesh_bytes(u, v), [&] { return make_uv_sphere(u, v); });
     }
     if (type == "torus") {
         n.allow_only({"type", "segments", "major_radius", "minor_radius"});
-        const auto [u, v] = segments(64, 32, 3);
+        const auto [su, sv] = segments(64, 32, 3);
+        const int u = su, v = sv;  // (clang 14 cannot capture structured bindings in lambdas)
         const double R = radius("major_radius", 1.0), r = radius("minor_radius", 0.35);
         std::ostringstream key;
         key << std::setprecision(17) << "torus " << u << "x" << v << " R " << R << " r " << r;
