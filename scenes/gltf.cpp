@@ -205,7 +205,8 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
         const auto [data, layout] = view(a.bufferView, path, element_size, true);
         const auto [stride, length] = layout;
         // The spec: an accessor's start in its buffer is aligned to its component size.
-        const std::uint64_t start = m.bufferViews[std::size_t(a.bufferView)].byteOffset + std::uint64_t(a.byteOffset);
+        const std::uint64_t start =
+            m.bufferViews[std::size_t(a.bufferView)].byteOffset + std::uint64_t(a.byteOffset);
         if (start % std::uint64_t(csize) != 0)
             check.fail(path + ".byteOffset", "the accessor starts at byte " + std::to_string(start) +
                                                  " of its buffer, not a multiple of its component size (" +
@@ -239,32 +240,30 @@ AccessorData read_accessor(const tinygltf::Model& m, int index, const std::strin
             icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && icomp != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
             check.fail(sp_path + ".indices.componentType", "must be an unsigned integer type");
         const std::uint64_t isize = std::uint64_t(component_size(icomp)), n = std::uint64_t(sp.count);
+        // One part (indices or values): n elements of `size` bytes from its byteOffset, inside its view.
         // Offsets are ints in tinygltf: a negative one would read before the buffer view.
-        if (sp.indices.byteOffset < 0) check.fail(sp_path + ".indices.byteOffset", "must not be negative");
-        if (sp.values.byteOffset < 0) check.fail(sp_path + ".values.byteOffset", "must not be negative");
-        const auto [idata, ilayout] = view(sp.indices.bufferView, sp_path + ".indices", isize, false);
-        if (std::uint64_t(sp.indices.byteOffset) + n * isize > ilayout.second)
-            check.fail(sp_path + ".indices", std::to_string(n) + " indices of " + std::to_string(isize) +
-                                                 " bytes from byteOffset " +
-                                                 std::to_string(sp.indices.byteOffset) +
-                                                 " run past the end of their buffer view (" +
-                                                 std::to_string(ilayout.second) + " bytes)");
-        const auto [vdata, vlayout] = view(sp.values.bufferView, sp_path + ".values", element_size, false);
-        if (std::uint64_t(sp.values.byteOffset) + n * element_size > vlayout.second)
-            check.fail(sp_path + ".values", std::to_string(n) + " values of " + std::to_string(element_size) +
-                                                " bytes from byteOffset " +
-                                                std::to_string(sp.values.byteOffset) +
-                                                " run past the end of their buffer view (" +
-                                                std::to_string(vlayout.second) + " bytes)");
+        auto part = [&](const auto& p, const char* name, std::uint64_t size) {
+            const std::string p_path = sp_path + "." + name;
+            if (p.byteOffset < 0) check.fail(p_path + ".byteOffset", "must not be negative");
+            const auto [data, layout] = view(p.bufferView, p_path, size, false);
+            if (std::uint64_t(p.byteOffset) + n * size > layout.second)
+                check.fail(p_path, std::to_string(n) + " " + name + " of " + std::to_string(size) +
+                                       " bytes from byteOffset " + std::to_string(p.byteOffset) +
+                                       " run past the end of their buffer view (" +
+                                       std::to_string(layout.second) + " bytes)");
+            return data + p.byteOffset;
+        };
+        const unsigned char* idata = part(sp.indices, "indices", isize);
+        const unsigned char* vdata = part(sp.values, "values", element_size);
         for (std::size_t k = 0; k < n; ++k) {
             std::uint32_t idx = 0;
-            std::memcpy(&idx, idata + sp.indices.byteOffset + k * isize, isize);  // little-endian
+            std::memcpy(&idx, idata + k * isize, isize);  // little-endian
             if (idx >= a.count)
                 check.fail(sp_path + ".indices",
                            "index " + std::to_string(idx) + " is past the accessor's count");
             for (int c = 0; c < ncomp; ++c)
-                values[idx * std::size_t(ncomp) + std::size_t(c)] = decode(
-                    vdata + sp.values.byteOffset + k * element_size + std::size_t(c) * std::size_t(csize));
+                values[idx * std::size_t(ncomp) + std::size_t(c)] =
+                    decode(vdata + k * element_size + std::size_t(c) * std::size_t(csize));
         }
     }
     return {a.count, ncomp, std::move(values)};

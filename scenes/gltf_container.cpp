@@ -245,7 +245,8 @@ std::optional<std::uint64_t> base64_bytes(std::string_view payload) {
     for (std::size_t i = 0; i < payload.size(); ++i) {
         const char c = payload[i];
         const bool padding = c == '=' && i + 2 >= payload.size();
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '/' || padding)) return std::nullopt;
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '/' || padding))
+            return std::nullopt;
     }
     std::uint64_t bytes = payload.size() / 4 * 3;
     if (payload.size() >= 1 && payload.back() == '=') --bytes;
@@ -269,7 +270,8 @@ void check_gltf_buffers(const json& root, const std::string& source, const std::
             if (v.contains("byteStride")) {
                 const std::uint64_t stride = v["byteStride"].get<std::uint64_t>();  // an integer: checked
                 if (stride < 4 || stride > 252 || stride % 4 != 0)
-                    fail(path + ".byteStride", std::to_string(stride) + " is not a multiple of 4 from 4 to 252");
+                    fail(path + ".byteStride",
+                         std::to_string(stride) + " is not a multiple of 4 from 4 to 252");
             }
         }
     if (!root.contains("buffers")) return;
@@ -281,33 +283,40 @@ void check_gltf_buffers(const json& root, const std::string& source, const std::
         const std::uint64_t length = b["byteLength"].get<std::uint64_t>();
         if (!b.contains("uri")) {
             if (!glb_bin_bytes || i != 0)
-                fail(path + ".uri", "missing (only the first buffer of a .glb, held by its BIN chunk, has none)");
+                fail(path + ".uri",
+                     "missing (only the first buffer of a .glb, held by its BIN chunk, has none)");
             if (length > *glb_bin_bytes)
-                fail(path + ".byteLength", std::to_string(length) + " bytes, but the .glb's BIN chunk holds " +
+                fail(path + ".byteLength", std::to_string(length) +
+                                               " bytes, but the .glb's BIN chunk holds " +
                                                std::to_string(*glb_bin_bytes));
             continue;
         }
-        if (!b["uri"].is_string()) fail(path + ".uri", std::string("expected a string, got ") + b["uri"].type_name());
+        if (!b["uri"].is_string())
+            fail(path + ".uri", std::string("expected a string, got ") + b["uri"].type_name());
         const std::string uri = b["uri"].get<std::string>();
         if (uri.rfind("data:", 0) == 0) {
             const std::size_t comma = uri.find(',');
             const std::string header = uri.substr(0, comma);
-            if (comma == std::string::npos ||
-                (header != "data:application/octet-stream;base64" && header != "data:application/gltf-buffer;base64"))
-                fail(path + ".uri", "a data URI other than base64 application/octet-stream or "
-                                    "application/gltf-buffer: " + excerpt(header));
+            if (comma == std::string::npos || (header != "data:application/octet-stream;base64" &&
+                                               header != "data:application/gltf-buffer;base64"))
+                fail(path + ".uri",
+                     "a data URI other than base64 application/octet-stream or "
+                     "application/gltf-buffer: " +
+                         excerpt(header));
             const auto bytes = base64_bytes(std::string_view(uri).substr(comma + 1));
             if (!bytes) fail(path + ".uri", "the data URI is not valid base64");
             if (*bytes != length)
-                fail(path + ".uri", "the data URI holds " + std::to_string(*bytes) + " bytes; byteLength says " +
-                                        std::to_string(length) + " (they must agree)");
+                fail(path + ".uri", "the data URI holds " + std::to_string(*bytes) +
+                                        " bytes; byteLength says " + std::to_string(length) +
+                                        " (they must agree)");
             continue;
         }
         const std::filesystem::path name = decode_uri(uri);
         const std::filesystem::path file = name.is_absolute() ? name : base_dir / name;
         struct stat st {};
         if (::stat(file.c_str(), &st) != 0)
-            fail(path + ".uri", "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string()) + ")");
+            fail(path + ".uri",
+                 "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string()) + ")");
         if (!S_ISREG(st.st_mode))
             fail(path + ".uri", "\"" + excerpt(uri) + "\" is " + describe_file_type(st.st_mode) +
                                     "; softvs reads only regular files");
@@ -317,7 +326,8 @@ void check_gltf_buffers(const json& root, const std::string& source, const std::
                              format_bytes(limits.max_file_bytes) + "; raise it with --max-file-size");
         if (std::uint64_t(st.st_size) != length)
             fail(path + ".uri", "\"" + excerpt(uri) + "\" has " + std::to_string(st.st_size) +
-                                    " bytes; byteLength says " + std::to_string(length) + " (they must agree)");
+                                    " bytes; byteLength says " + std::to_string(length) +
+                                    " (they must agree)");
     }
 }
 

@@ -39,8 +39,8 @@ void check_gltf_json(const nlohmann::json& root, const std::string& source, cons
 // rule); an external file (relative to `base_dir`, or absolute) exists, is a regular file within the
 // size limit and has exactly byteLength bytes; a byteStride is a multiple of 4 from 4 to 252.
 void check_gltf_buffers(const nlohmann::json& root, const std::string& source,
-                        const std::filesystem::path& base_dir, const std::optional<std::uint64_t>& glb_bin_bytes,
-                        const Limits& limits);
+                        const std::filesystem::path& base_dir,
+                        const std::optional<std::uint64_t>& glb_bin_bytes, const Limits& limits);
 
 // A URI's file name: %XX escapes decoded, as tinygltf decodes them.
 std::string decode_uri(const std::string& uri);

@@ -250,7 +250,8 @@ std::string where(std::string_view text, const std::string& source, std::size_t 
 }
 }  // namespace
 
-void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth, bool positions) {
+void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth,
+                               bool positions) {
     if (const std::size_t at = find_nesting_deeper_than(text, max_depth); at != std::string_view::npos)
         throw SceneError(where(text, source, at, positions) + ": the JSON nests deeper than " +
                          std::to_string(max_depth) + " levels");

@@ -47,7 +47,8 @@ std::string shorten_words(std::string_view text, std::size_t max_chars = 60);
 // The guards a JSON file passes before it is parsed (nesting at most `max_depth`, no NUL byte) and
 // after (no duplicate key); each throws SceneError naming `source` and, if `positions`, the line and
 // column.
-void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth, bool positions);
+void guard_json_before_parsing(std::string_view text, const std::string& source, int max_depth,
+                               bool positions);
 void guard_json_after_parsing(std::string_view text, const std::string& source, bool positions);
 
 // At most `max_chars` of `text`, with "..." and the full length when it was cut: messages quote

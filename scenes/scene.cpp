@@ -388,8 +388,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const Node objects = top.at("objects");
     const std::size_t count = objects.array(1, std::numeric_limits<std::size_t>::max());
     if (count > limits.max_objects)
-        objects.fail(std::to_string(count) + " objects, more than the limit of " + std::to_string(limits.max_objects) +
-                     "; raise it with --max-objects");
+        objects.fail(std::to_string(count) + " objects, more than the limit of " +
+                     std::to_string(limits.max_objects) + "; raise it with --max-objects");
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
