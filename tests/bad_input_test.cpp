@@ -30,18 +30,6 @@ namespace fs = std::filesystem;
 // ---------------------------------------------------------------------------------------------
 // Running softvs
 
-struct CliRun {
-    int exit_code;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 void write(const fs::path& p, const std::string& bytes) {
     std::ofstream f(p, std::ios::binary);
     f << bytes;
@@ -58,12 +46,7 @@ CliRun softvs_in(const fs::path& dir, std::string args) {
         args.replace(at, 6, SOFTVS_BINARY);
     else
         args = "timeout -k 5 60 " + std::string(SOFTVS_BINARY) + " " + args;
-    const std::string cmd =
-        "cd '" + base + "' && " + args + " >'" + base + ".out' 2>'" + base + ".err' </dev/null";
-    const int status = std::system(cmd.c_str());
-    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base + ".out"), slurp(base + ".err")};
-    fs::remove(base + ".out"), fs::remove(base + ".err");
-    return r;
+    return run_captured("cd '" + base + "' && " + args, base);
 }
 
 // What a directory holds, recursively: type and content of each entry. Links are not followed (the

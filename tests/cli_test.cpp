@@ -15,29 +15,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-    int exit_code;
-    std::string out, err;
-};
-
 // Runs `softvs ARGS` through the shell, capturing stdout and stderr.
 CliRun softvs(const std::string& args) {
     static int counter = 0;
     const fs::path base =
         output_dir() / ("cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    const std::string cmd = std::string(SOFTVS_BINARY) + " " + args + " >" + base.string() + ".out 2>" +
-                            base.string() + ".err </dev/null";
-    const int status = std::system(cmd.c_str());
-    auto slurp = [](const fs::path& p) {
-        std::ifstream in(p);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
-    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base.string() + ".out"),
-             slurp(base.string() + ".err")};
-    fs::remove(base.string() + ".out"), fs::remove(base.string() + ".err");
-    return r;
+    return run_captured(std::string(SOFTVS_BINARY) + " " + args, base.string());
 }
 
 std::string scene(const char* name) { return (source_dir() / "scenes" / name).string(); }
@@ -144,7 +127,8 @@ INSTANTIATE_TEST_SUITE_P(
             "bufferViews[0].byteLength: bytes 0..4000 run past the end of buffers[0]"},
         Bad{"BAD/gltf_stride_too_small.gltf -o OUT",
             "bufferViews[0].byteStride: 8 is smaller than one element"},
-        Bad{"BAD/gltf_stride_not_multiple_of_4.gltf -o OUT", "bufferViews[0].byteStride: 14 is not a multiple of 4 from 4 to 252"},
+        Bad{"BAD/gltf_stride_not_multiple_of_4.gltf -o OUT",
+            "bufferViews[0].byteStride: 14 is not a multiple of 4 from 4 to 252"},
         Bad{"BAD/gltf_nan_position.gltf -o OUT", "accessors[0]: POSITION element 1 is not finite"},
         Bad{"BAD/gltf_count_past_view.gltf -o OUT", "accessors[0].count: 30 elements"},
         Bad{"BAD/gltf_no_position.gltf -o OUT", "meshes[0].primitives[0].attributes: has no POSITION"},
@@ -380,22 +364,15 @@ TEST(Cli, FailedWriteExitsOneAndKeepsTheOldFile) {
         fs::create_directories(dir);
         const fs::path out = dir / (std::string("keep") + ext);
         std::ofstream(out) << "precious";
-        const std::string cmd = "sh -c 'ulimit -f 10; trap \"\" XFSZ; exec " + std::string(SOFTVS_BINARY) +
-                                " render " + scene("lpbench_sphere.json") + " -o " + out.string() + "' 2>" +
-                                (dir / "err.txt").string();
-        const int status = std::system(cmd.c_str());
-        EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 1) << ext;
-        std::ifstream err_in(dir / "err.txt");
-        std::stringstream err;
-        err << err_in.rdbuf();
-        EXPECT_NE(err.str().find(out.string() + ": writing failed"), std::string::npos) << err.str();
-        std::ifstream in(out);
-        std::string content;
-        in >> content;
-        EXPECT_EQ(content, "precious") << ext;
-        for (const auto& entry : fs::directory_iterator(dir))
-            EXPECT_EQ(entry.path().filename().string().rfind(".softvs-", 0), std::string::npos)
-                << entry.path();
+        // The captures are written by the outer shell, outside the limit.
+        const CliRun r =
+            run_captured("sh -c 'ulimit -f 10; trap \"\" XFSZ; exec " + std::string(SOFTVS_BINARY) +
+                             " render " + scene("lpbench_sphere.json") + " -o " + out.string() + "'",
+                         dir.string() + "_run");
+        EXPECT_EQ(r.exit_code, 1) << ext;
+        EXPECT_NE(r.err.find(out.string() + ": writing failed"), std::string::npos) << r.err;
+        EXPECT_EQ(slurp(out), "precious") << ext;
+        EXPECT_FALSE(has_temporaries(dir)) << ext;
     }
 }
 
@@ -419,16 +396,12 @@ TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         EXPECT_TRUE(code == 0 || code == (k % 2 ? 143 : 130)) << "after " << delay << " s: exit " << code;
         interrupted += code != 0;
-        std::ifstream in(out, std::ios::binary);
-        std::string head(8, '\0');
-        in.read(head.data(), 8);
+        const std::string head = slurp(out).substr(0, 8);
         if (code == 0)
             EXPECT_EQ(head.substr(0, 4), "\x76\x2f\x31\x01") << "not a whole EXR";  // OpenEXR's magic
         else
             EXPECT_EQ(head, "precious") << "after " << delay << " s";
-        for (const auto& entry : fs::directory_iterator(dir))
-            EXPECT_EQ(entry.path().filename().string().rfind(".softvs-", 0), std::string::npos)
-                << entry.path() << " after " << delay << " s";
+        EXPECT_FALSE(has_temporaries(dir)) << "after " << delay << " s";
     }
     EXPECT_GE(interrupted, 4) << "the renders finished before the signals: make the image larger";
 }

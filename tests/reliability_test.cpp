@@ -22,24 +22,11 @@ using scenes::excerpt;
 using scenes::find_nesting_deeper_than;
 using scenes::locate_json;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = output_dir() / name;
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
-}
-
-bool has_temporaries(const fs::path& dir) {
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().filename().string().rfind(".softvs-", 0) == 0) return true;
-    return false;
 }
 
 TEST(Limits, ParseBytesTakesBinarySuffixesAndRefusesOverflow) {

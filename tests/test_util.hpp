@@ -2,8 +2,13 @@
 // counting targets, image hashes and diffs.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -133,6 +138,35 @@ inline std::uint64_t image_hash(const RenderTarget& t) {
                           ? fnv1a(t.color_u8().data(), t.color_u8().size())
                           : fnv1a(t.color_f32().data(), t.color_f32().size() * sizeof(float));
     return fnv1a(t.depth().data(), t.depth().size() * sizeof(float), h);
+}
+
+// All of a file's bytes ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A shell command's exit code, stdout and stderr; `base` names the two capture files (base.out,
+// base.err), removed afterwards.
+struct CliRun {
+    int exit_code;
+    std::string out, err;
+};
+inline CliRun run_captured(const std::string& command, const std::string& base) {
+    const std::string cmd = command + " >'" + base + ".out' 2>'" + base + ".err' </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base + ".out"), slurp(base + ".err")};
+    std::filesystem::remove(base + ".out"), std::filesystem::remove(base + ".err");
+    return r;
+}
+
+// Whether a softvs temporary (.softvs-*) is left in `dir`.
+inline bool has_temporaries(const std::filesystem::path& dir) {
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (e.path().filename().string().rfind(".softvs-", 0) == 0) return true;
+    return false;
 }
 
 inline std::filesystem::path source_dir() { return SOFTVS_SOURCE_DIR; }

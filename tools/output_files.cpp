@@ -31,8 +31,9 @@ fs::path unique_name(const fs::path& dir, const char* suffix) {
 }  // namespace
 
 struct OutputSet::Output {
-    fs::path shown;   // as the user named it, for messages
-    fs::path target;  // what is replaced: the file itself, or the file a symlink points to
+    fs::path shown;      // as the user named it, for messages
+    fs::path target;     // what is replaced: the file itself, or the file a symlink points to
+    fs::path canonical;  // target, absolute, without . and .. and links: to compare outputs by
     fs::path dir;
     bool existed = false;
     scenes::FileId id;
@@ -73,32 +74,28 @@ std::size_t OutputSet::add(const fs::path& file, const std::string& role) {
     if (::stat(o->dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
         throw OutputError(name + ": " + role + "'s directory " + o->dir.string() + " does not exist");
     const std::string shown = o->target == file ? name : name + " (-> " + o->target.string() + ")";
-    if (::stat(o->target.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-        throw OutputError(shown + ": " + role + " is " + scenes::describe_file_type(st.st_mode) +
-                          "; softvs replaces only regular files");
-    try {
-        o->existed = scenes::regular_file_id(o->target, o->id);
-    } catch (const scenes::SceneError& e) {
-        throw OutputError(std::string(e.what()) + " (" + role + ")");
-    }
-    if (o->existed) {
-        ::stat(o->target.c_str(), &st);
+    if (::stat(o->target.c_str(), &st) == 0) {  // one look at what is there: type, identity, mode
+        if (!S_ISREG(st.st_mode))
+            throw OutputError(shown + ": " + role + " is " + scenes::describe_file_type(st.st_mode) +
+                              "; softvs replaces only regular files");
+        o->existed = true;
+        o->id = {std::uint64_t(st.st_dev), std::uint64_t(st.st_ino)};
         o->mode = st.st_mode & 07777;
         for (const scenes::FileId& in : inputs_)
             if (in == o->id)
                 throw OutputError(name + ": " + role +
                                   " is also an input of this run; softvs never overwrites its inputs");
+    } else if (errno != ENOENT) {
+        throw OutputError(shown + ": " + role + ": " + errno_text(errno));
     }
-    std::error_code ec;
     // Absolute first: weakly_canonical keeps a relative path relative, so "x.exr" and "./x.exr"
     // would not compare equal.
-    const fs::path canonical = fs::weakly_canonical(fs::absolute(o->target, ec), ec);
-    for (const auto& other : outputs_) {
-        const bool same_file = o->existed && other->existed && other->id == o->id;
-        if (same_file || (!ec && fs::weakly_canonical(fs::absolute(other->target, ec), ec) == canonical))
+    std::error_code ec;
+    o->canonical = fs::weakly_canonical(fs::absolute(o->target, ec), ec);
+    for (const auto& other : outputs_)
+        if ((o->existed && other->existed && other->id == o->id) || other->canonical == o->canonical)
             throw OutputError(name + ": " + role + " is the same file as " + other->shown.string() +
                               "; give each output its own name");
-    }
     outputs_.push_back(std::move(o));
     return outputs_.size() - 1;
 }
