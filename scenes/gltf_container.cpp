@@ -316,7 +316,7 @@ void check_gltf_buffers(const json& root, const std::string& source, const std::
         struct stat st {};
         if (::stat(file.c_str(), &st) != 0)
             fail(path + ".uri",
-                 "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string()) + ")");
+                 "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string(), 1024) + ")");
         if (!S_ISREG(st.st_mode))
             fail(path + ".uri", "\"" + excerpt(uri) + "\" is " + describe_file_type(st.st_mode) +
                                     "; softvs reads only regular files");

@@ -420,11 +420,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         const Node g = o.at("gltf");
         const std::filesystem::path file = base_dir / g.string();
         FileId id;
+        bool exists = false;
         try {
-            if (!regular_file_id(file, id)) g.fail("no such file: " + excerpt(file.string()));
+            exists = regular_file_id(file, id);
         } catch (const SceneError& e) {
-            g.fail(shorten_words(e.what()));
+            g.fail(shorten_words(e.what(), 1024));
         }
+        if (!exists) g.fail("no such file: " + excerpt(file.string(), 1024));
         GltfOptions opt;
         if (auto n = o.get("node")) opt.node = n->string();
         if (auto sc = o.get("scene")) opt.scene = sc->integer(0, 1 << 20);
