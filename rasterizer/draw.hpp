@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "program.hpp"
-#include "raster_config.hpp"
+#include "draw_state.hpp"
 #include "stage1_vertex.hpp"
 #include "stage2_clip.hpp"
 #include "stage3_setup.hpp"
@@ -33,15 +33,6 @@
 #include "thread_pool.hpp"
 
 namespace softvs {
-
-struct RasterState {
-    CullMode cull = CullMode::counter_clockwise;  // D3D9's default
-    DepthTest depth_test = DepthTest::less;
-    bool depth_write = true;
-    Blend blend = Blend::replace;
-    RasterConfig config;                  // precision knobs; anything but the default needs Blend::replace
-    double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
-};
 
 // Clears the target band by band, each band by the thread that will own it while drawing (the
 // clear is a full pass over memory; on a 1080p target it costs more than a small scene's draws).
@@ -61,54 +52,53 @@ std::uint32_t index_at(const Indices& ib, std::size_t i) {
         return ib[i];
 }
 
-// One draw's set-up, binned triangles, waiting for the scanline stage. The raster state is a
-// template parameter: it is chosen once per draw, never tested per pixel.
+// One draw's set-up, binned triangles, waiting for the scanline stage.
 struct BinnedDraw {
     virtual ~BinnedDraw() = default;
     virtual void raster_band(int band, RenderTarget& target, PipelineStats& stats) const = 0;
 };
 
-template <VertexProgram P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
+// S is the pixel state (stage6_output_merger.hpp): compiled constants for the default state,
+// runtime values for any other.
+template <VertexProgram P, typename S>
 struct BinnedDrawOf : BinnedDraw {
     using Out = typename P::Out;
     P program;                                                  // for its pixel stage, if it has one
     typename P::Globals globals{};                              // ditto
+    S pixel_state{};
+    Viewport viewport{};
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
-    std::vector<BinnedChunk<OutputLayout<Out>::varying_floats, C.float_edges>> chunks;
-    bool depth_write = true;
+    std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
 
     void raster_band(int band, RenderTarget& target, PipelineStats& stats) const override {
         const int y0 = band * kBandRows, y1 = std::min(target.height(), y0 + kBandRows);
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
                 const auto& t = chunk.triangles[i];
-                rasterize_rows<P, C, kDepth, kBlend, kFormat>(program, globals, t, std::max(y0, t.row_begin),
-                                                              std::min(y1, t.row_end), depth_write, target,
-                                                              stats);
+                rasterize_rows(program, globals, pixel_state, t, viewport, std::max(y0, t.row_begin),
+                               std::min(y1, t.row_end), target, stats);
             }
     }
 };
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
-template <RasterConfig C, typename Layout, std::size_t N, std::size_t V>
-void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, const RasterState& state,
-                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V, C.float_edges>>& chunks,
-                   std::vector<PipelineStats>& per_worker) {
+template <typename Layout, std::size_t N, std::size_t V>
+void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, CullMode cull, const Viewport& vp,
+                   ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks, std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
-    using Grid = fixed::Grid<C.subpixel_bits>;
-    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, Grid::guard_window);
+    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
     chunks.resize((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
-        BinnedChunk<V, C.float_edges>& chunk = chunks[c];
+        BinnedChunk<V>& chunk = chunks[c];
         chunk.reset(band_count(vp.height));
         std::visit(
             [&](const auto& ib) {
                 const std::size_t end = std::min(triangles, (c + 1) * chunk_size);
-                SetupTriangle<V, C.float_edges> t;
+                SetupTriangle<V> t;
                 ClipPolygon<N> poly;
                 for (std::size_t tri = c * chunk_size; tri < end; ++tri) {
                     ++st.triangles_in;
@@ -122,7 +112,7 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, c
                         continue;
                     }
                     auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
-                        switch (setup_triangle<C>(p, q, r, vp, state.cull, t)) {
+                        switch (setup_triangle(p, q, r, vp, cull, t)) {
                             case SetupResult::drawn:
                                 ++st.triangles_drawn, chunk.add(t);
                                 break;
@@ -154,92 +144,27 @@ class Frame {
     Frame(RenderTarget& target, ThreadPool& pool) : target_(target), pool_(pool), per_worker_(pool.size()) {}
 
     // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
-    // program cannot read or whose indices are out of range; nothing of that draw is kept then.
-    // kConfigs lists the RasterConfigs compiled for P besides the default (raster_config.hpp);
-    // kDefaultRasterOnly compiles just the default (less code, faster builds). kAllStates = false
-    // compiles the default configuration only for what scenes draw (Blend::replace, LESS or GREATER)
-    // instead of every depth test and blend (which the rasterization tests use).
-    template <VertexProgram P, const auto& kConfigs = kRasterConfigs, bool kAllStates = true>
-    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
-              const RasterState& state) {
-        using Out = typename P::Out;
-        using Layout = OutputLayout<Out>;
+    // program cannot read or whose indices are out of range, or a subpixel grid too coarse for the
+    // target; nothing of that draw is kept then. The state's arithmetic and shading are the program's
+    // business (a program type is one of them; vertex_programs/dispatch.hpp chooses it); the rest is
+    // read here, and this is where the pixel state becomes a template argument: compiled constants
+    // for the default state, runtime values for any other (stage6_output_merger.hpp).
+    template <VertexProgram P>
+    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const DrawState& state) {
         if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
         check_inputs<typename P::In>(mesh);
-
-        auto bin = [&]<RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>() {
-            using Grid = fixed::Grid<C.subpixel_bits>;
-            Grid::check_viewport(target_.width(), target_.height());
-            auto& d = next_draw<detail::BinnedDrawOf<P, C, kDepth, kBlend, kFormat>>();
-            d.program = program;
-            d.globals = globals;
-            d.depth_write = state.depth_write;
-            run_vertex_stage(program, globals, mesh, d.shaded, pool_);
-            per_worker_[0].vertices_shaded += d.shaded.size();
-            const Viewport vp{target_.width(), target_.height(), state.sample_dx, state.sample_dy};
-            detail::setup_and_bin<C, Layout>(d.shaded, mesh, state, vp, pool_, d.chunks, per_worker_);
-        };
-        // One instantiation per raster state and configuration, chosen here, once per draw.
-        auto by_format = [&]<RasterConfig C, DepthTest kDepth, Blend kBlend>() {
-            if (target_.format() == ColorFormat::rgba32f)
-                bin.template operator()<C, kDepth, kBlend, ColorFormat::rgba32f>();
+        const Viewport vp{target_.width(), target_.height(), state.sample_dx, state.sample_dy,
+                          fixed::Grid::with_bits(state.raster.subpixel_bits), state.raster.float_edges};
+        vp.grid.check_viewport(vp.width, vp.height);
+        if (is_default_pixel_state(state)) {
+            if (target_.format() == ColorFormat::rgba8)
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp);
             else
-                bin.template operator()<C, kDepth, kBlend, ColorFormat::rgba8>();
-        };
-        auto by_depth = [&]<RasterConfig C, Blend kBlend>() {
-            switch (state.depth_test) {
-                case DepthTest::less:
-                    by_format.template operator()<C, DepthTest::less, kBlend>();
-                    break;
-                case DepthTest::greater:
-                    by_format.template operator()<C, DepthTest::greater, kBlend>();
-                    break;
-                case DepthTest::always:
-                    by_format.template operator()<C, DepthTest::always, kBlend>();
-                    break;
-            }
-        };
-        if (state.config == kDefaultRaster) {
-            if constexpr (kAllStates) {
-                if (state.blend == Blend::add)
-                    by_depth.template operator()<kDefaultRaster, Blend::add>();
-                else
-                    by_depth.template operator()<kDefaultRaster, Blend::replace>();
-                return;
-            } else if (state.blend == Blend::replace && state.depth_test != DepthTest::always) {
-                if (state.depth_test == DepthTest::less)
-                    by_format.template operator()<kDefaultRaster, DepthTest::less, Blend::replace>();
-                else
-                    by_format.template operator()<kDefaultRaster, DepthTest::greater, Blend::replace>();
-                return;
-            }
-            throw std::invalid_argument(
-                std::string(P::name) +
-                " is compiled for Blend::replace and LESS/GREATER depth only in this variant");
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp);
+            return;
         }
-        // The knobs: compiled for the configurations the trade-off study uses, which draws into a
-        // float target with Blend::replace and a LESS or GREATER (reversed-Z) depth test.
-        const bool supported = state.blend == Blend::replace && target_.format() == ColorFormat::rgba32f &&
-                               state.depth_test != DepthTest::always;
-        bool found = false;
-        auto knob = [&]<std::size_t I>() {
-            constexpr RasterConfig C = kConfigs[I];
-            if constexpr (C != kDefaultRaster) {
-                if (!supported || found || state.config != C) return;
-                found = true;
-                if (state.depth_test == DepthTest::less)
-                    bin.template operator()<C, DepthTest::less, Blend::replace, ColorFormat::rgba32f>();
-                else
-                    bin.template operator()<C, DepthTest::greater, Blend::replace, ColorFormat::rgba32f>();
-            }
-        };
-        [&]<std::size_t... I>(std::index_sequence<I...>) { (knob.template operator()<I>(), ...); }
-        (std::make_index_sequence<std::size(kConfigs)>());
-        if (!found)
-            throw std::invalid_argument("raster configuration \"" + to_string(state.config) +
-                                        "\" is not compiled for " + P::name +
-                                        " with this target and raster state (knobs need a float target, " +
-                                        "Blend::replace and LESS/GREATER depth)");
+        const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine, target_.format()};
+        add<P>(program, globals, any, mesh, state.cull, vp);
     }
 
     // Stage 5 for every draw so far, in parallel over bands; returns what the frame did. The frame
@@ -257,8 +182,21 @@ class Frame {
     }
 
   private:
+    template <VertexProgram P, typename S>
+    void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
+             CullMode cull, const Viewport& vp) {
+        auto& d = next_draw<detail::BinnedDrawOf<P, S>>();
+        d.program = program;
+        d.globals = globals;
+        d.pixel_state = pixel_state;
+        d.viewport = vp;
+        run_vertex_stage(program, globals, mesh, d.shaded, pool_);
+        per_worker_[0].vertices_shaded += d.shaded.size();
+        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, mesh, cull, vp, pool_, d.chunks, per_worker_);
+    }
+
     // The slot for the next draw: the previous frame's draw in that position when it has the same
-    // type (the same program and raster state), else a new one.
+    // type (the same program and pixel state), else a new one.
     template <typename D>
     D& next_draw() {
         if (used_ < draws_.size())
@@ -283,7 +221,7 @@ class Frame {
 // One draw on its own: a frame of one.
 template <VertexProgram P>
 PipelineStats draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
-                   const RasterState& state, RenderTarget& target, ThreadPool& pool) {
+                   const DrawState& state, RenderTarget& target, ThreadPool& pool) {
     Frame frame(target, pool);
     frame.draw(program, globals, mesh, state);
     return frame.finish();

@@ -33,24 +33,36 @@ constexpr std::int64_t floor_div(std::int64_t n, std::int64_t d) {
 }
 constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) { return -floor_div(-n, d); }
 
-template <int B>
+// The grid of B subpixel bits. B is a runtime value: it enters only as shifts and products per
+// triangle and per row (the per-pixel step is precomputed), so a constant would buy nothing.
 struct Grid {
-    static_assert(B >= 4 && B <= 16, "4 to 16 subpixel bits");
-    static constexpr int bits = B;
-    static constexpr std::int64_t one = std::int64_t(1) << B;                    // one pixel
-    static constexpr std::int64_t half = one / 2;                                // the pixel centre offset
-    static constexpr double guard_window = double(std::int64_t(1) << (29 - B));  // px, see above
-    static constexpr double max_window = 2 * guard_window;                       // px
+    int bits = 8;
+    std::int64_t one = 256;   // one pixel
+    std::int64_t half = 128;  // the pixel centre offset
+    double guard_window = double(std::int64_t(1) << 21);  // px, see above: 2^(29 - B)
+    double max_window = double(std::int64_t(1) << 22);    // px: 2 * guard_window
+
+    static constexpr int kMinBits = 4, kMaxBits = 16;
+    static constexpr bool valid_bits(int b) { return b == 4 || b == 8 || b == 12 || b == 16; }
+
+    // Throws std::invalid_argument for anything but 4, 8, 12 or 16 bits.
+    static Grid with_bits(int b) {
+        if (!valid_bits(b)) throw std::invalid_argument("subpixel bits must be 4, 8, 12 or 16");
+        Grid g;
+        g.bits = b, g.one = std::int64_t(1) << b, g.half = g.one / 2;
+        g.guard_window = double(std::int64_t(1) << (29 - b)), g.max_window = 2 * g.guard_window;
+        return g;
+    }
 
     // The first pixel index whose centre (one*p + half) is >= the fixed-point coordinate v.
-    static constexpr std::int64_t first_centre_at_or_after(std::int64_t v) { return ceil_div(v - half, one); }
+    constexpr std::int64_t first_centre_at_or_after(std::int64_t v) const { return ceil_div(v - half, one); }
 
     // The guard band must be at least twice the image in each direction.
-    static void check_viewport(int width, int height) {
+    void check_viewport(int width, int height) const {
         if (width > guard_window / 2 || height > guard_window / 2)
             throw std::invalid_argument(
                 "an image side of " + std::to_string(width > height ? width : height) +
-                " px is too large for " + std::to_string(B) + " subpixel bits (at most " +
+                " px is too large for " + std::to_string(bits) + " subpixel bits (at most " +
                 std::to_string(std::int64_t(guard_window / 2)) + " px)");
     }
 };

@@ -8,8 +8,9 @@
 // plus `static constexpr const char* name`.
 //
 // The pipeline fills only what a program declares: each In member from the mesh stream of the same
-// semantic, each Globals member from the object's state under the same name. A global that is not
-// declared is never computed — g_WIT (an inverse in double) costs nothing for a program without it.
+// semantic, each Globals member from the object's state under the same name, or, for a name softvs
+// does not know, from the user's values (globals.hpp). A global that is not declared is never
+// computed — g_WIT (an inverse in double) costs nothing for a program without it.
 #pragma once
 
 #include <concepts>
@@ -18,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "globals.hpp"
 #include "hlsl.hpp"
 #include "mesh.hpp"
 #include "normal_matrix.hpp"
@@ -73,26 +75,18 @@ struct ObjectState {
     X(g_MatEmissive, s.mat_emissive)                        \
     X(g_EyePos, s.eye)
 
-// Each declared global from its double value, rounded once to the member's type: float for the
-// lesson's programs, double for a program in double arithmetic (hlsl::Double).
+// Each declared global: the known ones from their double value, rounded once to the member's type
+// (float for the lesson's programs, double for a program in double arithmetic, hlsl::Double), the
+// user's from `sources` (globals.hpp; throws GlobalsError for one that is missing or misshapen).
 template <typename G>
-G make_globals(const ObjectState& s) {
+G make_globals(const ObjectState& s, const GlobalSources& sources = {}) {
     G g{};
 #define SOFTVS_FILL(name, value) \
     if constexpr (requires { g.name; }) g.name = decltype(g.name)(value);
     SOFTVS_GLOBALS(SOFTVS_FILL)
 #undef SOFTVS_FILL
+    bind_user_globals(g, sources);
     return g;
-}
-
-template <typename G>
-std::vector<std::string> declared_globals() {
-    std::vector<std::string> names;
-#define SOFTVS_NAME(name, value) \
-    if constexpr (requires(G g) { g.name; }) names.push_back(#name);
-    SOFTVS_GLOBALS(SOFTVS_NAME)
-#undef SOFTVS_NAME
-    return names;
 }
 
 // The input semantics softvs can feed, each from its mesh stream.

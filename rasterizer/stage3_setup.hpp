@@ -23,39 +23,30 @@
 #include <utility>
 
 #include "fixed_point.hpp"
-#include "raster_config.hpp"
+#include "draw_state.hpp"
 #include "rounding.hpp"
 #include "stage2_clip.hpp"
 
 namespace softvs {
 
-// Which on-screen winding is discarded, as D3D9's D3DRS_CULLMODE names it: D3DCULL_CCW (the D3D9
-// default, for left-handed content with clockwise front faces) culls counter-clockwise triangles.
-enum class CullMode { none, clockwise, counter_clockwise };
-
-// The front/back flip for mirrored objects: a world matrix with det < 0 reverses every triangle's
-// on-screen winding, so the same faces stay front only if the cull winding flips too (glTF rule).
-inline CullMode mirrored(CullMode c) {
-    return c == CullMode::clockwise           ? CullMode::counter_clockwise
-           : c == CullMode::counter_clockwise ? CullMode::clockwise
-                                              : CullMode::none;
-}
-
 struct Viewport {
     int width, height;
     double sample_dx = 0,
            sample_dy = 0;  // where pixels are sampled, relative to their centres (supersampling)
+    fixed::Grid grid{};    // the snapping grid (its guard band also bounds float edges)
+    bool float_edges = false;
 };
 
 // Everything the scanline stage needs about one triangle, oriented so that area2 > 0. Positions
-// are snapped fixed point (exact int64 edge arithmetic) unless the float-edges knob is on
-// (kFloatEdges: float window positions, float edge functions; see RasterConfig).
-template <std::size_t V, bool kFloatEdges = false>  // V = number of varying floats
+// are snapped fixed point (exact int64 edge arithmetic), or float window positions with the
+// float-edges knob (RasterConfig): the draw says which member of X and Y is set.
+template <std::size_t V>  // V = number of varying floats
 struct SetupTriangle {
-    using Coord = std::conditional_t<kFloatEdges, float, std::int32_t>;  // 1/2^B px, or px in float
-    using Area = std::conditional_t<kFloatEdges, float, std::int64_t>;
-    Coord X[3], Y[3];                 // window positions
-    Area area2;                       // > 0
+    union Coords {
+        std::int32_t fixed[3];  // 1/2^B px
+        float window[3];        // px
+    };
+    Coords X, Y;                      // window positions
     std::int32_t row_begin, row_end;  // pixel rows [begin, end) whose centres can be covered, clamped
     float inv_area2;                  // 1 / area2, for screen-linear weights
     float kw[3];                      // perspective weights: w_min / w_i, in (0, 1]
@@ -68,16 +59,31 @@ struct SetupTriangle {
 
 enum class SetupResult { drawn, culled, outside };
 
+namespace detail {
+// Twice the signed area from window positions, oriented (area2 > 0) and culled: fixed point in
+// exact int64 (coordinates widened before subtracting: X1 - X0 of two int32 can need 32 bits, see
+// fixed_point.hpp), or float. Returns 0 for a culled or degenerate triangle.
+template <typename Coord, typename Area>
+Area signed_area2(const Coord (&X)[3], const Coord (&Y)[3]) {
+    return (Area(X[1]) - X[0]) * (Area(Y[2]) - Y[0]) - (Area(X[2]) - X[0]) * (Area(Y[1]) - Y[0]);
+}
+inline bool culled(CullMode cull, bool clockwise) {
+    return (cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise);
+}
+}  // namespace detail
+
 // Sets up the triangle (a, b, c) of clip vertices. Returns `culled` for back faces and zero area,
 // `outside` for non-finite or out-of-range positions (impossible after clipping unless the program
 // wrote NaN/Inf), and `drawn` with `t` filled.
-template <RasterConfig C, std::size_t N>
+template <std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
-                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4, C.float_edges>& t) {
-    using Grid = fixed::Grid<C.subpixel_bits>;
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
+    const fixed::Grid& grid = vp.grid;
     const ClipVertex<N>* v[3] = {&a, &b, &c};
     double w[3];
     float z[3];
+    std::int32_t X[3], Y[3];
+    float fX[3], fY[3];
     for (int i = 0; i < 3; ++i) {
         const ClipVertex<N>& p = *v[i];
         const double inv_w = 1.0 / double(p[3]);
@@ -87,29 +93,26 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
         const double zw = double(p[2]) * inv_w;
         // The negated comparisons also catch NaN.
-        if (!(std::fabs(xw) <= Grid::max_window) || !(std::fabs(yw) <= Grid::max_window) ||
+        if (!(std::fabs(xw) <= grid.max_window) || !(std::fabs(yw) <= grid.max_window) ||
             !std::isfinite(zw) || !(p[3] > 0))
             return SetupResult::outside;
-        if constexpr (C.float_edges) {
-            t.X[i] = float(xw), t.Y[i] = float(yw);
+        if (vp.float_edges) {
+            fX[i] = float(xw), fY[i] = float(yw);
         } else {
-            t.X[i] = std::int32_t(round_to_int(xw * double(Grid::one)));
-            t.Y[i] = std::int32_t(round_to_int(yw * double(Grid::one)));
+            X[i] = std::int32_t(round_to_int(xw * double(grid.one)));
+            Y[i] = std::int32_t(round_to_int(yw * double(grid.one)));
         }
         z[i] = float(zw);
         w[i] = p[3];
     }
-    using Area = typename SetupTriangle<N - 4, C.float_edges>::Area;
-    // Widened before subtracting: X1 - X0 of two int32 can need 32 bits (see fixed_point.hpp).
-    Area area2 =
-        (Area(t.X[1]) - t.X[0]) * (Area(t.Y[2]) - t.Y[0]) - (Area(t.X[2]) - t.X[0]) * (Area(t.Y[1]) - t.Y[0]);
+    double area2 = vp.float_edges ? double(detail::signed_area2<float, float>(fX, fY))
+                                  : double(detail::signed_area2<std::int32_t, std::int64_t>(X, Y));
     if (area2 == 0) return SetupResult::culled;
     const bool clockwise = area2 > 0;
-    if ((cull == CullMode::clockwise && clockwise) || (cull == CullMode::counter_clockwise && !clockwise))
-        return SetupResult::culled;
+    if (detail::culled(cull, clockwise)) return SetupResult::culled;
     if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
-        std::swap(t.X[1], t.X[2]), std::swap(t.Y[1], t.Y[2]), std::swap(z[1], z[2]);
-        std::swap(w[1], w[2]), std::swap(v[1], v[2]);
+        std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(fX[1], fX[2]), std::swap(fY[1], fY[2]);
+        std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]);
         area2 = -area2;
     }
     t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
@@ -117,22 +120,25 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         const float a0 = (*v[0])[4 + k];
         t.a0[k] = a0, t.da1[k] = (*v[1])[4 + k] - a0, t.da2[k] = (*v[2])[4 + k] - a0;
     }
-    t.area2 = area2;
-    t.inv_area2 = float(1.0 / double(area2));
+    // area2 is exact in double for fixed point: |area2| < 2^62.01 rounds once, as the int64 did
+    // when it was converted to double for 1/area2.
+    t.inv_area2 = float(1.0 / area2);
     const double w_min = std::min({w[0], w[1], w[2]});
     for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / w[i]);
 
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
     // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
     // or bottom vertex the span comes out empty by itself.
-    const auto y_min = std::min({t.Y[0], t.Y[1], t.Y[2]});
-    const auto y_max = std::max({t.Y[0], t.Y[1], t.Y[2]});
-    if constexpr (C.float_edges) {  // the first row whose centre row + 0.5 is >= y, in float
+    if (vp.float_edges) {  // the first row whose centre row + 0.5 is >= y, in float
         auto first_row = [&](float y) { return std::clamp(std::ceil(y - 0.5f), 0.0f, float(vp.height)); };
-        t.row_begin = std::int32_t(first_row(y_min)), t.row_end = std::int32_t(first_row(y_max));
+        t.row_begin = std::int32_t(first_row(std::min({fY[0], fY[1], fY[2]})));
+        t.row_end = std::int32_t(first_row(std::max({fY[0], fY[1], fY[2]})));
+        for (int i = 0; i < 3; ++i) t.X.window[i] = fX[i], t.Y.window[i] = fY[i];
     } else {
-        t.row_begin = std::int32_t(std::max<std::int64_t>(0, Grid::first_centre_at_or_after(y_min)));
-        t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, Grid::first_centre_at_or_after(y_max)));
+        const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
+        t.row_begin = std::int32_t(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
+        t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, grid.first_centre_at_or_after(y_max)));
+        for (int i = 0; i < 3; ++i) t.X.fixed[i] = X[i], t.Y.fixed[i] = Y[i];
     }
     return SetupResult::drawn;
 }

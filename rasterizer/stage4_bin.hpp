@@ -20,10 +20,10 @@ inline constexpr int kBandRows = 32;
 
 inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
 
-template <std::size_t V, bool kFloatEdges = false>
+template <std::size_t V>
 struct BinnedChunk {
-    std::vector<SetupTriangle<V, kFloatEdges>> triangles;  // in submission order (clipped fans in order)
-    std::vector<std::vector<std::uint32_t>> bands;         // bands[b] = indices into `triangles`
+    std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
+    std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
 
     // Empties the chunk for reuse, keeping its memory: a frame drawn again allocates nothing (and
     // takes no page faults, which two threads would serialise on in the kernel).
@@ -33,7 +33,7 @@ struct BinnedChunk {
         for (auto& b : bands) b.clear();
     }
 
-    void add(const SetupTriangle<V, kFloatEdges>& t) {
+    void add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return;  // covers no pixel row of the viewport
         const auto index = std::uint32_t(triangles.size());
         triangles.push_back(t);

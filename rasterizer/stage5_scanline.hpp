@@ -12,7 +12,8 @@
 // exact integer DDA (quotient and remainder), so no error accumulates however long the edge.
 //
 // Inside the span, the three edge functions are stepped exactly in int64 and give the barycentric
-// weights for depth and varyings; nothing is accumulated in float.
+// weights for depth and varyings; nothing is accumulated in float. Each covered sample then goes to
+// the output merger (stage6_output_merger.hpp).
 #pragma once
 
 #include <algorithm>
@@ -21,19 +22,15 @@
 #include <cstdint>
 
 #include "fixed_point.hpp"
-#include "raster_config.hpp"
 #include "stage3_setup.hpp"
+#include "stage6_output_merger.hpp"
 #include "stats.hpp"
 #include "target.hpp"
 #include "varyings.hpp"
 
 namespace softvs {
 
-enum class DepthTest { less, greater, always };  // greater: for reversed-Z
-enum class Blend { replace, add };               // add: for tests that count how often each pixel is written
-
 // One edge's span bound, ceil(N / D) with D > 0, advanced exactly from row to row.
-template <typename Grid>
 struct EdgeWalker {
     std::int64_t q, r;    // N = q*D + r, 0 <= r < D
     std::int64_t D;       // 256 * dy
@@ -41,13 +38,13 @@ struct EdgeWalker {
     bool left;            // left edge: bounds the span from below
 
     // Edge from (xa, ya) to (xb, yb), ya < yb, starting at pixel row `row`.
-    void start(std::int64_t xa, std::int64_t ya, std::int64_t xb, std::int64_t yb, bool is_left,
-               std::int64_t row) {
+    void start(const fixed::Grid& grid, std::int64_t xa, std::int64_t ya, std::int64_t xb, std::int64_t yb,
+               bool is_left, std::int64_t row) {
         const std::int64_t dx = xb - xa, dy = yb - ya;
-        D = Grid::one * dy, left = is_left;
-        const std::int64_t n = (xa - Grid::half) * dy + (Grid::one * row + Grid::half - ya) * dx;
+        D = grid.one * dy, left = is_left;
+        const std::int64_t n = (xa - grid.half) * dy + (grid.one * row + grid.half - ya) * dx;
         q = fixed::floor_div(n, D), r = n - q * D;
-        const std::int64_t step = Grid::one * dx;
+        const std::int64_t step = grid.one * dx;
         sq = fixed::floor_div(step, D), sr = step - sq * D;
     }
     std::int64_t bound() const { return q + (r != 0); }  // ceil(N / D)
@@ -55,12 +52,6 @@ struct EdgeWalker {
         q += sq, r += sr;
         if (r >= D) ++q, r -= D;
     }
-};
-
-struct RasterOptions {
-    DepthTest depth_test = DepthTest::less;
-    bool depth_write = true;
-    Blend blend = Blend::replace;
 };
 
 // The colour a fragment writes: the program's pixel stage when it has one (PerPixel<P>), else the
@@ -75,12 +66,12 @@ hlsl::float4 fragment_color(const P& program, const typename P::Out& frag,
 }
 
 // Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
-// target, with program P's outputs and, when it has one, its pixel stage.
-template <typename P, RasterConfig C, DepthTest kDepth, Blend kBlend, ColorFormat kFormat>
-void rasterize_rows(const P& program, const typename P::Globals& globals,
-                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats, C.float_edges>& t,
-                    int row_begin, int row_end, bool depth_write, RenderTarget& target,
-                    PipelineStats& stats) {
+// target, with program P's outputs and, when it has one, its pixel stage. S is the pixel state
+// (stage6_output_merger.hpp); the grid and the edge mode are the draw's (Viewport).
+template <typename P, typename S>
+void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
+                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
+                    int row_begin, int row_end, RenderTarget& target, PipelineStats& stats) {
     using Out = typename P::Out;
     using Layout = OutputLayout<Out>;
     constexpr std::size_t V = Layout::varying_floats;
@@ -97,11 +88,8 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
         // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
         const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
         const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
-        if constexpr (kDepth == DepthTest::less)
-            if (!(z < depth[x])) return;
-        if constexpr (kDepth == DepthTest::greater)
-            if (!(z > depth[x])) return;
-        if (depth_write) depth[x] = z;
+        if (!depth_passes(state, z, depth[x])) return;
+        if (state.depth_write) depth[x] = z;
         ++written;
 
         // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
@@ -111,10 +99,10 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
         std::array<float, 4 + V> o;
         for (std::size_t k = 0; k < V; ++k) {
             // Affine (a knob): perspective varyings interpolated as if noperspective.
-            constexpr auto mode = [](Interpolation q) {
-                return C.affine && q == Interpolation::perspective ? Interpolation::noperspective : q;
-            };
-            switch (mode(Layout::interpolation[4 + k])) {
+            const Interpolation declared = Layout::interpolation[4 + k];
+            const Interpolation mode =
+                state.affine && declared == Interpolation::perspective ? Interpolation::noperspective : declared;
+            switch (mode) {
                 case Interpolation::perspective:
                     o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
                     break;
@@ -128,26 +116,18 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
         }
         o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
         const Out frag = Layout::from_floats(o);  // a pixel shader would see it (w: unused)
-        const hlsl::float4 c = fragment_color(program, frag, globals);
-        if constexpr (kFormat == ColorFormat::rgba32f) {
-            float* dst = target.color_f32_row(row) + 4 * x;
-            for (int ch = 0; ch < 4; ++ch) dst[ch] = kBlend == Blend::add ? dst[ch] + c[ch] : c[ch];
-        } else {
-            std::uint8_t* dst = target.color_u8_row(row) + 4 * x;
-            for (int ch = 0; ch < 4; ++ch) {
-                const std::uint8_t q = to_unorm8(c[ch]);
-                dst[ch] = kBlend == Blend::add ? std::uint8_t(std::min(255, dst[ch] + q)) : q;
-            }
-        }
+        write_color(state, target, row, x, fragment_color(program, frag, globals));
     };
 
-    if constexpr (C.float_edges) {
+    if (vp.float_edges) {
         // The float-edges knob: what a naive rasterizer does. Each edge's x at the row's centre line
         // is computed in float from its lower vertex (the same inputs and operations for the two
         // triangles sharing the edge, so shared edges still agree), spans are [ceil(x_l - 0.5),
         // ceil(x_r - 0.5)), and the edge functions are evaluated in float at each pixel centre. It
         // is fast enough and usually right; it loses the fixed-point path's exactness: rounding in
         // the edge functions, and coverage of near-degenerate triangles decided by rounding.
+        const float(&X)[3] = t.X.window;
+        const float(&Y)[3] = t.Y.window;
         float ex[3], ey[3];
         int n_edges = 0;
         struct Edge {
@@ -156,10 +136,10 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
         } edges[3];
         for (int i = 0; i < 3; ++i) {
             const int a = (i + 1) % 3, b = (i + 2) % 3;
-            ex[i] = t.X[b] - t.X[a], ey[i] = t.Y[b] - t.Y[a];
+            ex[i] = X[b] - X[a], ey[i] = Y[b] - Y[a];
             if (ey[i] == 0) continue;
             const int lo = ey[i] > 0 ? a : b, hi = ey[i] > 0 ? b : a;
-            edges[n_edges++] = {t.X[lo], t.Y[lo], (t.X[hi] - t.X[lo]) / (t.Y[hi] - t.Y[lo]), ey[i] < 0};
+            edges[n_edges++] = {X[lo], Y[lo], (X[hi] - X[lo]) / (Y[hi] - Y[lo]), ey[i] < 0};
         }
         for (int row = row_begin; row < row_end; ++row) {
             const float py = float(row) + 0.5f;
@@ -180,29 +160,31 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
                 float e[3];
                 for (int i = 0; i < 3; ++i) {
                     const int a = (i + 1) % 3;
-                    e[i] = ex[i] * (py - t.Y[a]) - ey[i] * (px - t.X[a]);
+                    e[i] = ex[i] * (py - Y[a]) - ey[i] * (px - X[a]);
                 }
                 fragment(row, x, depth, e[0], e[1], e[2]);
             }
         }
     } else {
-        using Grid = fixed::Grid<C.subpixel_bits>;
+        const fixed::Grid& grid = vp.grid;
+        const std::int32_t(&X)[3] = t.X.fixed;
+        const std::int32_t(&Y)[3] = t.Y.fixed;
         // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
         // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
         std::int64_t ex[3], ey[3], ox[3], oy[3];
-        EdgeWalker<Grid> walkers[3];
+        EdgeWalker walkers[3];
         int n_walkers = 0;
         for (int i = 0; i < 3; ++i) {
             const int a = (i + 1) % 3, b = (i + 2) % 3;
-            ex[i] = std::int64_t(t.X[b]) - t.X[a], ey[i] = std::int64_t(t.Y[b]) - t.Y[a];
-            ox[i] = t.X[a], oy[i] = t.Y[a];
+            ex[i] = std::int64_t(X[b]) - X[a], ey[i] = std::int64_t(Y[b]) - Y[a];
+            ox[i] = X[a], oy[i] = Y[a];
             if (ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
             // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
             const bool left = ey[i] < 0;
             if (ey[i] > 0)
-                walkers[n_walkers++].start(t.X[a], t.Y[a], t.X[b], t.Y[b], left, row_begin);
+                walkers[n_walkers++].start(grid, X[a], Y[a], X[b], Y[b], left, row_begin);
             else
-                walkers[n_walkers++].start(t.X[b], t.Y[b], t.X[a], t.Y[a], left, row_begin);
+                walkers[n_walkers++].start(grid, X[b], Y[b], X[a], Y[a], left, row_begin);
         }
         for (int row = row_begin; row < row_end; ++row) {
             std::int64_t x_begin = 0, x_end = width;
@@ -217,11 +199,11 @@ void rasterize_rows(const P& program, const typename P::Globals& globals,
             if (x_begin >= x_end) continue;
 
             // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -2^B*ey.
-            const std::int64_t py = Grid::one * row + Grid::half, px0 = Grid::one * x_begin + Grid::half;
+            const std::int64_t py = grid.one * row + grid.half, px0 = grid.one * x_begin + grid.half;
             std::int64_t e[3], step[3];
             for (int i = 0; i < 3; ++i) {
                 e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
-                step[i] = -Grid::one * ey[i];
+                step[i] = -grid.one * ey[i];
             }
             float* depth = target.depth_row(row);
             for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])

@@ -97,27 +97,24 @@ void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& 
 }  // namespace
 
 namespace {
+std::string join(const std::vector<std::string>& names) {
+    std::string s;
+    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+// The program that draws `object`: the override, the named one, or the object's own (nullptr when
+// the name is unknown).
+const Program* program_for(const Object& object, const RenderOptions& options) {
+    if (options.program_override) return options.program_override;
+    return programs::find(options.program.empty() ? object.program : options.program);
+}
+
 // A set-up triangle is kept in a vector that grows by doubling (at most twice its size), plus one
 // index per band it touches (two, for all but large triangles); every triangle is counted as drawn,
 // since culling is not known before the vertex stage.
-std::uint64_t binned_bytes_per_triangle(const programs::ProgramEntry& p) {
-    return 2 * p.set_up_triangle_bytes + 2 * sizeof(std::uint32_t);
-}
-
-// The subpixel grid's range check (fixed_point.hpp) for a runtime number of bits.
-void check_viewport(const RasterConfig& c, int width, int height) {
-    switch (c.subpixel_bits) {
-        case 4:
-            return fixed::Grid<4>::check_viewport(width, height);
-        case 8:
-            return fixed::Grid<8>::check_viewport(width, height);
-        case 12:
-            return fixed::Grid<12>::check_viewport(width, height);
-        case 16:
-            return fixed::Grid<16>::check_viewport(width, height);
-        default:
-            throw std::invalid_argument("subpixel bits must be 4, 8, 12 or 16");
-    }
+std::uint64_t binned_bytes_per_triangle(const Program::DrawBytes& b) {
+    return 2 * b.set_up_triangle + 2 * sizeof(std::uint32_t);
 }
 
 std::uint64_t mesh_bytes(const Mesh& m) {
@@ -156,15 +153,47 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
         const Mesh& m = *o.mesh;
         if (std::find(seen.begin(), seen.end(), &m) == seen.end())
             seen.push_back(&m), e.meshes = saturating_add(e.meshes, mesh_bytes(m));
-        const programs::ProgramEntry* p =
-            programs::find(options.program.empty() ? o.program : options.program);
+        const Program* p = program_for(o, options);
         if (!p) continue;  // render() refuses it
-        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), p->shaded_vertex_bytes));
+        const Program::DrawBytes& bytes = p->bytes_for(q.shading, !m.colors.empty());
+        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), bytes.shaded_vertex));
         e.binned =
-            saturating_add(e.binned, saturating_mul(m.triangle_count(), binned_bytes_per_triangle(*p)));
+            saturating_add(e.binned, saturating_mul(m.triangle_count(), binned_bytes_per_triangle(bytes)));
     }
     return e;
 }
+
+namespace {
+// A given value for a global must meet a program that reads it: a typo must not pass unnoticed.
+// The object's values, by its program; the scene's, by some program of the scene. Then every draw's
+// globals are bound once (and thrown away), so that a missing one fails before anything is drawn.
+template <typename Draws>
+void check_globals(const Scene& scene, const Draws& draws) {
+    auto declares = [](const Program& p, const std::string& name) {
+        return std::find(p.user_globals.begin(), p.user_globals.end(), name) != p.user_globals.end();
+    };
+    auto refuse = [](const GlobalValue& v, const std::string& name, const std::string& why) {
+        throw GlobalsError((v.where.empty() ? name : v.where) + ": " + why);
+    };
+    for (std::size_t i = 0; i < draws.size(); ++i)
+        for (const auto& [name, value] : scene.objects[i].globals.all()) {
+            if (is_known_global(name)) refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
+            if (!declares(*draws[i].program, name))
+                refuse(value, name,
+                       "the program " + draws[i].program->name + " declares no global " + name +
+                           (draws[i].program->user_globals.empty()
+                                ? " (it has no user globals)"
+                                : "; its user globals: " + join(draws[i].program->user_globals)));
+        }
+    for (const auto& [name, value] : scene.globals.all()) {
+        if (is_known_global(name)) refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
+        bool used = false;
+        for (const auto& d : draws) used = used || declares(*d.program, name);
+        if (!used) refuse(value, name, "no program in this render declares a global " + name);
+    }
+    for (const auto& d : draws) d.program->check_globals(d.state, d.globals);
+}
+}  // namespace
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     const int width = options.width > 0 ? options.width : scene.width;
@@ -174,33 +203,42 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         static_cast<long long>(width) * height > RenderTarget::kMaxPixels)
         throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
                                     " is outside 1.." + std::to_string(RenderTarget::kMaxSide) + " per side");
-    check_viewport(q.raster, width, height);  // the subpixel grid's range, before the targets exist
+    // The subpixel grid's range, before the targets exist.
+    fixed::Grid::with_bits(q.raster.subpixel_bits).check_viewport(width, height);
     if (const MemoryEstimate e = estimate_memory(scene, options); e.total() > options.max_memory)
         throw LimitError(scene.source + ": this render needs about " + e.to_string() +
                          ", more than the limit of " + format_bytes(options.max_memory) +
                          "; raise it with --max-memory");
-    // Resolve every program and the per-object state before touching the target.
+    // Resolve every program, the per-object state and the globals before touching the target.
     struct Draw {
-        const programs::ProgramEntry* program;
+        const Program* program;
         ObjectState state;
-        RasterState raster;
+        GlobalSources globals;
+        DrawState raster;
         const Mesh* mesh;
     };
     const Camera camera = choose_camera(scene, options.camera, double(width) / height);
     std::vector<Draw> draws;
     for (const Object& object : scene.objects) {
-        const std::string& name = options.program.empty() ? object.program : options.program;
-        const programs::ProgramEntry* program = programs::find(name);
-        if (!program) throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
-        RasterState raster;
+        const Program* program = program_for(object, options);
+        if (!program) {
+            const std::string& name = options.program.empty() ? object.program : options.program;
+            throw SceneError("unknown program \"" + name + "\"; known: " + programs::names());
+        }
+        DrawState raster;
         raster.cull = cull_mode(scene, camera, object);
-        raster.config = q.raster;
+        raster.raster = q.raster;
+        raster.shading = q.shading;
+        raster.arithmetic = q.arithmetic;
         if (q.reversed_z) raster.depth_test = DepthTest::greater;
         ObjectState state = object_state(scene, camera, object, width, height);
         state.normal_method = q.normal_matrix;
         if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);
-        draws.push_back({program, state, raster, object.mesh.get()});
+        const GlobalSources globals{&object.globals, &scene.globals, "object \"" + object.name + "\"",
+                                    program->name};
+        draws.push_back({program, state, globals, raster, object.mesh.get()});
     }
+    check_globals(scene, draws);
     const auto samples = sample_offsets(q.samples, q.pattern);
     const float clear_depth = q.reversed_z ? 0.0f : 1.0f;
 
@@ -224,7 +262,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
             clear(drawn, hlsl::float4(scene.background), clear_depth, pool);
             for (Draw& d : draws) {
                 d.raster.sample_dx = dx, d.raster.sample_dy = dy;
-                d.program->add_to(frame, d.state, *d.mesh, d.raster, q.shading, q.arithmetic);
+                d.program->add_to(frame, {d.state, d.globals, *d.mesh, d.raster});
             }
             result.stats += frame.finish();
             if (sample_target)

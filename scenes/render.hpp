@@ -14,9 +14,9 @@ enum class SamplePattern { ordered, rotated };
 
 // The speed/accuracy knobs, chosen per render. The defaults are the lesson's pipeline.
 struct Quality {
-    RasterConfig raster;  // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
-    programs::Shading shading = programs::Shading::per_vertex;        // Gouraud, or the program per pixel
-    programs::Arithmetic arithmetic = programs::Arithmetic::float32;  // of the vertex stage
+    RasterConfig raster;                     // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
+    Shading shading = Shading::per_vertex;   // Gouraud, or the program per pixel
+    Arithmetic arithmetic = Arithmetic::float32;  // of the vertex stage
     NormalMatrix normal_matrix = NormalMatrix::inverse_transpose_double;
     int samples = 1;  // 1, 4, 16 or 64 samples per pixel, resolved with a box filter
     SamplePattern pattern = SamplePattern::ordered;
@@ -30,7 +30,8 @@ std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern
 struct RenderOptions {
     int width = 0, height = 0;  // 0: the scene's own size
     unsigned threads = 0;       // 0: all hardware threads
-    std::string program;        // non-empty: draw every object with this program instead
+    std::string program;        // non-empty: draw every object with this registered program instead
+    const Program* program_override = nullptr;  // set: draw every object with this one (before `program`)
     std::string camera;         // a camera name or index, "auto", or "" for the scene's default
     ColorFormat format = ColorFormat::rgba8;
     Denormals denormals = Denormals::flush;
@@ -58,7 +59,8 @@ struct RenderResult {
 };
 
 // Throws SceneError for an unknown program, LimitError when estimate_memory passes
-// options.max_memory, std::invalid_argument for a bad size or mesh; all before any allocation.
+// options.max_memory, std::invalid_argument for a bad size or mesh, GlobalsError for a user global
+// missing, misshapen or given to no program; all before any allocation.
 RenderResult render(const Scene& scene, const RenderOptions& options);
 
 // The object's state as its program will see it: matrices from the scene's camera, composed in

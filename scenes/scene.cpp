@@ -17,6 +17,7 @@
 
 #include "gltf.hpp"
 #include "json_locate.hpp"
+#include "json_node.hpp"
 #include "procedural.hpp"
 #include "vertex_programs/registry.hpp"
 
@@ -27,137 +28,6 @@ using hlsl::double3;
 using hlsl::double4;
 using hlsl::double4x4;
 using nlohmann::json;
-
-// The file being read: its name for messages, and its text to find line and column in.
-struct Source {
-    std::string file;
-    std::string text;
-};
-
-// A refused value as a message quotes it: scalars briefly, containers by their size (never a dump
-// of all of a large or deep value).
-std::string describe(const json& j) {
-    if (j.is_array()) return "an array of " + std::to_string(j.size()) + " elements";
-    if (j.is_object()) return "an object with " + std::to_string(j.size()) + " keys";
-    return excerpt(j.dump());
-}
-
-// A JSON value together with where it is: every error names the file, the line and column, and the
-// key path ("scene.json:12:18: objects[0].material.difuse: unknown key; expected one of: ...").
-class Node {
-  public:
-    Node(const json& j, std::string path, std::vector<JsonStep> steps, const Source& src)
-        : j_(j), path_(std::move(path)), steps_(std::move(steps)), src_(src) {}
-
-    [[noreturn]] void fail(const std::string& what, bool at_key = false) const {
-        const TextPosition p = locate_json(src_.text, steps_, at_key);
-        const std::string where =
-            p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column)
-                       : src_.file;
-        throw SceneError(where + ": " + (path_.empty() ? "(top level)" : path_) + ": " + what);
-    }
-    const std::string& path() const { return path_; }
-    const Source& source() const { return src_; }
-
-    bool has(const char* key) const { return j_.contains(key); }
-    Node at(const char* key) const {
-        if (!j_.contains(key)) fail(std::string("missing required key \"") + key + "\"");
-        return child(key);
-    }
-    std::optional<Node> get(const char* key) const {
-        if (!j_.contains(key)) return std::nullopt;
-        return child(key);
-    }
-    // Unknown keys are errors, not silently ignored: a typo ("difuse") must not pass unnoticed.
-    void allow_only(std::initializer_list<const char*> keys) const {
-        object();
-        for (auto it = j_.begin(); it != j_.end(); ++it) {
-            bool known = false;
-            for (const char* k : keys) known = known || it.key() == k;
-            if (!known) {
-                std::string list;
-                for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-                child(it.key()).fail("unknown key; expected one of: " + list, true);
-            }
-        }
-    }
-    void object() const {
-        if (!j_.is_object()) fail("expected an object, got " + std::string(j_.type_name()));
-    }
-    std::size_t array(std::size_t min_size, std::size_t max_size) const {
-        if (!j_.is_array()) fail("expected an array, got " + std::string(j_.type_name()));
-        if (j_.size() < min_size || j_.size() > max_size)
-            fail("expected " +
-                 (min_size == max_size ? std::to_string(min_size)
-                                       : std::to_string(min_size) + " to " + std::to_string(max_size)) +
-                 " elements, got " + std::to_string(j_.size()));
-        return j_.size();
-    }
-    Node element(std::size_t i) const {
-        std::vector<JsonStep> steps = steps_;
-        steps.emplace_back(i);
-        return Node(j_[i], path_ + "[" + std::to_string(i) + "]", std::move(steps), src_);
-    }
-
-    double number() const {
-        if (!j_.is_number()) fail("expected a number, got " + std::string(j_.type_name()));
-        const double v = j_.get<double>();
-        if (!std::isfinite(v)) fail("expected a finite number");
-        return v;
-    }
-    double number_in(double lo, double hi, const char* what) const {
-        const double v = number();
-        if (!(v >= lo && v <= hi)) fail("expected " + std::string(what) + ", got " + describe(j_));
-        return v;
-    }
-    int integer(int lo, int hi) const {
-        const std::string expected =
-            "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
-        if (!j_.is_number_integer()) fail(expected + ", got " + describe(j_));
-        // An unsigned value above INT64_MAX would wrap as long long: compare it as unsigned.
-        if (j_.is_number_unsigned() && j_.get<std::uint64_t>() > std::uint64_t(hi))
-            fail(expected + ", got " + describe(j_));
-        const long long v = j_.get<long long>();
-        if (v < lo || v > hi) fail(expected + ", got " + describe(j_));
-        return int(v);
-    }
-    std::string string() const {
-        if (!j_.is_string()) fail("expected a string, got " + std::string(j_.type_name()));
-        return j_.get<std::string>();
-    }
-    std::string one_of(std::initializer_list<const char*> options) const {
-        const std::string s = string();
-        std::string list;
-        for (const char* o : options) {
-            if (s == o) return s;
-            list += (list.empty() ? "" : ", ") + std::string("\"") + o + "\"";
-        }
-        fail("expected one of " + list + ", got \"" + excerpt(s) + "\"");
-    }
-    double3 vec3() const {
-        array(3, 3);
-        return {element(0).number(), element(1).number(), element(2).number()};
-    }
-    double3 colour() const {  // RGB, each >= 0 (values above 1 are allowed: saturate happens later)
-        const double3 c = vec3();
-        for (int i = 0; i < 3; ++i)
-            if (c[i] < 0) element(std::size_t(i)).fail("expected a colour component >= 0");
-        return c;
-    }
-
-  private:
-    Node child(const std::string& key) const {
-        std::vector<JsonStep> steps = steps_;
-        steps.emplace_back(key);
-        const std::string shown = excerpt(key);
-        return Node(j_.at(key), path_.empty() ? shown : path_ + "." + shown, std::move(steps), src_);
-    }
-
-    const json& j_;
-    std::string path_;
-    std::vector<JsonStep> steps_;
-    const Source& src_;
-};
 
 constexpr double kDegrees = std::numbers::pi / 180.0;
 
@@ -303,6 +173,42 @@ Camera read_camera(const Node& n, const std::string& default_name) {
 
 // The light of a scene with no light of its own: from the upper left, in front (+Z), for models that
 // face +Z (glTF's convention) seen by the automatic camera.
+// One global's value: a number, or nested arrays of numbers of one shape ([[1,0,0,0], ...] is 4
+// rows of 4). Its shape is checked against the program's declaration when the scene is drawn.
+void read_global_value(const Node& n, std::size_t depth, GlobalValue& v, std::vector<std::size_t>& dims) {
+    if (n.value().is_number()) {
+        if (depth != dims.size()) n.fail("expected an array here, as in the global's other elements");
+        v.numbers.push_back(n.number());
+        return;
+    }
+    const std::size_t count = n.array(1, std::size_t(1) << 20);
+    if (depth == dims.size()) {
+        if (depth > 0 && v.numbers.size() > 0) n.fail("expected a number here, as in the global's other elements");
+        dims.push_back(count);
+    } else if (dims[depth] != count) {
+        n.fail("expected " + std::to_string(dims[depth]) + " elements, as in the global's other rows; got " +
+               std::to_string(count));
+    }
+    for (std::size_t i = 0; i < count; ++i) read_global_value(n.element(i), depth + 1, v, dims);
+}
+
+GlobalValues read_globals(const Node& n) {
+    GlobalValues values;
+    for (const std::string& name : n.keys()) {
+        const Node g = n.key(name);
+        if (is_known_global(name))
+            g.fail("softvs computes " + name + " itself; \"globals\" gives the program's own (user) globals");
+        GlobalValue v;
+        std::vector<std::size_t> dims;
+        read_global_value(g, 0, v, dims);
+        v.dims = std::move(dims);
+        if (v.numbers.size() > (std::size_t(1) << 20)) g.fail("more than 2^20 numbers");
+        v.where = g.where();
+        values.set(name, std::move(v));
+    }
+    return values;
+}
+
 Light default_light() {
     Light l;
     l.direction = glm::normalize(double3(0.4, -1.0, -0.6));
@@ -334,7 +240,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const Node top(root, "", {}, src);
     Scene s;
     s.source = source;
-    top.allow_only({"image", "camera", "cameras", "light", "cull", "objects", "comment"});
+    top.allow_only({"image", "camera", "cameras", "light", "cull", "objects", "globals", "comment"});
+    if (auto g = top.get("globals")) s.globals = read_globals(*g);
 
     if (auto img = top.get("image")) {
         img->allow_only({"width", "height", "background"});
@@ -393,7 +300,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
-        o.allow_only({"name", "mesh", "gltf", "node", "scene", "transform", "material", "program"});
+        o.allow_only({"name", "mesh", "gltf", "node", "scene", "transform", "material", "program", "globals"});
+        GlobalValues globals;
+        if (auto g = o.get("globals")) globals = read_globals(*g);
         const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";
         if (!programs::find(program))
             o.at("program").fail("unknown program \"" + excerpt(program) + "\"; known: " + programs::names());
@@ -412,6 +321,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             obj.world = transform;
             if (material) obj.material = *material;
             obj.program = program;
+            obj.globals = globals;
             s.objects.push_back(std::move(obj));
             continue;
         }
@@ -454,6 +364,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             obj.name = name + ": " + obj.name;
             obj.world = transform * obj.world;  // glm: the object's transform applies last
             if (material) obj.material = *material;
+            obj.globals = globals;
             s.objects.push_back(std::move(obj));
         }
         for (Camera& c : content.cameras) {

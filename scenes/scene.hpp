@@ -32,6 +32,7 @@ struct Object {
     Material material;
     std::string program;
     bool double_sided = false;  // glTF doubleSided: never culled
+    GlobalValues globals;       // values for its program's user globals (searched before the scene's)
 };
 
 // Which faces are discarded: the back faces (default), the front faces, or none. Front faces are
@@ -49,6 +50,7 @@ struct Scene {
     Light light;
     Cull cull = Cull::back;
     std::vector<Object> objects;
+    GlobalValues globals;            // values for user globals, for every object's program
     std::vector<std::string> notes;  // things the user should know (skipped primitives, textures)
     std::vector<FileId> inputs;      // every file read: no output may replace one of them
 };

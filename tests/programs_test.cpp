@@ -13,21 +13,12 @@
 #include "rasterizer/mesh.hpp"
 #include "rasterizer/normal_matrix.hpp"
 #include "rasterizer/program.hpp"
+#include "test_util.hpp"  // readable failure messages for glm vectors
 #include "vertex_programs/ambient_emissive.hpp"
 #include "vertex_programs/half_lambert.hpp"
 #include "vertex_programs/lambert_wit.hpp"
 #include "vertex_programs/lambert_world.hpp"
 #include "vertex_programs/normals.hpp"
-
-// Readable failure messages for glm vectors (found by gtest through ADL).
-namespace glm {
-template <length_t N, typename T, qualifier Q>
-void PrintTo(const vec<N, T, Q>& v, std::ostream* os) {
-    *os << "(";
-    for (length_t i = 0; i < N; ++i) *os << (i ? ", " : "") << v[i];
-    *os << ")";
-}
-}  // namespace glm
 
 namespace softvs {
 namespace {
@@ -308,16 +299,20 @@ TEST(Globals, AmbientEmissiveDeclaresNoWit) {
     static_assert(DeclaresWorld<LambertWorld::Globals>);
     static_assert(DeclaresWIT<LambertWit::Globals> && DeclaresWIT<HalfLambert::Globals> &&
                   DeclaresWIT<Normals::Globals>);
-    EXPECT_EQ(declared_globals<AmbientEmissive::Globals>(),
-              (std::vector<std::string>{"g_WVP", "g_LightAmbient", "g_MatAmbient", "g_MatEmissive"}));
+    EXPECT_EQ(describe_globals<AmbientEmissive::Globals>(),
+              (std::vector<std::string>{"float4x4 g_WVP", "float4 g_LightAmbient", "float4 g_MatAmbient",
+                                        "float4 g_MatEmissive"}));
 }
 
-// Why: declared_globals lists exactly the members, in SOFTVS_GLOBALS order (what `softvs programs` prints).
-TEST(Globals, LambertWitDeclaredGlobalsInListOrder) {
-    EXPECT_EQ(declared_globals<LambertWit::Globals>(),
-              (std::vector<std::string>{"g_WVP", "g_WIT", "g_LightDir", "g_LightDiffuse", "g_LightAmbient",
-                                        "g_MatDiffuse", "g_MatAmbient", "g_MatEmissive"}));
-    EXPECT_EQ(declared_globals<Normals::Globals>(), (std::vector<std::string>{"g_WVP", "g_WIT"}));
+// Why: describe_globals lists exactly the members with their HLSL types, in declaration order (what
+// `softvs programs` prints), read from the struct itself.
+TEST(Globals, LambertWitDeclaredGlobalsInDeclarationOrder) {
+    EXPECT_EQ(describe_globals<LambertWit::Globals>(),
+              (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT", "float3 g_LightDir",
+                                        "float4 g_LightDiffuse", "float4 g_LightAmbient", "float4 g_MatDiffuse",
+                                        "float4 g_MatAmbient", "float4 g_MatEmissive"}));
+    EXPECT_EQ(describe_globals<Normals::Globals>(), (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT"}));
+    EXPECT_TRUE(user_globals<LambertWit::Globals>().empty());
     EXPECT_EQ(declared_inputs<LambertWit::In>(), (std::vector<std::string>{"POSITION", "NORMAL"}));
 }
 

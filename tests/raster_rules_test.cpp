@@ -137,7 +137,7 @@ TEST(Interpolation, PerspectiveCorrectMatchesRayPlaneIntersection) {
     const Mesh plane = tilted_plane();
     ObjectState s;
     s.proj = proj;
-    RasterState r;
+    DrawState r;
     r.cull = CullMode::none;
 
     auto render = [&](auto program) {
@@ -247,7 +247,7 @@ TEST(Clipping, HugeTriangleCoversWhatIsInsideIt) {
     EXPECT_GT(covered, kSize * 10);
     // Clipped vertices are rounded to float 1e7 px away, which can move an edge on screen by a
     // fraction of a subpixel: centres that close to the long edge may go either way (at most one
-    // per column). Issue #5 tightens this.
+    // per column).
     EXPECT_LE(mismatches, kSize);
 }
 
@@ -260,11 +260,12 @@ TEST(Setup, ExactAtTheEdgeOfTheFixedPointRange) {
     const ClipVertex<8> a{-8193, 1, 0.5f, 1, 0, 0, 0, 1}, b{8191, 1, 0.5f, 1, 0, 0, 0, 1},
         c{0, -1, 0.5f, 1, 0, 0, 0, 1};
     SetupTriangle<4> t;
-    ASSERT_EQ(setup_triangle<kDefaultRaster>(a, b, c, vp, CullMode::none, t), SetupResult::drawn);
-    EXPECT_EQ(t.X[0], -(1 << 30));
-    EXPECT_TRUE(t.X[1] == (1 << 30) || t.X[2] == (1 << 30));  // b, wherever orientation put it
-    // Base 2^31 (fixed), height 1024 px = 2^18 (fixed): area2 = 2^49.
-    EXPECT_EQ(t.area2, std::int64_t(1) << 49);
+    ASSERT_EQ(setup_triangle(a, b, c, vp, CullMode::none, t), SetupResult::drawn);
+    EXPECT_EQ(t.X.fixed[0], -(1 << 30));
+    EXPECT_TRUE(t.X.fixed[1] == (1 << 30) || t.X.fixed[2] == (1 << 30));  // b, wherever orientation put it
+    // Base 2^31 (fixed), height 1024 px = 2^18 (fixed): area2 = 2^49, a power of two, so its inverse
+    // is exact.
+    EXPECT_EQ(t.inv_area2, std::ldexp(1.0f, -49));
 }
 
 }  // namespace

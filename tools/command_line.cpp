@@ -52,12 +52,12 @@ void add_knob_options(CLI::App* cmd, KnobArgs& k) {
            "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced");
 }
 
-// The knobs as a Quality, refusing combinations that are not compiled in before any work is done.
+// The knobs as a Quality (every combination is compiled in).
 scenes::Quality to_quality(const KnobArgs& k) {
     scenes::Quality q;
-    q.arithmetic = k.arithmetic == "double"       ? programs::Arithmetic::float64
-                   : k.arithmetic == "fast-rsqrt" ? programs::Arithmetic::fast_rsqrt
-                                                  : programs::Arithmetic::float32;
+    q.arithmetic = k.arithmetic == "double"       ? Arithmetic::float64
+                   : k.arithmetic == "fast-rsqrt" ? Arithmetic::fast_rsqrt
+                                                  : Arithmetic::float32;
     q.normal_matrix = k.normal_matrix == "wit-float"  ? NormalMatrix::inverse_transpose_float
                       : k.normal_matrix == "cofactor" ? NormalMatrix::cofactor_sign
                       : k.normal_matrix == "world"    ? NormalMatrix::world
@@ -65,24 +65,8 @@ scenes::Quality to_quality(const KnobArgs& k) {
     q.raster = {k.subpixel_bits, k.interpolation == "affine", k.edges == "float"};
     q.samples = k.samples;
     q.pattern = k.pattern == "rotated" ? scenes::SamplePattern::rotated : scenes::SamplePattern::ordered;
-    q.shading = k.shading == "pixel" ? programs::Shading::per_pixel : programs::Shading::per_vertex;
+    q.shading = k.shading == "pixel" ? Shading::per_pixel : Shading::per_vertex;
     q.reversed_z = k.depth == "reversed";
-    auto compiled = [&](const auto& list) {
-        return std::find(std::begin(list), std::end(list), q.raster) != std::end(list);
-    };
-    const bool ok = q.raster == kDefaultRaster ||
-                    (q.arithmetic == programs::Arithmetic::float32 && compiled(kRasterConfigs)) ||
-                    (q.arithmetic == programs::Arithmetic::float64 && compiled(kReferenceRasterConfigs));
-    if (!ok) {
-        std::string list;
-        for (const RasterConfig& c : kRasterConfigs)
-            if (c != kDefaultRaster) list += (list.empty() ? "" : "; ") + to_string(c);
-        throw CLI::ValidationError("--subpixel-bits/--edges/--interpolation",
-                                   "\"" + to_string(q.raster) + "\" with --arithmetic " + k.arithmetic +
-                                       " is not compiled in. One knob at a time: with float arithmetic " +
-                                       list +
-                                       "; with double, subpixel 12 or 16; with fast-rsqrt, the default only");
-    }
     return q;
 }
 

@@ -128,7 +128,7 @@ int run_info(const cli::Command& c) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const scenes::Object& ob = scene.objects[i];
         const std::string& pname = opt.program.empty() ? ob.program : opt.program;
-        const programs::ProgramEntry* p = programs::find(pname);
+        const Program* p = programs::find(pname);
         const double det = glm::determinant(hlsl::double3x3(ob.world));
         scenes::Bounds b;
         for (const hlsl::float3& v : ob.mesh->positions)
@@ -136,7 +136,7 @@ int run_info(const cli::Command& c) {
         const CullMode cull = scenes::cull_mode(scene, cam, ob);
         triangles += ob.mesh->triangle_count();
         std::string globals;
-        for (const std::string& g : p->globals) globals += (globals.empty() ? "" : " ") + g;
+        for (const std::string& g : p->globals) globals += (globals.empty() ? "" : ", ") + g;
         o << "  [" << i << "] " << ob.name << "\n"
           << "      mesh      " << ob.mesh->triangle_count() << " triangles, " << ob.mesh->vertex_count()
           << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals")
@@ -268,7 +268,7 @@ int run_tradeoff(const cli::Command& c) {
 }
 
 int run_programs() {
-    for (const programs::ProgramEntry& p : programs::all()) {
+    for (const Program& p : programs::all()) {
         auto join = [](const std::vector<std::string>& v) {
             std::string s;
             for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;

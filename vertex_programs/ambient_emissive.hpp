@@ -5,6 +5,7 @@
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
+#include "shipped.hpp"
 
 namespace softvs::programs {
 using namespace softvs::hlsl;
@@ -38,5 +39,6 @@ struct AmbientEmissiveOf {
 };
 
 using AmbientEmissive = AmbientEmissiveOf<>;  // the lesson's: float
+SOFTVS_SHIPPED_PROGRAM(AmbientEmissiveOf);
 
 }  // namespace softvs::programs

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
+#include "shipped.hpp"
 
 namespace softvs::programs {
 using namespace softvs::hlsl;
@@ -50,5 +51,6 @@ struct HalfLambertOf {
 };
 
 using HalfLambert = HalfLambertOf<>;  // the lesson's: float
+SOFTVS_SHIPPED_PROGRAM(HalfLambertOf);
 
 }  // namespace softvs::programs

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
+#include "shipped.hpp"
 
 namespace softvs::programs {
 using namespace softvs::hlsl;
@@ -52,5 +53,6 @@ struct LambertWitOf {
 };
 
 using LambertWit = LambertWitOf<>;  // the lesson's: float
+SOFTVS_SHIPPED_PROGRAM(LambertWitOf);
 
 }  // namespace softvs::programs

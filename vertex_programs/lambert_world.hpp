@@ -6,6 +6,7 @@
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
+#include "shipped.hpp"
 
 namespace softvs::programs {
 using namespace softvs::hlsl;
@@ -45,5 +46,6 @@ struct LambertWorldOf {
 };
 
 using LambertWorld = LambertWorldOf<>;  // the lesson's: float
+SOFTVS_SHIPPED_PROGRAM(LambertWorldOf);
 
 }  // namespace softvs::programs

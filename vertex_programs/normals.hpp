@@ -6,6 +6,7 @@
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
+#include "shipped.hpp"
 
 namespace softvs::programs {
 using namespace softvs::hlsl;
@@ -40,5 +41,6 @@ struct NormalsOf {
 };
 
 using Normals = NormalsOf<>;  // the lesson's: float
+SOFTVS_SHIPPED_PROGRAM(NormalsOf);
 
 }  // namespace softvs::programs

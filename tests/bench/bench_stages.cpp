@@ -22,7 +22,7 @@
 //                     PNG (zlib) compression and the atomic rename.                 items = pixels
 //   BM_Interpolate<K> a 1920x1080 quad through the whole pipeline with K = 4, 8, 16, 32 varying
 //                     floats: the interpolator's cost per varying float.    items = pixels x K
-//   BM_Frame_Specialised, BM_Frame_KnobsCompiledIn, BM_Frame_Generic: what modelling only what the
+//   BM_Frame_Specialised, BM_Frame_AnyPixelState, BM_Frame_Generic: what modelling only what the
 //                     scene requires is worth (see the comment above them, at the end).
 //   BM_Frame_Denormals the lpbench frame with subnormal colours, FTZ/DAZ on (keep:0) and off (keep:1).
 //   BM_FrameEndToEnd  the whole lpbench sphere frame through Frame: clear, draw, finish, at 640x480
@@ -52,7 +52,7 @@
 #include "rasterizer/float_env.hpp"
 #include "rasterizer/hlsl.hpp"
 #include "rasterizer/program.hpp"
-#include "rasterizer/raster_config.hpp"
+#include "rasterizer/draw_state.hpp"
 #include "rasterizer/stage1_vertex.hpp"
 #include "rasterizer/stage2_clip.hpp"
 #include "rasterizer/stage3_setup.hpp"
@@ -78,25 +78,27 @@ constexpr CullMode kCull = CullMode::clockwise;  // lpbench's "back" with a righ
 const hlsl::float4 kBackground{0, 0, 0, 1};
 
 // ---- the stage entry points ------------------------------------------------------------------------
-// The only place that names the stages' template parameters (rasterizer/raster_config.hpp): these
-// benchmarks measure the default configuration.
-constexpr RasterConfig kConfig{};  // 8 subpixel bits, perspective-correct: D3D11's rules
-using Grid = fixed::Grid<kConfig.subpixel_bits>;
-
+// These benchmarks measure the default configuration: 8 subpixel bits, perspective-correct (D3D11's
+// rules), and the default pixel state compiled in (stage6_output_merger.hpp).
 GuardBand guard_band(int width, int height) {
-    return GuardBand::for_viewport(width, height, Grid::guard_window);
+    return GuardBand::for_viewport(width, height, fixed::Grid{}.guard_window);
 }
 SetupResult setup(const Vertex& a, const Vertex& b, const Vertex& c, const Viewport& vp, CullMode cull,
                   Triangle& t) {
-    return setup_triangle<kConfig>(a, b, c, vp, cull, t);
+    return setup_triangle(a, b, c, vp, cull, t);
 }
 template <DepthTest kDepth>
 void raster_all(const std::vector<Triangle>& triangles, RenderTarget& target, PipelineStats& stats) {
     const Program program;
     const Program::Globals globals{};  // read only by a pixel stage, which LambertWit does not have
-    for (const Triangle& t : triangles)
-        rasterize_rows<Program, kConfig, kDepth, Blend::replace, ColorFormat::rgba8>(
-            program, globals, t, t.row_begin, t.row_end, true, target, stats);
+    const Viewport vp{target.width(), target.height()};
+    for (const Triangle& t : triangles) {
+        if constexpr (kDepth == DepthTest::less)
+            rasterize_rows(program, globals, DefaultPixels<ColorFormat::rgba8>{}, t, vp, t.row_begin, t.row_end,
+                           target, stats);
+        else
+            rasterize_rows(program, globals, AnyPixels{kDepth}, t, vp, t.row_begin, t.row_end, target, stats);
+    }
 }
 
 // The lpbench object's state for a width x height image (the aspect ratio follows the image).
@@ -352,7 +354,7 @@ void BM_Write(benchmark::State& state) {
     RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
     ThreadPool pool(1);
     clear(target, kBackground, 1.0f, pool);
-    RasterState raster;
+    DrawState raster;
     raster.cull = kCull;
     draw(Program{}, d.globals, d.mesh, raster, target, pool);  // a real frame: PNG size depends on it
     const std::filesystem::path file = std::filesystem::path("/tmp") / "softvs_bench_write.png";
@@ -372,7 +374,7 @@ void BM_FrameEndToEnd(benchmark::State& state) {
     RenderTarget target(width, height, ColorFormat::rgba8);
     ThreadPool pool(unsigned(state.range(2)));
     Frame frame(target, pool);  // kept across frames, as scenes::render does: buffers are reused
-    RasterState raster;
+    DrawState raster;
     raster.cull = kCull;
     std::uint64_t fragments = 0;
     for (auto _ : state) {
@@ -427,11 +429,11 @@ void BM_Interpolate(benchmark::State& state) {
     RenderTarget target(kW, kH, ColorFormat::rgba32f);
     ThreadPool pool(1);
     Frame frame(target, pool);
-    RasterState raster;
+    DrawState raster;
     raster.cull = CullMode::none;
     raster.depth_test = DepthTest::always;
     for (auto _ : state) {
-        frame.draw<VaryingFloats<K>, kDefaultRasterOnly>(VaryingFloats<K>{}, {}, quad, raster);
+        frame.draw(VaryingFloats<K>{}, {}, quad, raster);
         benchmark::DoNotOptimize(frame.finish());
         benchmark::ClobberMemory();
     }
@@ -445,11 +447,11 @@ BENCHMARK(BM_Interpolate<32>)->Unit(benchmark::kMicrosecond);
 // ---- what modelling only what a scene requires buys ------------------------------------------------
 //
 // softvs fills only the globals a program declares, fetches only the streams it reads, interpolates
-// only the outputs it writes, and compiles each raster knob as a template argument. These three
-// frames of the lpbench sphere (640x480, one thread) measure what that is worth:
-//   BM_Frame_Specialised     LambertWit, the default raster configuration only compiled in;
-//   BM_Frame_KnobsCompiledIn LambertWit with every RasterConfig compiled in (kRasterConfigs) and
-//                            chosen per draw: the same default path, so the same time is expected;
+// only the outputs it writes, and compiles the default pixel state in. These three frames of the
+// lpbench sphere (640x480, one thread) measure what that is worth:
+//   BM_Frame_Specialised     LambertWit in the default state (DefaultPixels: no per-pixel state test);
+//   BM_Frame_AnyPixelState   the same frame through AnyPixels, every state a runtime value (additive
+//                            blending onto black: the same image, through the general path);
 //   BM_Frame_Generic         Generic<LambertWit>: what a one-size-fits-all engine does, D3D9-style:
 //                            every stream fetched (position, normal, colour, texcoord), every global
 //                            filled (g_WIT's inverse included), and a fixed output block of six float4
@@ -497,7 +499,7 @@ void frame_benchmark(benchmark::State& state, const Draw& draw_once) {
     RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
     ThreadPool pool(1);
     Frame frame(target, pool);
-    RasterState raster;
+    DrawState raster;
     raster.cull = kCull;
     for (auto _ : state) {
         clear(target, kBackground, 1.0f, pool);
@@ -508,19 +510,21 @@ void frame_benchmark(benchmark::State& state, const Draw& draw_once) {
     state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.triangle_count()));
 }
 void BM_Frame_Specialised(benchmark::State& state) {
-    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
-        f.draw<Program, kDefaultRasterOnly>(Program{}, make_globals<Program::Globals>(s), m, r);
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const DrawState& r) {
+        f.draw(Program{}, make_globals<Program::Globals>(s), m, r);
     });
 }
-void BM_Frame_KnobsCompiledIn(benchmark::State& state) {
-    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
-        f.draw<Program, kRasterConfigs>(Program{}, make_globals<Program::Globals>(s), m, r);
+void BM_Frame_AnyPixelState(benchmark::State& state) {
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const DrawState& r) {
+        DrawState additive = r;
+        additive.blend = Blend::add;
+        f.draw(Program{}, make_globals<Program::Globals>(s), m, additive);
     });
 }
 void BM_Frame_Generic(benchmark::State& state) {
     using G = Generic<Program>;
-    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const RasterState& r) {
-        f.draw<G, kDefaultRasterOnly>(G{}, make_globals<G::Globals>(s), m, r);
+    frame_benchmark(state, [](Frame& f, const ObjectState& s, const Mesh& m, const DrawState& r) {
+        f.draw(G{}, make_globals<G::Globals>(s), m, r);
     });
 }
 // Denormals: the lpbench frame with a material of 1e-39 (subnormal in float), so that the lighting
@@ -536,11 +540,11 @@ void BM_Frame_Denormals(benchmark::State& state) {
     ThreadPool pool(1, mode);
     ScopedFloatEnvironment env(mode);  // the calling thread takes part in the work too
     Frame frame(target, pool);
-    RasterState raster;
+    DrawState raster;
     raster.cull = kCull;
     for (auto _ : state) {
         clear(target, kBackground, 1.0f, pool);
-        frame.draw<Program, kDefaultRasterOnly>(Program{}, make_globals<Program::Globals>(s), mesh, raster);
+        frame.draw(Program{}, make_globals<Program::Globals>(s), mesh, raster);
         benchmark::DoNotOptimize(frame.finish());
         benchmark::ClobberMemory();
     }
@@ -549,7 +553,7 @@ void BM_Frame_Denormals(benchmark::State& state) {
 BENCHMARK(BM_Frame_Denormals)->ArgName("keep")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Frame_Specialised)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Frame_KnobsCompiledIn)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Frame_AnyPixelState)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Frame_Generic)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -99,8 +99,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // [vertices-1 when indexed], 9 numbers per vertex (position, w and a texcoord, colour), indices.
     Reader in(data, size);
     const int width = 1 + in.byte() % 64, height = 1 + in.byte() % 64;
-    RasterState state;
-    state.config = kRasterConfigs[in.byte() % std::size(kRasterConfigs)];
+    DrawState state;
+    {  // the raster knobs: subpixel bits, affine, float edges, every combination
+        const std::uint8_t c = in.byte();
+        constexpr int kBits[] = {8, 4, 12, 16};
+        state.raster = {kBits[c % 4], (c & 4) != 0, (c & 8) != 0};
+    }
     const std::uint8_t f = in.byte(), g = in.byte();
     state.cull = CullMode(f % 3);
     state.depth_test = DepthTest((f >> 2) % 3);
@@ -109,12 +113,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     state.depth_write = (f & 0x40) != 0;
     const bool two_threads = (f & 0x80) != 0, keep_denormals = (g & 1) != 0, second_draw = (g & 8) != 0;
     if (g & 16) state.sample_dx = in.byte() / 255.0 - 0.5, state.sample_dy = in.byte() / 255.0 - 0.5;
-    // The knobs are compiled for float targets, Blend::replace and LESS/GREATER only (Frame::draw
-    // refuses anything else): keep to what can be drawn rather than spend runs on refusals.
-    if (!(state.config == kDefaultRaster)) {
-        state.blend = Blend::replace, format = ColorFormat::rgba32f;
-        if (state.depth_test == DepthTest::always) state.depth_test = DepthTest::less;
-    }
 
     const int triangles = 1 + in.byte() % 8;
     const int index_kind = ((g >> 1) & 3) % 3;  // none, 16-bit, 32-bit
@@ -148,7 +146,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Frame frame(target, pool(two_threads, keep_denormals));
         frame.draw(Probe{}, {}, mesh, state);
         if (second_draw) {
-            RasterState other = state;
+            DrawState other = state;
             other.cull = CullMode((int(state.cull) + 1) % 3);
             frame.draw(Probe{}, {}, mesh, other);
         }

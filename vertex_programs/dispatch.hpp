@@ -1,0 +1,170 @@
+// dispatch.hpp — the one place where a draw's state becomes template arguments, and a program
+// becomes a Program (registry.hpp): a name, what it reads and writes, and one type-erased draw.
+//
+// A draw of program P with DrawState s instantiates, chosen here once per draw:
+//   s.arithmetic   P in hlsl::Float, Double or FastRsqrt (a program written over an arithmetic,
+//                  `template <typename A> struct ...Of`; a plain struct runs in its own types)
+//   s.shading      P itself (Gouraud), or PerPixel<P> (P run on the interpolated inputs)
+//   mesh colours   WithVertexColor<P> / PerPixel<P, true> when the mesh has COLOR0 and P does not read it
+// and Frame::draw then picks the pixel state (stage6_output_merger.hpp). Subpixel bits, float edges,
+// affine interpolation, depth test and blend are runtime values below that, so every combination
+// of knobs is compiled: 3 arithmetics x 2 shadings x 2 colour modes x 4 raster paths per program.
+#pragma once
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "per_pixel.hpp"
+#include "rasterizer/draw.hpp"
+#include "vertex_color.hpp"
+
+namespace softvs {
+
+// What one draw of a type-erased program reads besides the frame.
+struct DrawInput {
+    const ObjectState& object;
+    const GlobalSources& globals;
+    const Mesh& mesh;
+    const DrawState& state;
+};
+
+// A vertex program, type-erased: what it declares, and a function that adds a draw of it to a frame.
+struct Program {
+    std::string name, summary;
+    std::vector<std::string> inputs;        // the In semantics it reads
+    std::vector<std::string> globals;       // every global it declares, with its type ("float4x4 g_WVP")
+    std::vector<std::string> user_globals;  // the ones softvs does not compute: given by name
+    std::vector<std::string> outputs;       // SV_Position and its varyings, with interpolation
+    bool any_arithmetic = false;            // written over an arithmetic: runs in all three
+    // What one shaded vertex and one set-up triangle of a draw take, by shading and by whether the
+    // mesh has vertex colours (bytes[per_pixel][colours]): what memory estimates multiply the mesh by.
+    struct DrawBytes {
+        std::size_t shaded_vertex = 0, set_up_triangle = 0;
+    };
+    DrawBytes bytes[2][2] = {};
+    const DrawBytes& bytes_for(Shading shading, bool colours) const {
+        return bytes[shading == Shading::per_pixel][colours];
+    }
+    // Stages 1-4 of a draw (5 at Frame::finish). Throws GlobalsError for a user global missing or
+    // misshapen, std::invalid_argument for a mesh it cannot read or an arithmetic it is not written for.
+    void (*add_to)(Frame&, const DrawInput&) = nullptr;
+    // Binds the globals without drawing: throws what add_to would for them.
+    void (*check_globals)(const ObjectState&, const GlobalSources&) = nullptr;
+    const void* type = nullptr;  // identifies the C++ type it was made from
+
+    // One draw on its own, rasterized at once.
+    PipelineStats draw(const ObjectState& object, const Mesh& mesh, const DrawState& state, RenderTarget& target,
+                       ThreadPool& pool, const GlobalSources& sources = {}) const {
+        Frame frame(target, pool);
+        add_to(frame, {object, sources, mesh, state});
+        return frame.finish();
+    }
+};
+
+namespace detail {
+template <typename Out>
+std::vector<std::string> describe_outputs() {
+    std::vector<std::string> d{"float4 SV_Position"};
+    Out o{};
+    int index = 0;
+    reflect::for_each_member(o, [&](auto& m) {
+        using M = std::remove_cvref_t<decltype(m)>;
+        if (index++ == 0) return;
+        using T = softvs::detail::member_traits<M>;
+        const char* q = T::interp == Interpolation::perspective     ? "perspective"
+                        : T::interp == Interpolation::noperspective ? "noperspective"
+                                                                    : "nointerpolation";
+        d.push_back("float" + (T::floats > 1 ? std::to_string(T::floats) : std::string()) + " varying " +
+                    std::to_string(index - 1) + " (" + q + ")");
+    });
+    return d;
+}
+
+// P drawn with the mesh's colours or without, per vertex or per pixel.
+template <VertexProgram P>
+void add_variant(Frame& frame, const DrawInput& in) {
+    constexpr bool reads_color = requires(typename P::In i) { i.COLOR0; };
+    const bool modulate = !reads_color && !in.mesh.colors.empty();
+    const auto globals = make_globals<typename P::Globals>(in.object, in.globals);
+    using programs::PerPixel, programs::WithVertexColor;
+    if (in.state.shading == Shading::per_pixel) {
+        if (modulate)
+            frame.draw(PerPixel<P, true>{}, globals, in.mesh, in.state);
+        else
+            frame.draw(PerPixel<P>{}, globals, in.mesh, in.state);
+    } else {
+        if (modulate)
+            frame.draw(WithVertexColor<P>{}, globals, in.mesh, in.state);
+        else
+            frame.draw(P{}, globals, in.mesh, in.state);
+    }
+}
+
+// The bytes one vertex and one triangle of a draw of program variant V take.
+template <VertexProgram V>
+constexpr Program::DrawBytes draw_bytes() {
+    return {sizeof(ClipVertex<OutputLayout<typename V::Out>::floats>),
+            sizeof(SetupTriangle<OutputLayout<typename V::Out>::varying_floats>)};
+}
+
+template <typename T>
+inline constexpr char type_tag = 0;  // one address per type, the same in every translation unit
+
+template <VertexProgram P>
+Program describe() {
+    Program p;
+    p.name = P::name;
+    p.check_globals = [](const ObjectState& s, const GlobalSources& g) { (void)make_globals<typename P::Globals>(s, g); };
+    if constexpr (requires { P::summary; }) p.summary = P::summary;
+    p.inputs = declared_inputs<typename P::In>();
+    p.globals = describe_globals<typename P::Globals>();
+    p.user_globals = user_globals<typename P::Globals>();
+    p.outputs = describe_outputs<typename P::Out>();
+    using programs::PerPixel, programs::WithVertexColor;
+    constexpr bool reads_color = requires(typename P::In i) { i.COLOR0; };
+    p.bytes[0][0] = draw_bytes<P>();
+    p.bytes[0][1] = reads_color ? draw_bytes<P>() : draw_bytes<WithVertexColor<P>>();
+    p.bytes[1][0] = draw_bytes<PerPixel<P>>();
+    p.bytes[1][1] = reads_color ? draw_bytes<PerPixel<P>>() : draw_bytes<PerPixel<P, true>>();
+    return p;
+}
+}  // namespace detail
+
+// A plain program struct: it runs in the arithmetic its own types say.
+template <VertexProgram P>
+Program make_program() {
+    Program p = detail::describe<P>();
+    p.type = &detail::type_tag<P>;
+    p.add_to = [](Frame& frame, const DrawInput& in) {
+        if (in.state.arithmetic != Arithmetic::float32)
+            throw std::invalid_argument(std::string("the program ") + P::name +
+                                        " is a plain struct, so it runs in its own arithmetic only: write it "
+                                        "as template <typename A> struct ...Of with SOFTVS_ARITHMETIC(A) for "
+                                        "the others");
+        detail::add_variant<P>(frame, in);
+    };
+    return p;
+}
+
+// A program written over an arithmetic (template <typename A> struct ...Of): all three.
+template <template <typename> typename POf>
+Program make_program() {
+    using P = POf<hlsl::Float>;
+    Program p = detail::describe<P>();
+    p.any_arithmetic = true;
+    p.type = &detail::type_tag<P>;
+    p.add_to = [](Frame& frame, const DrawInput& in) {
+        switch (in.state.arithmetic) {
+            case Arithmetic::float32:
+                return detail::add_variant<POf<hlsl::Float>>(frame, in);
+            case Arithmetic::float64:
+                return detail::add_variant<POf<hlsl::Double>>(frame, in);
+            case Arithmetic::fast_rsqrt:
+                return detail::add_variant<POf<hlsl::FastRsqrt>>(frame, in);
+        }
+    };
+    return p;
+}
+
+}  // namespace softvs

@@ -1,6 +1,0 @@
-#include "half_lambert.hpp"
-#include "registry_entry.hpp"
-
-namespace softvs::programs {
-ProgramEntry half_lambert_entry() { return entry<HalfLambertOf>(); }
-}  // namespace softvs::programs
