@@ -106,6 +106,11 @@ add_library(softvs_scenes
   tools/tradeoff_study.cpp tools/tradeoff_plot.cpp)
 target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::OIIO)
 
+# The public API (include/softvs/): what another project's code and tests link.
+add_library(softvs_library library/softvs.cpp)
+target_include_directories(softvs_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(softvs_library PUBLIC softvs_scenes)
+
 add_library(softvs_cli tools/command_line.cpp)
 target_link_libraries(softvs_cli PUBLIC softvs_scenes CLI11::CLI11)
 target_compile_definitions(softvs_cli PRIVATE SOFTVS_VERSION="${PROJECT_VERSION}")

@@ -21,8 +21,8 @@
 #include <variant>
 #include <vector>
 
-#include "program.hpp"
 #include "draw_state.hpp"
+#include "program.hpp"
 #include "stage1_vertex.hpp"
 #include "stage2_clip.hpp"
 #include "stage3_setup.hpp"
@@ -63,8 +63,8 @@ struct BinnedDraw {
 template <VertexProgram P, typename S>
 struct BinnedDrawOf : BinnedDraw {
     using Out = typename P::Out;
-    P program;                                                  // for its pixel stage, if it has one
-    typename P::Globals globals{};                              // ditto
+    P program;                      // for its pixel stage, if it has one
+    typename P::Globals globals{};  // ditto
     S pixel_state{};
     Viewport viewport{};
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
@@ -83,8 +83,9 @@ struct BinnedDrawOf : BinnedDraw {
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
 template <typename Layout, std::size_t N, std::size_t V>
-void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, CullMode cull, const Viewport& vp,
-                   ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks, std::vector<PipelineStats>& per_worker) {
+void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, CullMode cull,
+                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+                   std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
@@ -150,11 +151,16 @@ class Frame {
     // read here, and this is where the pixel state becomes a template argument: compiled constants
     // for the default state, runtime values for any other (stage6_output_merger.hpp).
     template <VertexProgram P>
-    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh, const DrawState& state) {
+    void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
+              const DrawState& state) {
         if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
         check_inputs<typename P::In>(mesh);
-        const Viewport vp{target_.width(), target_.height(), state.sample_dx, state.sample_dy,
-                          fixed::Grid::with_bits(state.raster.subpixel_bits), state.raster.float_edges};
+        const Viewport vp{target_.width(),
+                          target_.height(),
+                          state.sample_dx,
+                          state.sample_dy,
+                          fixed::Grid::with_bits(state.raster.subpixel_bits),
+                          state.raster.float_edges};
         vp.grid.check_viewport(vp.width, vp.height);
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
@@ -163,7 +169,8 @@ class Frame {
                 add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp);
             return;
         }
-        const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine, target_.format()};
+        const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine,
+                            target_.format()};
         add<P>(program, globals, any, mesh, state.cull, vp);
     }
 
@@ -192,7 +199,8 @@ class Frame {
         d.viewport = vp;
         run_vertex_stage(program, globals, mesh, d.shaded, pool_);
         per_worker_[0].vertices_shaded += d.shaded.size();
-        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, mesh, cull, vp, pool_, d.chunks, per_worker_);
+        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, mesh, cull, vp, pool_, d.chunks,
+                                                             per_worker_);
     }
 
     // The slot for the next draw: the previous frame's draw in that position when it has the same

@@ -37,8 +37,8 @@ constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) { return -floor_
 // triangle and per row (the per-pixel step is precomputed), so a constant would buy nothing.
 struct Grid {
     int bits = 8;
-    std::int64_t one = 256;   // one pixel
-    std::int64_t half = 128;  // the pixel centre offset
+    std::int64_t one = 256;                               // one pixel
+    std::int64_t half = 128;                              // the pixel centre offset
     double guard_window = double(std::int64_t(1) << 21);  // px, see above: 2^(29 - B)
     double max_window = double(std::int64_t(1) << 22);    // px: 2 * guard_window
 

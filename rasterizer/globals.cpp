@@ -29,7 +29,8 @@ std::string describe_shape(const std::vector<std::size_t>& dims) {
     std::string s;
     for (std::size_t i = 0; i + 1 < dims.size(); ++i) s += std::to_string(dims[i]) + " arrays of ";
     const std::size_t last = dims.back();
-    return s + (dims.size() == 1 ? "an array of " : "") + std::to_string(last) + (last == 1 ? " number" : " numbers");
+    return s + (dims.size() == 1 ? "an array of " : "") + std::to_string(last) +
+           (last == 1 ? " number" : " numbers");
 }
 
 }  // namespace softvs

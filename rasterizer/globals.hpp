@@ -51,11 +51,11 @@ requires std::is_arithmetic_v<T>
 struct global_shape<T> {
     static constexpr std::size_t rank = 0;
     static std::string name() {
-        return std::is_same_v<T, bool>             ? "bool"
-               : std::is_same_v<T, double>         ? "double"
-               : std::is_floating_point_v<T>       ? "float"
-               : std::is_unsigned_v<T>             ? "uint"
-                                                   : "int";
+        return std::is_same_v<T, bool>       ? "bool"
+               : std::is_same_v<T, double>   ? "double"
+               : std::is_floating_point_v<T> ? "float"
+               : std::is_unsigned_v<T>       ? "uint"
+                                             : "int";
     }
     static void dims(std::vector<std::size_t>&) {}
     static void assign(T& m, const double* v) { m = T(*v); }
@@ -72,8 +72,12 @@ struct global_shape<glm::vec<N, T>> {
 };
 template <glm::length_t N, typename T>
 struct global_shape<glm::mat<N, N, T>> {
-    static std::string name() { return global_shape<T>::name() + std::to_string(N) + "x" + std::to_string(N); }
-    static void dims(std::vector<std::size_t>& d) { d.push_back(std::size_t(N)), d.push_back(std::size_t(N)); }
+    static std::string name() {
+        return global_shape<T>::name() + std::to_string(N) + "x" + std::to_string(N);
+    }
+    static void dims(std::vector<std::size_t>& d) {
+        d.push_back(std::size_t(N)), d.push_back(std::size_t(N));
+    }
     static void assign(glm::mat<N, N, T>& m, const double* v) {  // HLSL row i is glm column i
         for (glm::length_t r = 0; r < N; ++r)
             for (glm::length_t c = 0; c < N; ++c) m[r][c] = T(v[r * N + c]);
@@ -186,15 +190,15 @@ void bind_user_global(M& m, std::string_view name, const GlobalSources& src) {
     const GlobalValue* v = src.object ? src.object->find(name) : nullptr;
     if (!v && src.scene) v = src.scene->find(name);
     if (!v)
-        throw GlobalsError("the program " + src.program_name + " (drawing " + src.object_name + ") declares " +
-                           global_type_name<M>() + " " + std::string(name) +
+        throw GlobalsError("the program " + src.program_name + " (drawing " + src.object_name +
+                           ") declares " + global_type_name<M>() + " " + std::string(name) +
                            ", which softvs does not compute and nothing gives: set it in the scene file "
                            "(\"globals\": {\"" +
                            std::string(name) + "\": ...}) or in C++ (GlobalValues::set)");
     if (v->dims != global_dims<M>())
-        throw GlobalsError((v->where.empty() ? std::string(name) : v->where) + ": the program " + src.program_name +
-                           " declares " + global_type_name<M>() + " " + std::string(name) + " (" +
-                           describe_shape(global_dims<M>()) + "), got " + describe_shape(v->dims));
+        throw GlobalsError((v->where.empty() ? std::string(name) : v->where) + ": the program " +
+                           src.program_name + " declares " + global_type_name<M>() + " " + std::string(name) +
+                           " (" + describe_shape(global_dims<M>()) + "), got " + describe_shape(v->dims));
     global_shape<M>::assign(m, v->numbers.data());
 }
 }  // namespace detail
@@ -209,7 +213,8 @@ void bind_user_globals(G& g, const GlobalSources& src) {
             if (!is_known_global(name)) detail::bind_user_global(std::get<K>(members), name, src);
         };
         (one.template operator()<I>(), ...);
-    }(std::make_index_sequence<reflect::member_count<G>>());
+    }
+    (std::make_index_sequence<reflect::member_count<G>>());
 }
 
 // The names and types of every member of G, in order ("float4x4 g_WVP").
@@ -220,7 +225,8 @@ std::vector<std::string> describe_globals() {
         (out.push_back(global_type_name<reflect::member_type<G, I>>() + " " +
                        std::string(reflect::member_name<G, I>)),
          ...);
-    }(std::make_index_sequence<reflect::member_count<G>>());
+    }
+    (std::make_index_sequence<reflect::member_count<G>>());
     return out;
 }
 
@@ -229,9 +235,11 @@ template <typename G>
 std::vector<std::string> user_globals() {
     std::vector<std::string> out;
     [&]<std::size_t... I>(std::index_sequence<I...>) {
-        ((is_known_global(reflect::member_name<G, I>) ? void() : void(out.emplace_back(reflect::member_name<G, I>))),
+        ((is_known_global(reflect::member_name<G, I>) ? void()
+                                                      : void(out.emplace_back(reflect::member_name<G, I>))),
          ...);
-    }(std::make_index_sequence<reflect::member_count<G>>());
+    }
+    (std::make_index_sequence<reflect::member_count<G>>());
     return out;
 }
 

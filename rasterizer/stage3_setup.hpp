@@ -22,8 +22,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "fixed_point.hpp"
 #include "draw_state.hpp"
+#include "fixed_point.hpp"
 #include "rounding.hpp"
 #include "stage2_clip.hpp"
 

@@ -65,10 +65,8 @@ hlsl::float4 fragment_color(const P& program, const typename P::Out& frag,
         return hlsl::float4(frag.COLOR0);  // (double4 in double arithmetic)
 }
 
-// Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
-// target, with program P's outputs and, when it has one, its pixel stage. S is the pixel state
-// (stage6_output_merger.hpp); the grid and the edge mode are the draw's (Viewport).
-template <typename P, typename S>
+namespace detail {
+template <bool kFloatEdges, typename P, typename S>
 void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
                     const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
                     int row_begin, int row_end, RenderTarget& target, PipelineStats& stats) {
@@ -100,8 +98,9 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         for (std::size_t k = 0; k < V; ++k) {
             // Affine (a knob): perspective varyings interpolated as if noperspective.
             const Interpolation declared = Layout::interpolation[4 + k];
-            const Interpolation mode =
-                state.affine && declared == Interpolation::perspective ? Interpolation::noperspective : declared;
+            const Interpolation mode = state.affine && declared == Interpolation::perspective
+                                           ? Interpolation::noperspective
+                                           : declared;
             switch (mode) {
                 case Interpolation::perspective:
                     o[4 + k] = t.a0[k] + q1 * t.da1[k] + q2 * t.da2[k];
@@ -119,7 +118,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         write_color(state, target, row, x, fragment_color(program, frag, globals));
     };
 
-    if (vp.float_edges) {
+    if constexpr (kFloatEdges) {
         // The float-edges knob: what a naive rasterizer does. Each edge's x at the row's centre line
         // is computed in float from its lower vertex (the same inputs and operations for the two
         // triangles sharing the edge, so shared edges still agree), spans are [ceil(x_l - 0.5),
@@ -166,7 +165,8 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             }
         }
     } else {
-        const fixed::Grid& grid = vp.grid;
+        static constexpr fixed::Grid kDefaultGrid{};
+        const fixed::Grid& grid = S::default_grid ? kDefaultGrid : vp.grid;
         const std::int32_t(&X)[3] = t.X.fixed;
         const std::int32_t(&Y)[3] = t.Y.fixed;
         // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
@@ -212,6 +212,22 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
     }
     stats.fragments_tested += tested;
     stats.fragments_written += written;
+}
+
+}  // namespace detail
+
+// Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
+// target, with program P's outputs and, when it has one, its pixel stage. S is the pixel state
+// (stage6_output_merger.hpp); the grid and the edge mode are the draw's (Viewport). The two edge
+// modes are two functions: one loop each, each small enough to keep its fragment code inlined.
+template <typename P, typename S>
+void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
+                    const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
+                    int row_begin, int row_end, RenderTarget& target, PipelineStats& stats) {
+    if (!S::default_grid && vp.float_edges)
+        detail::rasterize_rows<true>(program, globals, state, t, vp, row_begin, row_end, target, stats);
+    else
+        detail::rasterize_rows<false>(program, globals, state, t, vp, row_begin, row_end, target, stats);
 }
 
 }  // namespace softvs

@@ -2,8 +2,9 @@
 // the depth write and the colour write (D3D's output-merger stage), and which of that is compiled in.
 //
 // A PixelState says how fragments are interpolated and merged. Two kinds exist:
-//   - DefaultPixels<F>: the state scenes draw with (LESS, depth write, replace, perspective-correct),
-//     every field a constant, so the per-pixel code has no branch on state at all;
+//   - DefaultPixels<F>: the state scenes draw with (LESS, depth write, replace, perspective-correct,
+//     8 subpixel bits), every field a constant, so the per-pixel and per-row code has no branch on
+//     state and the grid's shifts are constants;
 //   - AnyPixels: every field a runtime value (depth tests, additive blend, affine interpolation),
 //     tested per fragment; the branches are always predicted, but they and the lost constant folding
 //     cost about a tenth of a fragment's time (bench_stages BM_Frame_AnyPixelState), which is why the
@@ -26,6 +27,7 @@ struct DefaultPixels {
     static constexpr Blend blend = Blend::replace;
     static constexpr bool affine = false;
     static constexpr ColorFormat format = F;
+    static constexpr bool default_grid = true;  // 8 subpixel bits, fixed-point edges: constants
 };
 
 struct AnyPixels {
@@ -34,10 +36,12 @@ struct AnyPixels {
     Blend blend = Blend::replace;
     bool affine = false;
     ColorFormat format = ColorFormat::rgba8;
+    static constexpr bool default_grid = false;  // the draw's grid and edge mode (Viewport)
 };
 
 inline bool is_default_pixel_state(const DrawState& s) {
-    return s.depth_test == DepthTest::less && s.depth_write && s.blend == Blend::replace && !s.raster.affine;
+    return s.depth_test == DepthTest::less && s.depth_write && s.blend == Blend::replace &&
+           s.raster == kDefaultRaster;
 }
 
 // The depth test of a fragment at depth z against the stored depth; NaN fails LESS and GREATER.
@@ -50,7 +54,8 @@ inline bool depth_passes(const S& state, float z, float stored) {
 
 // The colour write: replace, or add (saturating for 8 bits), into the target's format.
 template <typename S>
-inline void write_color(const S& state, RenderTarget& target, int row, std::int64_t x, const hlsl::float4& c) {
+inline void write_color(const S& state, RenderTarget& target, int row, std::int64_t x,
+                        const hlsl::float4& c) {
     if (state.format == ColorFormat::rgba32f) {
         float* dst = target.color_f32_row(row) + 4 * x;
         for (int ch = 0; ch < 4; ++ch) dst[ch] = state.blend == Blend::add ? dst[ch] + c[ch] : c[ch];

@@ -315,8 +315,8 @@ void check_gltf_buffers(const json& root, const std::string& source, const std::
         const std::filesystem::path file = name.is_absolute() ? name : base_dir / name;
         struct stat st {};
         if (::stat(file.c_str(), &st) != 0)
-            fail(path + ".uri",
-                 "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" + excerpt(file.string(), 1024) + ")");
+            fail(path + ".uri", "\"" + excerpt(uri) + "\": " + describe_errno(errno) + " (" +
+                                    excerpt(file.string(), 1024) + ")");
         if (!S_ISREG(st.st_mode))
             fail(path + ".uri", "\"" + excerpt(uri) + "\" is " + describe_file_type(st.st_mode) +
                                     "; softvs reads only regular files");

@@ -115,7 +115,8 @@ class Node {
     // Where this value is, for messages that are not thrown at once ("scene.json:12:5: objects[0].x").
     std::string where() const {
         const TextPosition p = locate_json(src_.text, steps_, false);
-        return (p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) : src_.file) +
+        return (p.line > 0 ? src_.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column)
+                           : src_.file) +
                ": " + (path_.empty() ? "(top level)" : path_);
     }
     const json& value() const { return j_; }

@@ -177,7 +177,8 @@ void check_globals(const Scene& scene, const Draws& draws) {
     };
     for (std::size_t i = 0; i < draws.size(); ++i)
         for (const auto& [name, value] : scene.objects[i].globals.all()) {
-            if (is_known_global(name)) refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
+            if (is_known_global(name))
+                refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
             if (!declares(*draws[i].program, name))
                 refuse(value, name,
                        "the program " + draws[i].program->name + " declares no global " + name +
@@ -186,7 +187,8 @@ void check_globals(const Scene& scene, const Draws& draws) {
                                 : "; its user globals: " + join(draws[i].program->user_globals)));
         }
     for (const auto& [name, value] : scene.globals.all()) {
-        if (is_known_global(name)) refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
+        if (is_known_global(name))
+            refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
         bool used = false;
         for (const auto& d : draws) used = used || declares(*d.program, name);
         if (!used) refuse(value, name, "no program in this render declares a global " + name);
@@ -195,7 +197,7 @@ void check_globals(const Scene& scene, const Draws& draws) {
 }
 }  // namespace
 
-RenderResult render(const Scene& scene, const RenderOptions& options) {
+RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     const int width = options.width > 0 ? options.width : scene.width;
     const int height = options.height > 0 ? options.height : scene.height;
     const Quality& q = options.quality;

@@ -14,8 +14,8 @@ enum class SamplePattern { ordered, rotated };
 
 // The speed/accuracy knobs, chosen per render. The defaults are the lesson's pipeline.
 struct Quality {
-    RasterConfig raster;                     // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
-    Shading shading = Shading::per_vertex;   // Gouraud, or the program per pixel
+    RasterConfig raster;                    // subpixel bits (4, 8, 12, 16), affine interpolation, float edges
+    Shading shading = Shading::per_vertex;  // Gouraud, or the program per pixel
     Arithmetic arithmetic = Arithmetic::float32;  // of the vertex stage
     NormalMatrix normal_matrix = NormalMatrix::inverse_transpose_double;
     int samples = 1;  // 1, 4, 16 or 64 samples per pixel, resolved with a box filter
@@ -32,7 +32,7 @@ struct RenderOptions {
     unsigned threads = 0;       // 0: all hardware threads
     std::string program;        // non-empty: draw every object with this registered program instead
     const Program* program_override = nullptr;  // set: draw every object with this one (before `program`)
-    std::string camera;         // a camera name or index, "auto", or "" for the scene's default
+    std::string camera;  // a camera name or index, "auto", or "" for the scene's default
     ColorFormat format = ColorFormat::rgba8;
     Denormals denormals = Denormals::flush;
     int frames = 1;  // > 1: render the same frame again into the same target, to time warm frames
@@ -61,7 +61,7 @@ struct RenderResult {
 // Throws SceneError for an unknown program, LimitError when estimate_memory passes
 // options.max_memory, std::invalid_argument for a bad size or mesh, GlobalsError for a user global
 // missing, misshapen or given to no program; all before any allocation.
-RenderResult render(const Scene& scene, const RenderOptions& options);
+RenderResult render_scene(const Scene& scene, const RenderOptions& options);
 
 // The object's state as its program will see it: matrices from the scene's camera, composed in
 // double; the light and the material with alpha 1 (emissive alpha 0), as D3D9 samples set them.

@@ -174,22 +174,23 @@ Camera read_camera(const Node& n, const std::string& default_name) {
 // The light of a scene with no light of its own: from the upper left, in front (+Z), for models that
 // face +Z (glTF's convention) seen by the automatic camera.
 // One global's value: a number, or nested arrays of numbers of one shape ([[1,0,0,0], ...] is 4
-// rows of 4). Its shape is checked against the program's declaration when the scene is drawn.
-void read_global_value(const Node& n, std::size_t depth, GlobalValue& v, std::vector<std::size_t>& dims) {
-    if (n.value().is_number()) {
-        if (depth != dims.size()) n.fail("expected an array here, as in the global's other elements");
-        v.numbers.push_back(n.number());
+// rows of 4). Its shape is that of its first elements; every other element must have the same. It
+// is checked against the program's declaration when the scene is drawn.
+std::vector<std::size_t> global_shape(const Node& n) {
+    std::vector<std::size_t> dims;
+    for (const json* j = &n.value(); j->is_array() && !j->empty(); j = &(*j)[0]) dims.push_back(j->size());
+    return dims;
+}
+
+void read_global_numbers(const Node& n, const std::vector<std::size_t>& dims, std::size_t depth,
+                         std::vector<double>& numbers) {
+    if (depth == dims.size()) {
+        if (!n.value().is_number()) n.fail("expected a number, as in the global's other elements");
+        numbers.push_back(n.number());
         return;
     }
-    const std::size_t count = n.array(1, std::size_t(1) << 20);
-    if (depth == dims.size()) {
-        if (depth > 0 && v.numbers.size() > 0) n.fail("expected a number here, as in the global's other elements");
-        dims.push_back(count);
-    } else if (dims[depth] != count) {
-        n.fail("expected " + std::to_string(dims[depth]) + " elements, as in the global's other rows; got " +
-               std::to_string(count));
-    }
-    for (std::size_t i = 0; i < count; ++i) read_global_value(n.element(i), depth + 1, v, dims);
+    n.array(dims[depth], dims[depth]);
+    for (std::size_t i = 0; i < dims[depth]; ++i) read_global_numbers(n.element(i), dims, depth + 1, numbers);
 }
 
 GlobalValues read_globals(const Node& n) {
@@ -199,10 +200,11 @@ GlobalValues read_globals(const Node& n) {
         if (is_known_global(name))
             g.fail("softvs computes " + name + " itself; \"globals\" gives the program's own (user) globals");
         GlobalValue v;
-        std::vector<std::size_t> dims;
-        read_global_value(g, 0, v, dims);
-        v.dims = std::move(dims);
-        if (v.numbers.size() > (std::size_t(1) << 20)) g.fail("more than 2^20 numbers");
+        v.dims = global_shape(g);
+        std::size_t count = 1;
+        for (std::size_t d : v.dims) count = saturating_mul(count, d);
+        if (count > (std::size_t(1) << 20)) g.fail("more than 2^20 numbers");
+        read_global_numbers(g, v.dims, 0, v.numbers);
         v.where = g.where();
         values.set(name, std::move(v));
     }
@@ -300,7 +302,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
-        o.allow_only({"name", "mesh", "gltf", "node", "scene", "transform", "material", "program", "globals"});
+        o.allow_only(
+            {"name", "mesh", "gltf", "node", "scene", "transform", "material", "program", "globals"});
         GlobalValues globals;
         if (auto g = o.get("globals")) globals = read_globals(*g);
         const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";

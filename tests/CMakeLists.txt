@@ -27,6 +27,8 @@ softvs_test(gltf_test)
 softvs_test(cli_test)
 softvs_test(knobs_test)
 softvs_test(reliability_test)
+softvs_test(library_test)
+target_link_libraries(library_test PRIVATE softvs_library)
 # The numerical extremes: ctest -L extremes runs them all.
 softvs_test(extremes_test LABEL extremes)
 add_dependencies(cli_test softvs)

@@ -46,11 +46,20 @@ TEST(Cli, ProgramsListsEachProgramWithItsSignature) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     for (const char* p : {"ambient_emissive", "lambert_world", "lambert_wit", "half_lambert", "normals"})
         EXPECT_NE(r.out.find(p), std::string::npos) << p;
+    // A program's entry: its line and the indented lines under it.
+    auto entry = [&](const std::string& name) {
+        const std::size_t begin = r.out.find(name + " —");
+        if (begin == std::string::npos) return std::string();
+        std::size_t end = begin;
+        while ((end = r.out.find('\n', end + 1)) != std::string::npos && end + 1 < r.out.size() &&
+               r.out[end + 1] == ' ') {
+        }
+        return r.out.substr(begin, end - begin);
+    };
     // lambert_wit reads g_WIT; ambient_emissive declares no normal matrix and reads no NORMAL.
-    const std::string wit = r.out.substr(r.out.find("lambert_wit —"));
-    EXPECT_NE(wit.substr(0, wit.find("half_lambert")).find("g_WIT"), std::string::npos);
-    const std::string ae = r.out.substr(r.out.find("ambient_emissive"),
-                                        r.out.find("lambert_world") - r.out.find("ambient_emissive"));
+    EXPECT_NE(entry("lambert_wit").find("float4x4 g_WIT"), std::string::npos) << r.out;
+    const std::string ae = entry("ambient_emissive");
+    EXPECT_NE(ae.find("float4x4 g_WVP"), std::string::npos) << ae;
     EXPECT_EQ(ae.find("g_WIT"), std::string::npos) << ae;
     EXPECT_EQ(ae.find("NORMAL"), std::string::npos) << ae;
 }
@@ -63,11 +72,11 @@ TEST(Cli, RenderWritesPngWithStatsAndDepth) {
     EXPECT_TRUE(r.err.empty()) << r.err;
     EXPECT_NE(r.out.find("triangles in        3968"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("vertices shaded     2112"), std::string::npos) << r.out;
-    const Image img = read_image(png);
+    const ImageFile img = read_image(png);
     EXPECT_EQ(img.width, 640);
     EXPECT_EQ(img.height, 480);
     EXPECT_EQ(img.channels, 4);
-    const Image z = read_image(depth);
+    const ImageFile z = read_image(depth);
     EXPECT_EQ(z.channels, 1);
     long nearer = 0;
     for (float d : z.pixels) nearer += d < 1.0f;
@@ -79,7 +88,7 @@ TEST(Cli, SizeOverrideAndFloatExr) {
     const CliRun r =
         softvs("render " + scene("lesson_nonuniform_sphere.json") + " -o " + exr.string() + " --size 160x90");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const Image img = read_image(exr);
+    const ImageFile img = read_image(exr);
     EXPECT_EQ(img.width, 160);
     EXPECT_EQ(img.height, 90);
 }
@@ -89,6 +98,9 @@ struct Bad {
     const char* args;    // after "render"; OUT is replaced by the output path
     const char* expect;  // a substring of the error message
 };
+void PrintTo(const Bad& b, std::ostream* os) {
+    *os << "softvs render " << b.args << " (expects \"" << b.expect << "\")";
+}
 class CliBadInput : public ::testing::TestWithParam<Bad> {};
 
 TEST_P(CliBadInput, ExitsTwoWithAMessageAndWritesNothing) {
@@ -102,6 +114,20 @@ TEST_P(CliBadInput, ExitsTwoWithAMessageAndWritesNothing) {
     EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
     EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+// The input file's name and the flags after it: "BAD/scene_gltf_missing.json -o OUT" ->
+// "scene_gltf_missing_json", "BAD/../../scenes/lpbench_sphere.json -o OUT --size 0x480" ->
+// "lpbench_sphere_json_size_0x480". "-o OUT" says nothing and is left out; its absence is named.
+std::string bad_input_name(const ::testing::TestParamInfo<Bad>& info) {
+    const std::string args = info.param.args, file = args.substr(0, args.find(' '));
+    std::string rest = args.substr(file.size());
+    const std::string out = " -o OUT";
+    if (rest.rfind(out, 0) == 0 && (rest.size() == out.size() || rest[out.size()] == ' '))
+        rest.erase(0, out.size());
+    else if (rest.find(" -o ") == std::string::npos)
+        rest += " no output";
+    return test_name(fs::path(file).filename().string() + rest);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -171,11 +197,8 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --samples 8", "--samples: 8 not in {1,4,16,64}"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --subpixel-bits 10", "--subpixel-bits"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --arithmetic half", "--arithmetic"},
-        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --normal-matrix inverse", "--normal-matrix"},
-        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --edges float --subpixel-bits 4",
-            "\"float edges, subpixel 4\" with --arithmetic float is not compiled in"},
-        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --arithmetic fast-rsqrt --interpolation affine",
-            "is not compiled in"}));
+        Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --normal-matrix inverse", "--normal-matrix"}),
+    bad_input_name);
 
 // Every knob as a render option: each renders, and changes the image (or, for reversed-Z on a
 // scene without z-fighting, does not).
@@ -184,7 +207,7 @@ TEST(Cli, EveryKnobRendersAndChangesWhatItShould) {
     ASSERT_EQ(softvs("render " + scene("lpbench_sphere.json") + " -o " + base.string() + " --size 160x120")
                   .exit_code,
               0);
-    const Image ref = read_image(base);
+    const ImageFile ref = read_image(base);
     const std::pair<const char*, bool> knobs[] = {
         {"--arithmetic double", true},    {"--arithmetic fast-rsqrt", true},
         {"--normal-matrix world", true},  {"--normal-matrix wit-float", true},
@@ -197,7 +220,7 @@ TEST(Cli, EveryKnobRendersAndChangesWhatItShould) {
         const CliRun r = softvs("render " + scene("lpbench_sphere.json") + " -o " + out.string() +
                                 " --size 160x120 " + flags);
         ASSERT_EQ(r.exit_code, 0) << flags << ": " << r.err;
-        const Image img = read_image(out);
+        const ImageFile img = read_image(out);
         ASSERT_EQ(img.pixels.size(), ref.pixels.size());
         long differing = 0;
         for (std::size_t i = 0; i < img.pixels.size(); ++i) differing += img.pixels[i] != ref.pixels[i];
@@ -226,7 +249,7 @@ TEST(Cli, TradeoffWritesTableCsvAndPlot) {
     int rows = 0;
     while (std::getline(csv, line)) rows += !line.empty();
     EXPECT_EQ(rows, 4);  // three configurations and the model error
-    const Image plot = read_image(dir / "tradeoff.png");
+    const ImageFile plot = read_image(dir / "tradeoff.png");
     EXPECT_GT(plot.width, 400);
     // A scene with vertex colours is refused before any work (the reference is not compiled for it).
     const CliRun colours =
@@ -266,7 +289,7 @@ TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
     const CliRun r = softvs("info " + scene("lpbench_sphere.json"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("triangles  3968"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("g_WVP g_WIT g_LightDir"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("float4x4 g_WVP, float4x4 g_WIT, float3 g_LightDir"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("cull      clockwise"), std::string::npos) << r.out;
     const std::string negative = (shared_dir() / "models/NegativeScaleTest/NegativeScaleTest.gltf").string();
     if (!fs::exists(negative)) GTEST_SKIP() << "SKIPPED LOUDLY: " << negative << " is missing";
@@ -303,7 +326,7 @@ TEST_P(CliModelScene, RendersWithExitZeroAndNoNaN) {
         softvs("render " + (source_dir() / "scenes/models" / (std::string(GetParam()) + ".json")).string() +
                " -o " + exr.string() + " --size 320x240 --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const Image img = read_image(exr);
+    const ImageFile img = read_image(exr);
     long covered = 0;
     for (std::size_t i = 0; i < img.pixels.size(); i += 4) {
         for (int c = 0; c < 4; ++c) ASSERT_TRUE(std::isfinite(img.pixels[i + c])) << "NaN at pixel " << i / 4;
@@ -316,14 +339,15 @@ INSTANTIATE_TEST_SUITE_P(Shipped, CliModelScene,
                          ::testing::Values("avocado", "box", "box_interleaved", "cameras",
                                            "cesium_milk_truck", "duck", "negative_scale_test",
                                            "non_uniform_scaling_test", "orientation_test", "simple_meshes",
-                                           "toy_car", "triangle", "triangle_without_indices"));
+                                           "toy_car", "triangle", "triangle_without_indices"),
+                         [](const ::testing::TestParamInfo<const char*>& p) { return test_name(p.param); });
 
 TEST(Cli, TiffAndJpegOutputs) {
     for (const char* ext : {".tif", ".jpg"}) {
         const fs::path out = out_file(std::string("cli_format") + ext);
         const CliRun r = softvs("render " + scene("lesson_nonuniform_sphere.json") + " -o " + out.string());
         ASSERT_EQ(r.exit_code, 0) << r.err;
-        const Image img = read_image(out);
+        const ImageFile img = read_image(out);
         EXPECT_EQ(img.width, 320);
         EXPECT_EQ(img.channels, std::string(ext) == ".jpg" ? 3 : 4);
     }
@@ -390,8 +414,8 @@ TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
         const std::string delay = std::to_string(0.15 + 0.3 * k);
         const std::string cmd = "sh -c '" + std::string(SOFTVS_BINARY) + " render " +
                                 scene("lpbench_sphere.json") + " -o " + out.string() +
-                                " --size 4096x4096 --threads 2 --frames 8 2>/dev/null & p=$!; sleep " + delay +
-                                "; kill -" + signal + " $p; wait $p'";
+                                " --size 4096x4096 --threads 2 --frames 8 2>/dev/null & p=$!; sleep " +
+                                delay + "; kill -" + signal + " $p; wait $p'";
         const int status = std::system(cmd.c_str());
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         EXPECT_TRUE(code == 0 || code == (k % 2 ? 143 : 130)) << "after " << delay << " s: exit " << code;

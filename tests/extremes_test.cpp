@@ -23,6 +23,21 @@ std::string num(double v) {
 }
 std::string vec(double x, double y, double z) { return "[" + num(x) + ", " + num(y) + ", " + num(z) + "]"; }
 
+// A number as part of a test name: powers of ten as 1e8 and 1e_minus8, others as %g with '.' -> 'p'
+// and '-' -> "minus" (a name has only [A-Za-z0-9_]).
+std::string name_of(double v) {
+    const double e = v > 0 ? std::round(std::log10(v)) : 0;
+    std::string t;
+    if (v > 0 && std::fabs(v / std::pow(10.0, e) - 1) < 1e-12 && std::fabs(e) >= 2) {
+        t = "1e" + std::string(e < 0 ? "_minus" : "") + std::to_string(int(std::fabs(e)));
+    } else {
+        char b[40];
+        std::snprintf(b, sizeof b, "%g", v);
+        for (const char ch : std::string(b)) t += ch == '.' ? "p" : ch == '-' ? "minus" : std::string(1, ch);
+    }
+    return test_name(t);
+}
+
 // The lesson's sphere material and light; `object` is the rest of one object's JSON.
 std::string scene_json(
     int w, int h, const std::string& camera, const std::string& objects,
@@ -84,7 +99,10 @@ TEST_P(UniformScale, LitLikeTheUnitSphere) {
     EXPECT_EQ(d.over_1_255, 0) << "max " << d.max_abs;
     EXPECT_LE(d.max_abs, 1e-6);
 }
-INSTANTIATE_TEST_SUITE_P(Extremes, UniformScale, ::testing::Values(1e-8, 1e-4, 1e4, 1e8, 1e-20, 1e20));
+INSTANTIATE_TEST_SUITE_P(Extremes, UniformScale, ::testing::Values(1e-8, 1e-4, 1e4, 1e8, 1e-20, 1e20),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                             return "scale_" + name_of(p.param);
+                         });
 
 // Where float breaks and double fixes: g_WIT inverted in float at scale 1e-20 (det 1e-60 underflows,
 // the inverse is Inf) loses the lighting; the default (double, scale-free) does not.
@@ -135,7 +153,10 @@ TEST_P(NonUniformScale, FloatMatchesDoubleArithmetic) {
         for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(f.pixel(80, 60)[ch], expected[ch], 1.0 / 255);
     }
 }
-INSTANTIATE_TEST_SUITE_P(Extremes, NonUniformScale, ::testing::Values(1e2, 1e4, 1e8));
+INSTANTIATE_TEST_SUITE_P(Extremes, NonUniformScale, ::testing::Values(1e2, 1e4, 1e8),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                             return "ratio_" + name_of(p.param);
+                         });
 
 // A singular world (y scaled by 0) and a near-singular one (det 1e-30): no NaN, and the flattened
 // disc lit as a plane facing +y (the cofactor fallback for det = 0; for det = 1e-30 the inverse
@@ -158,7 +179,10 @@ TEST_P(SingularWorld, FlattenedSurfaceLitAsAPlane) {
         }
     EXPECT_GT(lit, 1000);
 }
-INSTANTIATE_TEST_SUITE_P(Extremes, SingularWorld, ::testing::Values(0.0, 1e-30));
+INSTANTIATE_TEST_SUITE_P(Extremes, SingularWorld, ::testing::Values(0.0, 1e-30),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                             return "y_scale_" + name_of(p.param);
+                         });
 
 // Mirrors on 1, 2 and 3 axes: the lesson's squashed, rotated sphere with world W M (M the mirror),
 // lit by L M and seen by a camera at E M with up U M, whose handedness flips when det M < 0, is the
@@ -199,7 +223,13 @@ TEST_P(Mirror, MirroredSceneThroughAMirroredEyeLooksTheSame) {
     EXPECT_GT(lit, 400) << "the lit side faces the light: normals outward";
 }
 INSTANTIATE_TEST_SUITE_P(Extremes, Mirror,
-                         ::testing::Values(double3(-1, 1, 1), double3(-1, -1, 1), double3(-1, -1, -1)));
+                         ::testing::Values(double3(-1, 1, 1), double3(-1, -1, 1), double3(-1, -1, -1)),
+                         [](const ::testing::TestParamInfo<double3>& p) {  // the mirrored axes
+                             std::string axes;
+                             for (int i = 0; i < 3; ++i)
+                                 if (p.param[i] < 0) axes += "xyz"[i];
+                             return "mirror_" + (axes.empty() ? std::string("none") : axes);
+                         });
 
 // Mirrored in x, an asymmetric object (the lesson's squashed, rotated sphere) with the light mirrored
 // too is the unmirrored image flipped left to right. Pixel centres are symmetric (even width); the
@@ -244,7 +274,7 @@ TEST(ExtremesNormals, ZeroAndNaNNormalsGiveDefinedColours) {
         s.light_dir = double3(0, 0, 1);
         s.mat_emissive = {0.1, 0.1, 0.1, 0}, s.light_ambient = {0.5, 0.5, 0.5, 1},
         s.mat_ambient = {0.4, 0.4, 0.4, 1};
-        RasterState r;
+        DrawState r;
         r.cull = CullMode::none;
         for (const char* program : {"lambert_wit", "half_lambert"}) {
             RenderTarget t(32, 32, ColorFormat::rgba32f);
@@ -294,7 +324,7 @@ TEST(ExtremesTranslation, CameraRelativeDoubleCompositionHoldsFloatJitters) {
         const ObjectState s = first_object_state(sc);
         RenderTarget t(160, 120, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 1});
-        RasterState r;
+        DrawState r;
         r.cull = CullMode::none;
         ThreadPool pool(1);
         draw(WorldThenViewProj{}, make_globals<WorldThenViewProj::Globals>(s), *sc.objects[0].mesh, r, t,
@@ -513,7 +543,10 @@ TEST_P(GrazingGround, NoCracksNoSpikes) {
     EXPECT_GT(compared, W * H / 2);
 }
 INSTANTIATE_TEST_SUITE_P(Extremes, GrazingGround,
-                         ::testing::Values(std::pair{1e-2, 1e3}, std::pair{1e-6, 1e6}));
+                         ::testing::Values(std::pair{1e-2, 1e3}, std::pair{1e-6, 1e6}),
+                         [](const ::testing::TestParamInfo<std::pair<double, double>>& p) {
+                             return "near_" + name_of(p.param.first) + "_far_" + name_of(p.param.second);
+                         });
 
 // Position by g_WVP, colour passed through.
 struct WvpColor {
@@ -606,8 +639,11 @@ TEST_P(TargetSize, RendersWithoutNaN) {
 INSTANTIATE_TEST_SUITE_P(Extremes, TargetSize,
                          ::testing::Values(std::pair{1, 1}, std::pair{3, 2}, std::pair{127, 127},
                                            std::pair{20001, 2}, std::pair{2, 20001},
-                                           std::pair{RenderTarget::kMaxSide, int(RenderTarget::kMaxPixels /
-                                                                                 RenderTarget::kMaxSide)}));
+                                           std::pair{RenderTarget::kMaxSide,
+                                                     int(RenderTarget::kMaxPixels / RenderTarget::kMaxSide)}),
+                         [](const ::testing::TestParamInfo<std::pair<int, int>>& p) {
+                             return std::to_string(p.param.first) + "x" + std::to_string(p.param.second);
+                         });
 
 // ---- depth and interpolation -------------------------------------------------------------------------
 
@@ -684,7 +720,7 @@ TEST(ExtremesInterpolation, ExtremeWRatios) {
     st.proj = perspective_fov_lh(std::numbers::pi / 2, 1.0, 1e-4, 1e4);
     RenderTarget t(64, 64, ColorFormat::rgba32f);
     t.clear({-1, -1, -1, -1});
-    RasterState r;
+    DrawState r;
     r.cull = CullMode::none;
     ThreadPool pool(1);
     draw(ColorAndX{}, make_globals<ColorAndX::Globals>(st), m, r, t, pool);
@@ -831,7 +867,7 @@ TEST(ExtremesDenormals, SameImageWithAndWithoutFlushing) {
         o.format = f;
         o.denormals = d;
         o.threads = 2;
-        return std::move(scenes::render(s, o).target);
+        return std::move(scenes::render_scene(s, o).target);
     };
     const RenderTarget a8 = render(Denormals::flush, ColorFormat::rgba8),
                        b8 = render(Denormals::keep, ColorFormat::rgba8);

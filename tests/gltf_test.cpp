@@ -26,7 +26,7 @@ scenes::RenderResult render_float(const scenes::Scene& s, const std::string& pro
     opt.format = ColorFormat::rgba32f;
     opt.program = program;
     opt.camera = camera;
-    return scenes::render(s, opt);
+    return scenes::render_scene(s, opt);
 }
 
 // Every pixel that is not the background, and a check that no channel is NaN or outside [0, 1].
@@ -70,8 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Models, SharedModel,
                                            "Triangle/Triangle.gltf",
                                            "TriangleWithoutIndices/TriangleWithoutIndices.gltf"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
-                             std::string n = fs::path(p.param).stem().string();
-                             return n;
+                             return test_name(fs::path(p.param).stem().string());
                          });
 
 // No NORMAL: the spec requires flat normals; the triangle lies in z = 0 and faces +Z.

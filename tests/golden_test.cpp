@@ -24,6 +24,11 @@ struct Case {
     const char* program;  // "" = the scene's own programs
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << "scenes/" << c.scene << (*c.program ? std::string(" with ") + c.program : std::string())
+        << " against tests/golden/" << c.golden << ".png";
+}
+
 class Golden : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Golden, MatchesReviewedImage) {
@@ -31,14 +36,15 @@ TEST_P(Golden, MatchesReviewedImage) {
     scenes::RenderOptions opt;
     opt.program = c.program;
     opt.threads = 2;
-    const scenes::RenderResult r = scenes::render(scenes::load_scene(source_dir() / "scenes" / c.scene), opt);
+    const scenes::RenderResult r =
+        scenes::render_scene(scenes::load_scene(source_dir() / "scenes" / c.scene), opt);
     const std::filesystem::path golden = source_dir() / "tests/golden" / (std::string(c.golden) + ".png");
     if (std::getenv("SOFTVS_UPDATE_GOLDEN")) {
         write_color(golden, r.target);
         GTEST_SKIP() << "wrote " << golden << ": review it before committing";
     }
     ASSERT_TRUE(std::filesystem::exists(golden)) << golden << " is missing";
-    const Image g = read_image(golden);
+    const ImageFile g = read_image(golden);
     ASSERT_EQ(g.width, r.target.width());
     ASSERT_EQ(g.height, r.target.height());
     ASSERT_EQ(g.channels, 4);
@@ -80,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"lesson_nonuniform_sphere_ambient_emissive", "lesson_nonuniform_sphere.json",
              "ambient_emissive"},
         Case{"lpbench_torus_lambert_wit", "lpbench_torus.json", "lambert_wit"}),
-    [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.golden); });
+    [](const ::testing::TestParamInfo<Case>& p) { return test_name(p.param.golden); });
 
 // The lesson's three lighting programs must give visibly different images of the non-uniformly
 // scaled sphere (the whole point of the lesson): compare them pairwise.
@@ -90,7 +96,7 @@ TEST(Lesson, ThreeLightingProgramsDifferVisibly) {
     for (const char* p : {"lambert_world", "lambert_wit", "half_lambert"}) {
         scenes::RenderOptions opt;
         opt.program = p;
-        images.push_back(scenes::render(scene, opt).target);
+        images.push_back(scenes::render_scene(scene, opt).target);
     }
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j) {

@@ -1,5 +1,6 @@
 // knobs_test — each speed/accuracy knob changes what it claims, by the amount it should,
 // and the trade-off study's reference matches analytic images within a stated bound.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -21,9 +22,9 @@ RenderTarget draw_rect(double x0, double y0, double x1, double y1, RasterConfig 
                                       {float(x0), float(y0)}, {float(x1), float(y1)}, {float(x0), float(y1)}};
     RenderTarget t(kSize, kSize, ColorFormat::rgba32f);
     t.clear({0, 0, 0, 0});
-    RasterState s;
+    DrawState s;
     s.cull = CullMode::none;
-    s.config = config;
+    s.raster = config;
     s.sample_dx = dx, s.sample_dy = dy;
     draw_clip_space(pixel_mesh(tris, kSize, kSize), t, s);
     return t;
@@ -83,9 +84,9 @@ TEST(Affine, DiffersFromPerspectiveOnATiltedPlaneByTheAnalyticAmount) {
     auto render = [&](bool affine) {
         RenderTarget t(kSize, kSize, ColorFormat::rgba32f);
         t.clear({-100, 0, 0, 0});
-        RasterState r;
+        DrawState r;
         r.cull = CullMode::none;
-        r.config.affine = affine;
+        r.raster.affine = affine;
         ThreadPool pool(1);
         draw(Select<0>{}, make_globals<WorldX::Globals>(s), plane, r, t, pool);  // world x, perspective
         return t;
@@ -391,6 +392,79 @@ TEST(Knobs, EightBitColourIsWithinHalfAStepOfFloat) {
     const Diff d = diff(u8, f);
     EXPECT_LE(d.max_abs, 0.5 / 255 + 1e-7);
     EXPECT_GT(d.differing, 10000);
+}
+
+// ---- the trade-off plot ------------------------------------------------------------------------------
+
+// No two boxes of `boxes` share a pixel; none leaves `frame`.
+void expect_apart_and_inside(const std::vector<tradeoff::Box>& boxes, const tradeoff::Box& frame,
+                             const std::string& what) {
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const tradeoff::Box& b = boxes[i];
+        EXPECT_TRUE(b.x0 >= frame.x0 && b.y0 >= frame.y0 && b.x1 <= frame.x1 && b.y1 <= frame.y1)
+            << what << " " << i + 1 << " outside its frame";
+        for (std::size_t j = i + 1; j < boxes.size(); ++j)
+            EXPECT_FALSE(tradeoff::overlap(b, boxes[j]))
+                << what << " " << i + 1 << " and " << j + 1 << " overlap";
+    }
+}
+
+// The change panel: each configuration against the default configuration's image. The default's own
+// change is exactly zero and sits on the "identical" floor; subpixel 4 moves silhouette pixels by
+// much; every nonzero change is drawn above the floor, RMSE never above max abs. The numbers at the
+// points (the 1-sample configurations crowd one spot on the error panel) overlap no other number,
+// no marker and nothing of the key.
+TEST(TradeoffPlot, ChangePanelShowsEachKnobAndNoLabelsOverlap) {
+    scenes::RenderOptions opt;
+    opt.width = 128, opt.height = 96, opt.threads = 2;
+    const tradeoff::Study s = tradeoff::run(lpbench(), opt, tradeoff::standard_configs(), 1);
+    const tradeoff::PlotLayout l = tradeoff::plot_layout(s);
+    ASSERT_EQ(s.rows[0].config.name, "default");
+    EXPECT_EQ(s.rows[0].vs_default.max_abs, 0);
+    EXPECT_EQ(s.rows[0].vs_default.rmse, 0);
+    EXPECT_EQ(l.change.points[0].y, l.change.floor_y);
+    EXPECT_EQ(l.change.rmse[0].y, l.change.floor_y);
+    const auto sub4 = std::find_if(s.rows.begin(), s.rows.end(),
+                                   [](const tradeoff::Row& r) { return r.config.name == "subpixel 4"; });
+    ASSERT_NE(sub4, s.rows.end());
+    EXPECT_GT(sub4->vs_default.max_abs, 0.1);
+    EXPECT_GT(sub4->vs_default.rmse, 0);
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+        const tradeoff::Errors& c = s.rows[i].vs_default;
+        const tradeoff::PlotPoint &top = l.change.points[i], &bottom = l.change.rmse[i];
+        EXPECT_EQ(top.value, c.max_abs);
+        EXPECT_EQ(bottom.value, c.rmse);
+        EXPECT_LE(c.rmse, c.max_abs) << s.rows[i].config.name;
+        EXPECT_EQ((top.y < l.change.floor_y), (c.max_abs > 0)) << s.rows[i].config.name;
+        EXPECT_EQ((bottom.y < l.change.floor_y), (c.rmse > 0)) << s.rows[i].config.name;
+        EXPECT_GE(bottom.y, top.y) << s.rows[i].config.name;
+    }
+    EXPECT_LT(l.change.floor_y, l.change.frame.y1);
+    for (const tradeoff::Panel* p : {&l.error, &l.change}) {
+        const std::string what = p == &l.error ? "error panel: number" : "change panel: number";
+        ASSERT_EQ(p->labels.size(), s.rows.size());
+        expect_apart_and_inside(p->labels, p->frame, what);
+        for (std::size_t i = 0; i < p->labels.size(); ++i)
+            for (const tradeoff::Box& m : p->markers)
+                EXPECT_FALSE(tradeoff::overlap(p->labels[i], m))
+                    << what << " " << i + 1 << " covers a marker";
+    }
+    ASSERT_EQ(l.key.size(), s.rows.size());
+    expect_apart_and_inside(l.key, {l.error.frame.x1, 0, l.width, l.height}, "key entry");
+    EXPECT_EQ(tradeoff::plot(s, "test").height(), l.height);
+}
+
+// The placement on its own: forty labels on one point still find forty separate places.
+TEST(TradeoffPlot, LabelsOnOnePointAllFindAPlace) {
+    const tradeoff::Box area{0, 0, 200, 120};
+    const std::vector<std::pair<int, int>> anchors(40, {100, 60}), sizes(40, {17, 12});
+    const std::vector<tradeoff::Box> marker = {{96, 56, 105, 65}};
+    const std::vector<tradeoff::Box> boxes = tradeoff::place_labels(anchors, sizes, area, marker);
+    ASSERT_EQ(boxes.size(), 40u);
+    expect_apart_and_inside(boxes, area, "label");
+    for (const tradeoff::Box& b : boxes) EXPECT_FALSE(tradeoff::overlap(b, marker[0]));
+    EXPECT_GE(boxes[0].x0, 105) << "the first label sits right of its point, beside it";
+    EXPECT_LE(boxes[0].x0, 108) << "the first label sits right of its point, beside it";
 }
 
 }  // namespace

@@ -32,6 +32,9 @@ struct Case {
     const char* program;
     const char* reference;  // images/sphere_640x480_<reference>.f32.gz
 };
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << c.program << " against llvmpipe's sphere_640x480_" << c.reference;
+}
 class LlvmpipeParity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
@@ -48,7 +51,7 @@ TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
     scenes::RenderOptions opt;
     opt.program = GetParam().program;
     const scenes::RenderResult r =
-        scenes::render(scenes::load_scene(source_dir() / "scenes/lpbench_sphere.json"), opt);
+        scenes::render_scene(scenes::load_scene(source_dir() / "scenes/lpbench_sphere.json"), opt);
     ASSERT_EQ(r.target.width(), W);
     ASSERT_EQ(r.target.height(), H);
 
@@ -96,9 +99,7 @@ TEST_P(LlvmpipeParity, SphereMatchesLlvmpipe) {
 INSTANTIATE_TEST_SUITE_P(Lighting, LlvmpipeParity,
                          ::testing::Values(Case{"lambert_world", "wrong"}, Case{"lambert_wit", "wit"},
                                            Case{"half_lambert", "halflambert"}),
-                         [](const ::testing::TestParamInfo<Case>& p) {
-                             return std::string(p.param.program);
-                         });
+                         [](const ::testing::TestParamInfo<Case>& p) { return test_name(p.param.program); });
 
 }  // namespace
 }  // namespace softvs::test

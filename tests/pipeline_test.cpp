@@ -37,7 +37,7 @@ std::uint64_t render_hash(const scenes::Scene& scene, unsigned threads, ColorFor
     scenes::RenderOptions opt;
     opt.threads = threads;
     opt.format = format;
-    const scenes::RenderResult r = scenes::render(scene, opt);
+    const scenes::RenderResult r = scenes::render_scene(scene, opt);
     if (stats) *stats = r.stats;
     return image_hash(r.target);
 }
@@ -69,7 +69,7 @@ TEST(Determinism, RepeatedFramesReuseBuffersAndMatch) {
     scenes::RenderOptions one, three;
     one.threads = three.threads = 2;
     three.frames = 3;
-    const scenes::RenderResult a = scenes::render(busy, one), b = scenes::render(busy, three);
+    const scenes::RenderResult a = scenes::render_scene(busy, one), b = scenes::render_scene(busy, three);
     EXPECT_EQ(b.frame_ms.size(), 3u);
     EXPECT_EQ(image_hash(a.target), image_hash(b.target));
     EXPECT_EQ(a.stats.fragments_written, b.stats.fragments_written);
@@ -108,7 +108,7 @@ TEST(DepthTest, NearerWinsInEitherOrderAndTiesKeepTheFirst) {
             quad(0.75f, green, m), quad(0.25f, red, m);
         RenderTarget t(16, 16, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 1});
-        RasterState s;
+        DrawState s;
         s.cull = CullMode::none;
         draw_clip_space(m, t, s);
         EXPECT_EQ(t.pixel(8, 8), red);
@@ -121,7 +121,7 @@ TEST(DepthTest, NearerWinsInEitherOrderAndTiesKeepTheFirst) {
     quad(0.5f, green, tie), quad(0.5f, red, tie);
     RenderTarget t(16, 16, ColorFormat::rgba32f);
     t.clear({0, 0, 0, 1});
-    RasterState s;
+    DrawState s;
     s.cull = CullMode::none;
     draw_clip_space(tie, t, s);
     EXPECT_EQ(t.pixel(8, 8), green);
@@ -135,7 +135,7 @@ TEST(Culling, WindingAsSeenOnScreenAndTheMirrorFlip) {
     auto drawn = [](const Mesh& m, CullMode c) {
         RenderTarget t(16, 16, ColorFormat::rgba32f);
         t.clear({0, 0, 0, 0});
-        RasterState s = counting_state();
+        DrawState s = counting_state();
         s.cull = c;
         return draw_clip_space(m, t, s).triangles_drawn;
     };
@@ -175,8 +175,8 @@ TEST(Culling, MirroredObjectShowsItsOutsideFaces) {
     };
     scenes::RenderOptions opt;
     opt.format = ColorFormat::rgba32f;
-    const scenes::RenderResult plain = scenes::render(load("1"), opt),
-                               mirror = scenes::render(load("-1"), opt);
+    const scenes::RenderResult plain = scenes::render_scene(load("1"), opt),
+                               mirror = scenes::render_scene(load("-1"), opt);
     EXPECT_EQ(plain.stats.triangles_culled, mirror.stats.triangles_culled);
     EXPECT_GT(mirror.stats.fragments_written, 400u);
     // The world normal's x flips sign under the mirror, so red becomes 1 - red at the mirrored pixel.
@@ -200,12 +200,12 @@ TEST(IndexBuffers, AllFormatsDrawTheSameAndShadeEachVertexOnce) {
     for (std::uint32_t i : u32)
         flat.positions.push_back(sphere.positions[i]), flat.normals.push_back(sphere.normals[i]);
 
-    const programs::ProgramEntry* p = programs::find("lambert_wit");
+    const Program* p = programs::find("lambert_wit");
     ASSERT_NE(p, nullptr);
     ObjectState s;
     s.view = look_at_lh({0, 0, -3}, {0, 0, 0}, {0, 1, 0});
     s.proj = perspective_fov_lh(1.0, 1.0, 0.1, 10);
-    RasterState r;
+    DrawState r;
     auto run = [&](const Mesh& m, PipelineStats& st) {
         RenderTarget t(48, 48, ColorFormat::rgba8);
         t.clear({0, 0, 0, 1});
@@ -240,10 +240,10 @@ TEST(Validation, BadMeshesAreRejectedBeforeDrawing) {
     Mesh no_normals = scenes::make_cube();
     no_normals.normals.clear();
     ThreadPool pool(1);
-    EXPECT_THROW(programs::find("lambert_wit")->draw(ObjectState{}, no_normals, RasterState{}, t, pool),
+    EXPECT_THROW(programs::find("lambert_wit")->draw(ObjectState{}, no_normals, DrawState{}, t, pool),
                  std::invalid_argument);
     EXPECT_NO_THROW(
-        programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, RasterState{}, t, pool));
+        programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, DrawState{}, t, pool));
 }
 
 // Outputs a product that is subnormal in float: 1e-20 * 1e-20 = 1e-40 (below FLT_MIN = 1.2e-38).

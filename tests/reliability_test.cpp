@@ -116,7 +116,7 @@ std::int64_t render_rss_growth(const scenes::Scene& scene, const scenes::RenderO
     auto child_peak = [&](bool render) -> std::int64_t {
         const pid_t pid = fork();
         if (pid == 0) {
-            if (render) scenes::render(scene, opt);
+            if (render) scenes::render_scene(scene, opt);
             _exit(0);
         }
         int status = 0;
@@ -142,7 +142,7 @@ TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFour) {
     EXPECT_GE(std::int64_t(estimate), grown) << scenes::estimate_memory(scene, opt).to_string();
     EXPECT_LE(std::int64_t(estimate), 4 * grown) << scenes::estimate_memory(scene, opt).to_string();
     opt.max_memory = estimate - 1;
-    EXPECT_THROW(scenes::render(scene, opt), scenes::LimitError);
+    EXPECT_THROW(scenes::render_scene(scene, opt), scenes::LimitError);
 }
 
 TEST(OutputSet, CommitsEveryOutputOrRestoresTheOldOnes) {

@@ -20,7 +20,7 @@ inline RenderTarget render_with(const scenes::Scene& scene, scenes::Quality q = 
     o.program = program;
     o.threads = 2;
     o.width = width, o.height = height;
-    return std::move(scenes::render(scene, o).target);
+    return std::move(scenes::render_scene(scene, o).target);
 }
 
 struct Diff {

@@ -1,5 +1,5 @@
 // test_util.hpp — small helpers shared by the tests: test-only programs, pixel-space meshes,
-// counting targets, image hashes and diffs.
+// counting targets, image hashes and diffs, readable names and printers for parameterised tests.
 #pragma once
 
 #include <sys/wait.h>
@@ -8,13 +8,26 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rasterizer/draw.hpp"
+
+// Failure messages and parameters show glm vectors as "(x, y, z)", not as their bytes (gtest finds
+// PrintTo through ADL, so it lives in glm's namespace).
+namespace glm {
+template <length_t N, typename T, qualifier Q>
+void PrintTo(const vec<N, T, Q>& v, std::ostream* os) {
+    *os << "(";
+    for (length_t i = 0; i < N; ++i) *os << (i ? ", " : "") << v[i];
+    *os << ")";
+}
+}  // namespace glm
 
 namespace softvs::test {
 using namespace softvs::hlsl;
@@ -105,8 +118,8 @@ inline Mesh pixel_mesh(const std::vector<float2>& xy, int width, int height, flo
 
 // Every draw counts: additive blending, no depth test, no culling. The red channel of the float
 // target then holds how many times each pixel was written.
-inline RasterState counting_state() {
-    RasterState s;
+inline DrawState counting_state() {
+    DrawState s;
     s.cull = CullMode::none;
     s.depth_test = DepthTest::always;
     s.depth_write = false;
@@ -114,7 +127,7 @@ inline RasterState counting_state() {
     return s;
 }
 
-inline PipelineStats draw_clip_space(const Mesh& m, RenderTarget& t, const RasterState& s,
+inline PipelineStats draw_clip_space(const Mesh& m, RenderTarget& t, const DrawState& s,
                                      unsigned threads = 1) {
     ThreadPool pool(threads);
     return draw(ClipSpaceColor{}, {}, m, s, t, pool);
@@ -167,6 +180,25 @@ inline bool has_temporaries(const std::filesystem::path& dir) {
     for (const auto& e : std::filesystem::directory_iterator(dir))
         if (e.path().filename().string().rfind(".softvs-", 0) == 0) return true;
     return false;
+}
+
+// A parameterised test's name made of any text: gtest accepts only [A-Za-z0-9_], so every run of
+// other characters becomes one '_', none at either end ("BAD/a.json --size 0x480" ->
+// "BAD_a_json_size_0x480"). Distinct texts can meet ("a-b", "a b"); gtest refuses duplicates at
+// start-up, so a clash shows at once.
+inline std::string test_name(std::string_view text) {
+    std::string name;
+    bool gap = false;
+    for (const char ch : text) {
+        const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9');
+        if (!ok) {
+            gap = true;
+            continue;
+        }
+        if (gap && !name.empty()) name += '_';
+        name += ch, gap = false;
+    }
+    return name.empty() ? "empty" : name;
 }
 
 inline std::filesystem::path source_dir() { return SOFTVS_SOURCE_DIR; }

@@ -97,11 +97,11 @@ void write_depth(const fs::path& file, const RenderTarget& target) {
 
 bool is_depth_format(const fs::path& file) { return lower_extension(file) == ".exr"; }
 
-Image read_image(const fs::path& file) {
+ImageFile read_image(const fs::path& file) {
     auto in = OIIO::ImageInput::open(file.string());
     if (!in) throw ImageError(file.string() + ": cannot read: " + OIIO::geterror());
     const ImageSpec& spec = in->spec();
-    Image img{spec.width, spec.height, spec.nchannels, {}};
+    ImageFile img{spec.width, spec.height, spec.nchannels, {}};
     img.pixels.resize(std::size_t(img.width) * img.height * img.channels);
     if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data()))
         throw ImageError(file.string() + ": cannot read: " + in->geterror());

@@ -34,10 +34,10 @@ bool is_depth_format(const std::filesystem::path& file);
 void write_color(const std::filesystem::path& file, const RenderTarget& target);
 void write_depth(const std::filesystem::path& file, const RenderTarget& target);
 
-struct Image {
+struct ImageFile {  // a decoded image file
     int width = 0, height = 0, channels = 0;
     std::vector<float> pixels;  // row-major, top row first, `channels` floats per pixel
 };
-Image read_image(const std::filesystem::path& file);
+ImageFile read_image(const std::filesystem::path& file);
 
 }  // namespace softvs

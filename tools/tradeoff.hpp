@@ -12,6 +12,7 @@
 // judged configurations uses), 16 subpixel bits (12 above 4096 px), float colour; per-pixel
 // evaluation (or per-vertex, to judge per-vertex configurations).
 // Error figures come from OpenImageIO's ImageBufAlgo::compare, on RGB.
+// The study is in tradeoff_study.cpp, its plot in tradeoff_plot.cpp.
 #pragma once
 
 #include <filesystem>
@@ -67,8 +68,51 @@ Study run(const scenes::Scene& scene, const scenes::RenderOptions& base, const s
 
 std::string markdown(const Study& s);
 std::string csv(const Study& s);
-// Time (x, log) against RMSE (y, log), each point labelled, the Pareto front (nothing both faster
-// and more accurate) joined and marked. Written through OpenImageIO as PNG.
+
+// ---- the plot (tradeoff_plot.cpp) ------------------------------------------------------------------
+
+// A box in image pixels, [x0, x1) x [y0, y1).
+struct Box {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+// Whether two boxes share a pixel, or come closer than `gap` pixels.
+bool overlap(const Box& a, const Box& b, int gap = 0);
+
+// Where each label goes: for label i of size sizes[i] (w, h), the free box nearest to anchors[i]
+// inside `area`, free meaning clear (by 1 px) of every label placed before it and of every box in
+// `keep_clear` (the markers). Greedy, in order; the search covers the whole area, so labels never
+// overlap while the area has room (if it has none, a label may cover a marker but not a label).
+std::vector<Box> place_labels(const std::vector<std::pair<int, int>>& anchors,
+                              const std::vector<std::pair<int, int>>& sizes, const Box& area,
+                              const std::vector<Box>& keep_clear);
+
+// One point drawn: the study's figure and where it lands.
+struct PlotPoint {
+    double ms = 0, value = 0;  // value 0 in the change panel: drawn on its "identical" floor
+    int x = 0, y = 0;
+};
+struct Panel {
+    Box frame;                        // the axes
+    double log_min = 0, log_max = 0;  // the y axis, log10
+    int floor_y = -1;                 // the change panel's "identical" row (-1: the error panel has none)
+    std::vector<PlotPoint> points;    // one per row: RMSE vs reference / max abs change vs default
+    std::vector<PlotPoint> rmse;      // the change panel's second figure per row: RMSE change vs default
+    std::vector<Box> markers;         // every marker drawn, for the labels to keep clear of
+    std::vector<Box> labels;          // one per row: the box its number is written in
+};
+// The whole chart, computed before anything is drawn so that tests can check it: the error panel
+// (time against RMSE vs the reference), the change panel (time against each configuration's change
+// against the default configuration's image) and the key, number -> configuration.
+struct PlotLayout {
+    int width = 0, height = 0;
+    Panel error, change;
+    std::vector<bool> on_front;  // per row: on the error panel's Pareto front
+    std::vector<Box> key;        // per row: its key entry, "n  name"
+};
+PlotLayout plot_layout(const Study& s);
+// Both panels, time on a shared log x axis; every point numbered (a leader line when the number had
+// to move away), the numbers listed in the key; the Pareto front (nothing both faster and more
+// accurate) joined and marked red. Throws ImageError without its font (fonts-dejavu-core).
 RenderTarget plot(const Study& s, const std::string& title);
 
 // Gouraud's model error as the mesh gets finer: a uv sphere of (u, v) segments replaces every

@@ -54,8 +54,8 @@ struct Program {
     const void* type = nullptr;  // identifies the C++ type it was made from
 
     // One draw on its own, rasterized at once.
-    PipelineStats draw(const ObjectState& object, const Mesh& mesh, const DrawState& state, RenderTarget& target,
-                       ThreadPool& pool, const GlobalSources& sources = {}) const {
+    PipelineStats draw(const ObjectState& object, const Mesh& mesh, const DrawState& state,
+                       RenderTarget& target, ThreadPool& pool, const GlobalSources& sources = {}) const {
         Frame frame(target, pool);
         add_to(frame, {object, sources, mesh, state});
         return frame.finish();
@@ -115,7 +115,9 @@ template <VertexProgram P>
 Program describe() {
     Program p;
     p.name = P::name;
-    p.check_globals = [](const ObjectState& s, const GlobalSources& g) { (void)make_globals<typename P::Globals>(s, g); };
+    p.check_globals = [](const ObjectState& s, const GlobalSources& g) {
+        (void)make_globals<typename P::Globals>(s, g);
+    };
     if constexpr (requires { P::summary; }) p.summary = P::summary;
     p.inputs = declared_inputs<typename P::In>();
     p.globals = describe_globals<typename P::Globals>();

@@ -16,7 +16,8 @@ std::vector<Program>& registered() {
 
 bool add(Program program) {
     std::vector<Program>& list = registered();
-    auto same = std::find_if(list.begin(), list.end(), [&](const Program& p) { return p.name == program.name; });
+    auto same =
+        std::find_if(list.begin(), list.end(), [&](const Program& p) { return p.name == program.name; });
     if (same != list.end()) {
         if (same->type != program.type)
             std::cerr << "softvs: two different programs are registered as \"" << program.name

@@ -35,6 +35,6 @@ using softvs::Shading;
 
 #define SOFTVS_DETAIL_CONCAT2(a, b) a##b
 #define SOFTVS_DETAIL_CONCAT(a, b) SOFTVS_DETAIL_CONCAT2(a, b)
-#define SOFTVS_REGISTER_PROGRAM(...)                                              \
+#define SOFTVS_REGISTER_PROGRAM(...)                                                        \
     [[maybe_unused]] static const bool SOFTVS_DETAIL_CONCAT(softvs_registered_, __LINE__) = \
         ::softvs::programs::add(::softvs::make_program<__VA_ARGS__>())

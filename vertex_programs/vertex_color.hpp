@@ -14,8 +14,10 @@ namespace softvs::programs {
 // The globals with the material colours modulated by a vertex colour.
 template <typename Globals, typename Color>
 Globals with_material_color(Globals g, const Color& color) {
-    if constexpr (requires { g.g_MatDiffuse; }) g.g_MatDiffuse = g.g_MatDiffuse * decltype(g.g_MatDiffuse)(color);
-    if constexpr (requires { g.g_MatAmbient; }) g.g_MatAmbient = g.g_MatAmbient * decltype(g.g_MatAmbient)(color);
+    if constexpr (requires { g.g_MatDiffuse; })
+        g.g_MatDiffuse = g.g_MatDiffuse * decltype(g.g_MatDiffuse)(color);
+    if constexpr (requires { g.g_MatAmbient; })
+        g.g_MatAmbient = g.g_MatAmbient * decltype(g.g_MatAmbient)(color);
     return g;
 }
 
@@ -28,7 +30,9 @@ struct WithVertexColor {
     using Globals = typename P::Globals;
     using Out = typename P::Out;
 
-    Out operator()(const In& in, const Globals& g) const { return P{}(in, with_material_color(g, in.COLOR0)); }
+    Out operator()(const In& in, const Globals& g) const {
+        return P{}(in, with_material_color(g, in.COLOR0));
+    }
 };
 
 }  // namespace softvs::programs

@@ -1,3 +1,5 @@
+// The trade-off study: configurations rendered, timed and compared, and its tables. The plot is in
+// tradeoff_plot.cpp.
 #include "tradeoff.hpp"
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "scenes/procedural.hpp"
-#include "tools/image_io.hpp"
 
 namespace softvs::tradeoff {
 namespace {
@@ -36,7 +37,7 @@ std::pair<RenderTarget, double> render_timed(const scenes::Scene& scene, scenes:
     opt.quality = c.quality;
     opt.format = c.color;
     opt.frames = 1 + std::max(1, runs);
-    scenes::RenderResult r = scenes::render(scene, opt);
+    scenes::RenderResult r = scenes::render_scene(scene, opt);
     const double ms = median(std::vector<double>(r.frame_ms.begin() + 1, r.frame_ms.end()));
     if (r.target.format() == ColorFormat::rgba32f) return {std::move(r.target), ms};
     RenderTarget f(r.target.width(), r.target.height(), ColorFormat::rgba32f);  // 8-bit, as float
@@ -223,89 +224,6 @@ std::string csv(const Study& s) {
       << s.model_error.rmse << ',' << psnr(s.model_error.psnr) << ',' << s.model_error.pixels_over_1_255
       << ",,\n";
     return o.str();
-}
-
-RenderTarget plot(const Study& s, const std::string& title) {
-    constexpr int W = 1100, H = 720, L = 90, R = 260, T = 70, B = 70;            // margins: labels go right
-    const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
-    OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
-    const float white[3] = {1, 1, 1}, black[3] = {0, 0, 0}, grey[3] = {0.8f, 0.8f, 0.8f},
-                red[3] = {0.85f, 0.1f, 0.1f}, blue[3] = {0.1f, 0.3f, 0.8f};
-    OIIO::ImageBufAlgo::fill(img, white);
-    // Log axes over the data's range; a zero error sits on the floor of the y axis.
-    constexpr double kFloor = 1e-6;
-    double tmin = 1e30, tmax = 0, emin = 1e30, emax = 0;
-    for (const Row& r : s.rows) {
-        tmin = std::min(tmin, r.median_ms), tmax = std::max(tmax, r.median_ms);
-        emin = std::min(emin, std::max(kFloor, r.error.rmse)),
-        emax = std::max(emax, std::max(kFloor, r.error.rmse));
-    }
-    const double lt0 = std::floor(std::log10(std::max(tmin, 1e-3))),
-                 lt1 = std::ceil(std::log10(std::max(tmax, 1e-3)) + 1e-9);
-    const double le0 = std::floor(std::log10(emin)), le1 = std::ceil(std::log10(emax) + 1e-9);
-    auto px = [&](double ms) {
-        return L + int((std::log10(std::max(ms, 1e-3)) - lt0) / std::max(lt1 - lt0, 1.0) * (W - L - R));
-    };
-    auto py = [&](double e) {
-        return H - B - int((std::log10(std::max(e, kFloor)) - le0) / std::max(le1 - le0, 1.0) * (H - T - B));
-    };
-    auto text = [&](int x, int y, const std::string& t, const float* c, int size = 14) {
-        if (!OIIO::ImageBufAlgo::render_text(img, x, y, t, size, font, OIIO::cspan<float>(c, 3)))
-            throw ImageError("the trade-off plot: cannot draw its labels with " + font + ": " +
-                             img.geterror() + " (install fonts-dejavu-core)");
-    };
-    for (double d = lt0; d <= lt1 + 1e-9; ++d) {  // decades, with grid lines
-        const int x = px(std::pow(10.0, d));
-        OIIO::ImageBufAlgo::render_line(img, x, T, x, H - B, OIIO::cspan<float>(grey, 3));
-        text(x - 14, H - B + 20, sci(std::pow(10.0, d)), black);
-    }
-    for (double d = le0; d <= le1 + 1e-9; ++d) {
-        const int y = py(std::pow(10.0, d));
-        OIIO::ImageBufAlgo::render_line(img, L, y, W - R, y, OIIO::cspan<float>(grey, 3));
-        text(10, y + 5, sci(std::pow(10.0, d)), black);
-    }
-    OIIO::ImageBufAlgo::render_box(img, L, T, W - R, H - B, OIIO::cspan<float>(black, 3));
-    text(L, 26, title, black, 18);
-    text((W - R) / 2 - 80, H - 20, "median frame time, ms (log)", black, 15);
-    text(10, T - 14, "RMSE vs reference (log)", black, 15);
-
-    // The Pareto front: points with no other point both at most as slow and at most as wrong.
-    std::vector<std::size_t> front;
-    for (std::size_t i = 0; i < s.rows.size(); ++i) {
-        bool dominated = false;
-        for (std::size_t j = 0; j < s.rows.size() && !dominated; ++j)
-            dominated =
-                j != i && s.rows[j].median_ms <= s.rows[i].median_ms &&
-                s.rows[j].error.rmse <= s.rows[i].error.rmse &&
-                (s.rows[j].median_ms < s.rows[i].median_ms || s.rows[j].error.rmse < s.rows[i].error.rmse);
-        if (!dominated) front.push_back(i);
-    }
-    std::sort(front.begin(), front.end(),
-              [&](std::size_t a, std::size_t b) { return s.rows[a].median_ms < s.rows[b].median_ms; });
-    for (std::size_t k = 1; k < front.size(); ++k)
-        OIIO::ImageBufAlgo::render_line(img, px(s.rows[front[k - 1]].median_ms),
-                                        py(s.rows[front[k - 1]].error.rmse), px(s.rows[front[k]].median_ms),
-                                        py(s.rows[front[k]].error.rmse), OIIO::cspan<float>(red, 3));
-    for (std::size_t i = 0; i < s.rows.size(); ++i) {
-        const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
-        const int x = px(s.rows[i].median_ms), y = py(s.rows[i].error.rmse);
-        OIIO::ImageBufAlgo::render_box(img, x - 4, y - 4, x + 4, y + 4,
-                                       OIIO::cspan<float>(on_front ? red : blue, 3), true);
-        text(x + 8, y + 5, std::to_string(i + 1), on_front ? red : blue, 13);
-        text(W - R + 12, T + 18 + int(i) * 20, std::to_string(i + 1) + "  " + s.rows[i].config.name,
-             on_front ? red : blue, 13);
-    }
-    text(W - R + 12, T + 30 + int(s.rows.size()) * 20, "red: Pareto front", red, 13);
-    RenderTarget out(W, H, ColorFormat::rgba8);
-    std::vector<float> rgb(std::size_t(W) * H * 3);
-    img.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            std::uint8_t* p = out.color_u8_row(y) + 4 * x;
-            for (int c = 0; c < 3; ++c) p[c] = to_unorm8(rgb[(std::size_t(y) * W + x) * 3 + c]);
-            p[3] = 255;
-        }
-    return out;
 }
 
 std::vector<TessellationRow> tessellation_sweep(const scenes::Scene& scene, const scenes::RenderOptions& base,
