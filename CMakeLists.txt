@@ -111,7 +111,12 @@ add_library(softvs_library library/softvs.cpp)
 target_include_directories(softvs_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(softvs_library PUBLIC softvs_scenes)
 
-add_library(softvs_cli tools/command_line.cpp)
+# The testing kit (include/softvs/testing.hpp): GoogleTest assertions for images.
+find_package(GTest REQUIRED)
+add_library(softvs_testing library/testing.cpp)
+target_link_libraries(softvs_testing PUBLIC softvs_library GTest::gtest)
+
+add_library(softvs_cli tools/command_line.cpp tools/cli_main.cpp)
 target_link_libraries(softvs_cli PUBLIC softvs_scenes CLI11::CLI11)
 target_compile_definitions(softvs_cli PRIVATE SOFTVS_VERSION="${PROJECT_VERSION}")
 

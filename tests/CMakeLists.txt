@@ -29,6 +29,8 @@ softvs_test(knobs_test)
 softvs_test(reliability_test)
 softvs_test(library_test)
 target_link_libraries(library_test PRIVATE softvs_library)
+softvs_test(testing_test)
+target_link_libraries(testing_test PRIVATE softvs_testing)
 # The numerical extremes: ctest -L extremes runs them all.
 softvs_test(extremes_test LABEL extremes)
 add_dependencies(cli_test softvs)

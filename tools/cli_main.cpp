@@ -1,0 +1,339 @@
+// cli_main.cpp — the command line: its subcommands and its exit codes.
+//
+//   softvs render SCENE.json|MODEL.gltf|MODEL.glb -o OUT.png|.exr|.tif|.jpg [options]
+//   softvs info SCENE [options]          what will be drawn, and how
+//   softvs programs                      each program with its In, Globals and Out
+//
+// Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors and notes go to stderr,
+// results (statistics, listings) to stdout. An existing output file is replaced only by a complete
+// image.
+#include <unistd.h>
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "scenes/render.hpp"
+#include "tools/cli_main.hpp"
+#include "tools/command_line.hpp"
+#include "tools/image_io.hpp"
+#include "tools/tradeoff.hpp"
+#include "vertex_programs/registry.hpp"
+
+namespace {
+
+using namespace softvs;
+
+constexpr int kExitRenderFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// Loads the scene; prints the notes unless quiet.
+scenes::Scene load(const cli::Command& c) {
+    scenes::Scene scene = scenes::load_scene(c.scene.scene, c.scene.gltf_scene, c.limits);
+    if (!c.scene.quiet)
+        for (const std::string& note : scene.notes) std::cerr << "softvs: note: " << note << "\n";
+    return scene;
+}
+
+std::string format_matrix_rows(const hlsl::double4x4& m, const std::string& indent) {
+    std::ostringstream s;
+    s << std::setprecision(6);
+    for (int r = 0; r < 4; ++r) {  // HLSL rows = glm columns
+        s << indent << "[";
+        for (int c = 0; c < 4; ++c) s << (c ? ", " : "") << std::setw(10) << m[r][c];
+        s << "]\n";
+    }
+    return s.str();
+}
+
+int run_render(const cli::Command& c) {
+    const cli::SceneArgs& sa = c.scene;
+    const cli::RenderArgs& a = c.render;
+    scenes::RenderOptions opt = c.options;
+    opt.max_memory = c.limits.max_memory;
+    const scenes::Scene scene = load(c);
+    // Every output is checked against the inputs and the others before the render starts.
+    OutputSet outputs(scene.inputs);
+    const std::size_t colour = outputs.add(a.output, "-o");
+    const std::size_t depth = a.depth_out.empty() ? 0 : outputs.add(a.depth_out, "--depth-out");
+    const int width = opt.width > 0 ? opt.width : scene.width,
+              height = opt.height > 0 ? opt.height : scene.height;
+    if (sa.verbose) {
+        const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
+        std::cerr << "softvs: " << scene.objects.size() << " objects, " << width << "x" << height
+                  << ", camera \"" << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", "
+                  << cam.eye.z << ")\n";
+    }
+    const scenes::RenderResult r = scenes::render_scene(scene, opt);
+    outputs.write(colour, encode_color(a.output, r.target));
+    if (!a.depth_out.empty()) outputs.write(depth, encode_depth(a.depth_out, r.target));
+    outputs.commit();  // both appear together, or neither
+    if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
+    if (a.stats) {
+        std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
+                  << r.stats;
+        if (r.frame_ms.size() == 1) {
+            std::cout << "render ms           " << r.frame_ms[0] << "\n";
+        } else {  // the first frame is a warm-up (first touch of the buffers); the rest are timed
+            std::vector<double> ms(r.frame_ms.begin() + 1, r.frame_ms.end());
+            std::sort(ms.begin(), ms.end());
+            const std::size_t n = ms.size();
+            const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+            std::cout << "first frame ms      " << r.frame_ms[0] << "\n"
+                      << "frame ms median     " << median << " (min " << ms.front() << ", max " << ms.back()
+                      << ", " << n << " frames)\n";
+        }
+    }
+    return 0;
+}
+
+// What will be drawn: cameras, light, and per object its mesh, program, globals, world matrix,
+// mirror flag, cull mode and bounds. Nothing is rasterized.
+int run_info(const cli::Command& c) {
+    const scenes::RenderOptions& opt = c.options;
+    const scenes::Scene scene = load(c);
+    const int width = opt.width > 0 ? opt.width : scene.width,
+              height = opt.height > 0 ? opt.height : scene.height;
+    const scenes::Camera cam = scenes::choose_camera(scene, opt.camera, double(width) / height);
+    std::ostream& o = std::cout;
+    o << "scene      " << scene.source << "\n"
+      << "image      " << width << "x" << height << "\n"
+      << "cameras    " << scene.cameras.size()
+      << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "") << "\n";
+    for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
+        const scenes::Camera& listed = scene.cameras[i];
+        o << "  [" << i << "] \"" << listed.name << "\" "
+          << (listed.orthographic ? "orthographic" : "perspective") << ", eye (" << listed.eye.x << ", "
+          << listed.eye.y << ", " << listed.eye.z << ")\n";
+    }
+    o << "using      \"" << cam.name << "\" (" << (cam.right_handed ? "right" : "left") << "-handed, "
+      << (cam.orthographic ? "orthographic"
+                           : "fov " + std::to_string(cam.fov_y * 180 / 3.141592653589793) + " deg")
+      << ", near " << cam.z_near << ", far " << cam.z_far << ")\n"
+      << "light      travels (" << scene.light.direction.x << ", " << scene.light.direction.y << ", "
+      << scene.light.direction.z << "), diffuse (" << scene.light.diffuse.r << ", " << scene.light.diffuse.g
+      << ", " << scene.light.diffuse.b << "), ambient (" << scene.light.ambient.r << ", "
+      << scene.light.ambient.g << ", " << scene.light.ambient.b << ")\n";
+    std::size_t triangles = 0;
+    int warnings = 0;
+    const scenes::Bounds all = scenes::world_bounds(scene);
+    o << "bounds     (" << all.min.x << ", " << all.min.y << ", " << all.min.z << ") .. (" << all.max.x
+      << ", " << all.max.y << ", " << all.max.z << ")\n"
+      << "objects    " << scene.objects.size() << "\n";
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const scenes::Object& ob = scene.objects[i];
+        const std::string& pname = opt.program.empty() ? ob.program : opt.program;
+        const Program* p = programs::find(pname);
+        const double det = glm::determinant(hlsl::double3x3(ob.world));
+        scenes::Bounds b;
+        for (const hlsl::float3& v : ob.mesh->positions)
+            b.add(hlsl::double3(ob.world * hlsl::double4(hlsl::double3(v), 1.0)));
+        const CullMode cull = scenes::cull_mode(scene, cam, ob);
+        triangles += ob.mesh->triangle_count();
+        std::string globals;
+        for (const std::string& g : p->globals) globals += (globals.empty() ? "" : ", ") + g;
+        o << "  [" << i << "] " << ob.name << "\n"
+          << "      mesh      " << ob.mesh->triangle_count() << " triangles, " << ob.mesh->vertex_count()
+          << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals")
+          << (ob.mesh->colors.empty() ? "" : ", colours") << "\n"
+          << "      program   " << pname << (ob.mesh->colors.empty() ? "" : " (material colour times COLOR0)")
+          << "\n"
+          << "      globals   " << globals << "\n"
+          << "      world     (HLSL rows; det " << det << (det < 0 ? ", mirrors: cull winding flipped" : "")
+          << ")\n"
+          << format_matrix_rows(ob.world, "                ") << "      cull      "
+          << (cull == CullMode::none        ? "none"
+              : cull == CullMode::clockwise ? "clockwise"
+                                            : "counter-clockwise")
+          << (ob.double_sided ? " (double-sided)" : "") << "\n"
+          << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x
+          << ", " << b.max.y << ", " << b.max.z << ")\n";
+        // How far from singular, independent of a uniform scale: |det| against the cube of the longest
+        // axis (1 for a rotation times a uniform scale, 1e-30 for a 1 : 1e-30 squash, 0 when flat).
+        // (Computed on the matrix divided by its longest axis, so that nothing overflows. The axes
+        // are the images of the unit vectors: HLSL rows, glm columns.)
+        const hlsl::double3x3 a(ob.world);
+        const double longest = std::max({glm::length(a[0]), glm::length(a[1]), glm::length(a[2])});
+        const double flatness = longest > 0 ? std::fabs(glm::determinant(a / longest)) : 0.0;
+        if (!(flatness > 0) || !std::isfinite(flatness)) {
+            ++warnings;
+            std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
+                      << ": the world matrix is singular (det " << det
+                      << "): g_WIT falls back to the cofactor matrix, the flattened surface's normal\n";
+        } else if (flatness < 1e-12) {
+            ++warnings;
+            std::cerr << "softvs: warning: objects[" << i << "] " << ob.name
+                      << ": the world matrix is nearly singular (det " << det << ", " << flatness
+                      << " of its longest axis cubed): the surface is lit as the flattened one "
+                         "(g_WIT is computed in double and scaled into float's range)\n";
+        }
+    }
+    o << "triangles  " << triangles << "\n";
+    return 0;
+}
+
+// The directories of `dir` that do not exist yet, outermost first (`mkdir -p` would create them).
+std::vector<std::filesystem::path> missing_directories(const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> missing;
+    for (std::filesystem::path p = dir; !p.empty(); p = p.parent_path()) {
+        std::error_code ec;
+        const auto status = std::filesystem::status(p, ec);
+        if (std::filesystem::exists(status)) {
+            if (!std::filesystem::is_directory(status))
+                throw CLI::ValidationError("--out", "\"" + p.string() + "\" exists and is not a directory");
+            break;
+        }
+        missing.insert(missing.begin(), p);
+        if (p == p.parent_path()) break;
+    }
+    return missing;
+}
+
+int run_tradeoff(const cli::Command& c) {
+    const cli::SceneArgs& sa = c.scene;
+    const cli::TradeoffArgs& a = c.tradeoff;
+    scenes::RenderOptions opt = c.options;
+    opt.max_memory = c.limits.max_memory;
+    const std::vector<tradeoff::Config> configs = [&] {
+        try {
+            return a.knobs.empty() ? tradeoff::standard_configs() : tradeoff::select(a.knobs);
+        } catch (const std::invalid_argument& e) {
+            throw CLI::ValidationError("--knobs", e.what());
+        }
+    }();
+    // The directory is created (like `mkdir -p`) only when the results are ready, and removed again
+    // if writing them fails: a failed run leaves nothing behind.
+    const std::vector<std::filesystem::path> to_create =
+        a.out.empty() ? std::vector<std::filesystem::path>{} : missing_directories(a.out);
+    const scenes::Scene scene = load(c);
+    // The outputs are checked before the study when their directory exists (when it does not,
+    // nothing in it can be an input or another output).
+    std::optional<OutputSet> outputs;
+    std::vector<std::pair<std::size_t, std::string>> files;  // output index, file name
+    auto declare = [&] {
+        outputs.emplace(scene.inputs);
+        for (const char* name : {"tradeoff.csv", "tradeoff.md", "tessellation.md", "tradeoff.png"})
+            if (std::string(name) != "tessellation.md" || !a.segments.empty())
+                files.emplace_back(outputs->add(std::filesystem::path(a.out) / name, "--out"), name);
+    };
+    if (!a.out.empty() && to_create.empty()) declare();
+    const bool tty = isatty(2) && !sa.quiet;
+    auto progress = [&](std::size_t i, std::size_t n) {
+        if (!tty) return;
+        const int width = 30, done = int(width * i / n);
+        std::cerr << "\r[" << std::string(std::size_t(done), '#')
+                  << std::string(std::size_t(width - done), ' ') << "] " << i << "/" << n << std::flush;
+    };
+    const tradeoff::Study study = tradeoff::run(scene, opt, configs, a.runs, progress);
+    if (tty) std::cerr << "\r" << std::string(50, ' ') << "\r";
+    std::cout << tradeoff::markdown(study);
+    std::vector<tradeoff::TessellationRow> sweep;
+    if (!a.segments.empty()) {
+        sweep = tradeoff::tessellation_sweep(scene, opt, a.segments, a.runs);
+        std::cout << "\nGouraud's model error against tessellation (every object a uv sphere of these "
+                     "segments):\n\n"
+                  << tradeoff::markdown(sweep);
+    }
+    if (a.out.empty()) return 0;
+    try {
+        for (const auto& d : to_create)
+            if (!std::filesystem::create_directory(d) && !std::filesystem::is_directory(d))
+                throw WriteError(d.string() + ": cannot create the directory");
+        if (!outputs) declare();
+        // All files appear together, or none: no mix of new tables and an old plot.
+        const std::string title = "softvs: " + std::filesystem::path(scene.source).filename().string();
+        for (const auto& [index, name] : files) {
+            if (name == "tradeoff.png")
+                outputs->write(index, encode_color(outputs->path(index), tradeoff::plot(study, title)));
+            else
+                outputs->write(index, name == "tradeoff.csv"  ? tradeoff::csv(study)
+                                      : name == "tradeoff.md" ? tradeoff::markdown(study)
+                                                              : tradeoff::markdown(sweep));
+        }
+        outputs->commit();
+    } catch (...) {
+        outputs.reset();  // its temporaries first, then the directories (removed only if empty)
+        std::error_code ignore;
+        for (auto d = to_create.rbegin(); d != to_create.rend(); ++d) std::filesystem::remove(*d, ignore);
+        throw;
+    }
+    if (sa.verbose)
+        std::cerr << "softvs: wrote tradeoff.csv, tradeoff.md, tradeoff.png into " << a.out << "\n";
+    return 0;
+}
+
+int run_programs() {
+    for (const Program& p : programs::all()) {
+        auto join = [](const std::vector<std::string>& v) {
+            std::string s;
+            for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+            return s;
+        };
+        std::cout << p.name << " — " << p.summary << "\n"
+                  << "  In:      " << join(p.inputs) << "\n"
+                  << "  Globals: " << join(p.globals) << "\n"
+                  << "  Out:     " << join(p.outputs) << "\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+namespace softvs::cli {
+
+int main(int argc, char** argv) {
+    cli::CommandLine command_line;
+    cli::Command c;
+    try {
+        c = command_line.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = command_line.exit(e);  // prints help/version (code 0) or the error
+        return code == 0 ? 0 : kExitBadInput;
+    }
+    try {
+        switch (c.subcommand) {
+            case cli::Subcommand::render:
+                return run_render(c);
+            case cli::Subcommand::info:
+                return run_info(c);
+            case cli::Subcommand::tradeoff:
+                return run_tradeoff(c);
+            case cli::Subcommand::programs:
+                return run_programs();
+        }
+        return kExitRenderFailed;
+    } catch (const CLI::ValidationError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const scenes::SceneError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const OutputError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const ImageError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitRenderFailed;
+    } catch (const WriteError& e) {
+        std::cerr << "softvs: " << e.what() << "\n";
+        return kExitRenderFailed;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "softvs: rendering failed: out of memory (the estimate was within --max-memory; "
+                     "the machine has less free)\n";
+        return kExitRenderFailed;
+    } catch (const std::exception& e) {
+        std::cerr << "softvs: rendering failed: " << e.what() << "\n";
+        return kExitRenderFailed;
+    }
+}
+
+}  // namespace softvs::cli
