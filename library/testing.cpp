@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <png.h>
+
 #include "tools/image_io.hpp"
 
 namespace softvs::testing {
@@ -45,6 +47,40 @@ std::vector<hlsl::float4> read_rgba(const std::filesystem::path& file, int& widt
         px[i] = c;
     }
     return px;
+}
+
+// A PNG golden as 8-bit RGBA, decoded by libpng's simplified API: a general image library's open
+// costs several times a small render, and a suite of lighting tests opens one golden per test.
+bool read_png_rgba8(const std::filesystem::path& file, int& width, int& height,
+                    std::vector<std::uint8_t>& px) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&image, file.c_str())) return false;
+    image.format = PNG_FORMAT_RGBA;
+    px.resize(PNG_IMAGE_SIZE(image));
+    if (!png_image_finish_read(&image, nullptr, px.data(), 0, nullptr)) {
+        png_image_free(&image);
+        return false;
+    }
+    width = int(image.width), height = int(image.height);
+    return true;
+}
+
+// The golden's pixels as float RGBA, from its RGBA8 bytes when it is an 8-bit PNG already read.
+std::vector<hlsl::float4> golden_pixels(const std::filesystem::path& file,
+                                        const std::vector<std::uint8_t>& bytes, int& width, int& height) {
+    if (bytes.empty()) return read_rgba(file, width, height);
+    std::vector<hlsl::float4> px(bytes.size() / 4);
+    for (std::size_t i = 0; i < px.size(); ++i)
+        px[i] = hlsl::float4(bytes[4 * i], bytes[4 * i + 1], bytes[4 * i + 2], bytes[4 * i + 3]) / 255.0f;
+    return px;
+}
+
+bool is_png(const std::filesystem::path& file) {
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".png";
 }
 
 // |actual - expected| per channel, scaled so that the largest difference is white; alpha 1.
@@ -90,12 +126,16 @@ ImageComparison compare_with_golden(const Image& image, const std::filesystem::p
         return c;
     }
     int w = 0, h = 0;
-    std::vector<hlsl::float4> expected = read_rgba(golden, w, h);
-    // An 8-bit image is compared in its own steps (a PNG's v/255 as OpenImageIO reads it need not be
-    // the float the image's byte v gives).
-    if (image.format() == ColorFormat::rgba8)
-        for (hlsl::float4& e : expected)
-            for (int k = 0; k < 4; ++k) e[k] = float(to_unorm8(e[k])) / 255.0f;
+    std::vector<std::uint8_t> golden_bytes;
+    if (is_png(golden) && !read_png_rgba8(golden, w, h, golden_bytes)) golden_bytes.clear();
+    // The common case of a passing suite: the same bytes.
+    if (image.format() == ColorFormat::rgba8 && w == image.width() && h == image.height() &&
+        std::equal(golden_bytes.begin(), golden_bytes.end(), image.rgba8_pixels().begin(),
+                   image.rgba8_pixels().end())) {
+        c.passed = true;
+        return c;
+    }
+    std::vector<hlsl::float4> expected = golden_pixels(golden, golden_bytes, w, h);
     if (w != image.width() || h != image.height()) {
         write_actual();
         c.message = "the image is " + std::to_string(image.width()) + "x" + std::to_string(image.height()) +
@@ -103,6 +143,11 @@ ImageComparison compare_with_golden(const Image& image, const std::filesystem::p
                     "; the actual image is " + c.actual.string();
         return c;
     }
+    // An 8-bit image is compared in its own steps (a PNG's v/255 as OpenImageIO reads it need not be
+    // the float the image's byte v gives).
+    if (image.format() == ColorFormat::rgba8)
+        for (hlsl::float4& e : expected)
+            for (int k = 0; k < 4; ++k) e[k] = float(to_unorm8(e[k])) / 255.0f;
     double sum_sq = 0;
     std::vector<PixelDifference> all;
     for (int y = 0; y < h; ++y)

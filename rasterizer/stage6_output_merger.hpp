@@ -5,10 +5,11 @@
 //   - DefaultPixels<F>: the state scenes draw with (LESS, depth write, replace, perspective-correct,
 //     8 subpixel bits), every field a constant, so the per-pixel and per-row code has no branch on
 //     state and the grid's shifts are constants;
-//   - AnyPixels: every field a runtime value (depth tests, additive blend, affine interpolation),
-//     tested per fragment; the branches are always predicted, but they and the lost constant folding
-//     cost about a tenth of a fragment's time (bench_stages BM_Frame_AnyPixelState), which is why the
-//     default keeps its own instantiation.
+//   - AnyPixels: every field a runtime value (depth tests, additive blend, affine interpolation, the
+//     grid), tested per fragment and per row; the branches are always predicted, but they and the
+//     lost constant folding cost 22 % more instructions on the lpbench frame (callgrind, one frame of
+//     bench_stages BM_Frame_AnyPixelState against BM_Frame_Specialised), which is why the default
+//     keeps its own instantiation.
 // Frame::draw picks DefaultPixels for the default state and AnyPixels for everything else.
 #pragma once
 

@@ -6,11 +6,10 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "supersampling.hpp"
 #include "vertex_programs/registry.hpp"
 
 namespace softvs::scenes {
-
-enum class SamplePattern { ordered, rotated };
 
 // The speed/accuracy knobs, chosen per render. The defaults are the lesson's pipeline.
 struct Quality {
@@ -23,9 +22,6 @@ struct Quality {
     bool reversed_z = false;  // depth 1 at near, 0 at far, test GREATER, cleared to 0
     bool operator==(const Quality&) const = default;
 };
-
-// The sample positions of a pattern, in pixels relative to the pixel centre.
-std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern);
 
 struct RenderOptions {
     int width = 0, height = 0;  // 0: the scene's own size

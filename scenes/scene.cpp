@@ -391,6 +391,25 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     return s;
 }
 
+namespace {
+// A glTF model as a scene of its own: its objects and cameras, its first directional light (or a
+// default one), and the automatic camera unless --camera picks one of its cameras.
+Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options) {
+    GltfContent content = load_gltf(file, options);
+    Scene s;
+    s.source = file.string();
+    s.background = {0.08, 0.08, 0.1, 1};
+    s.objects = std::move(content.objects);
+    s.cameras = std::move(content.cameras);
+    s.auto_camera_by_default = true;
+    s.light = content.light ? *content.light : default_light();
+    s.notes = std::move(content.notes);
+    s.inputs = std::move(content.inputs);
+    if (s.objects.empty()) s.notes.push_back(file.string() + ": nothing to draw (no triangle primitives)");
+    return s;
+}
+}  // namespace
+
 Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits& limits) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -413,21 +432,6 @@ Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits
         file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
     Scene s = parse_scene(in.bytes, file.string(), dir, limits);
     s.inputs.insert(s.inputs.begin(), in.id);
-    return s;
-}
-
-Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options) {
-    GltfContent content = load_gltf(file, options);
-    Scene s;
-    s.source = file.string();
-    s.background = {0.08, 0.08, 0.1, 1};
-    s.objects = std::move(content.objects);
-    s.cameras = std::move(content.cameras);
-    s.auto_camera_by_default = true;
-    s.light = content.light ? *content.light : default_light();
-    s.notes = std::move(content.notes);
-    s.inputs = std::move(content.inputs);
-    if (s.objects.empty()) s.notes.push_back(file.string() + ": nothing to draw (no triangle primitives)");
     return s;
 }
 

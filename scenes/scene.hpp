@@ -63,11 +63,6 @@ Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1, const L
 Scene parse_scene(const std::string& json_text, const std::string& source_name,
                   const std::filesystem::path& base_dir = ".", const Limits& limits = {});
 
-struct GltfOptions;
-// A glTF model as a scene of its own: its objects and cameras, its first directional light (or a
-// default one), and the automatic camera unless --camera picks one of its cameras.
-Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& options);
-
 // The camera a render uses: `choice` is a camera name or index ("" = the scene's default).
 // Throws SceneError naming the cameras there are when `choice` matches none.
 Camera choose_camera(const Scene& scene, const std::string& choice, double aspect);

@@ -47,3 +47,11 @@ add_test(NAME DeterminismUnderStress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stress_
 set_tests_properties(DeterminismUnderStress PROPERTIES LABELS "stress" RUN_SERIAL TRUE TIMEOUT 900)
 softvs_test(bad_input_test)
 add_dependencies(bad_input_test softvs)
+
+# softvs as an installed package: installs this build into a fresh prefix and builds and runs
+# examples/lighting-tests against it alone (ctest -L package). It installs what the full build made,
+# so it runs after `cmake --build` (as .ci/run does), alone: the example's build takes both cores.
+add_test(NAME InstalledPackageExample
+         COMMAND ${PROJECT_SOURCE_DIR}/tools/test-installed-example.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/installed-example)
+set_tests_properties(InstalledPackageExample PROPERTIES LABELS "package" TIMEOUT 600 RUN_SERIAL TRUE)

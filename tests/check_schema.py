@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks scenes/scene.schema.json against the scenes softvs ships and the bad-input corpus:
-every shipped scene must validate; each bad file listed in SCHEMA_CATCHES must not; the schema's
-program names must be exactly `softvs programs`. (Semantic errors such as near >= far are softvs's
+every shipped scene must validate; each bad file listed in SCHEMA_CATCHES must not; every program a
+shipped scene names must be one that `softvs programs` lists (the schema takes any name: programs are
+registered, by softvs and by its users, not listed in it). (Semantic errors such as near >= far are softvs's
 own checks, which the schema cannot express; cli_test covers those.)
 
 usage: check_schema.py SOURCE_DIR SOFTVS_BINARY"""
@@ -14,7 +15,7 @@ import sys
 import jsonschema
 
 SCHEMA_CATCHES = [
-    "unknown_key.json", "wrong_type.json", "unknown_program.json", "zero_size.json", "no_objects.json",
+    "unknown_key.json", "wrong_type.json", "zero_size.json", "no_objects.json",
     "bad_segments.json", "unknown_mesh.json", "matrix_and_scale.json", "negative_colour.json",
     "scene_mesh_and_gltf.json", "scene_camera_and_cameras.json",
 ]
@@ -45,10 +46,17 @@ for name in SCHEMA_CATCHES:
 
 listed = [line.split(" ")[0] for line in subprocess.run([binary, "programs"], capture_output=True, text=True,
                                                         check=True).stdout.splitlines() if not line.startswith(" ")]
-in_schema = schema["$defs"]["object"]["properties"]["program"]["enum"]
-if sorted(listed) != sorted(in_schema):
+for path in sorted(glob.glob(os.path.join(src, "scenes", "*.json"))):
+    if path.endswith("scene.schema.json"):
+        continue
+    for obj in json.load(open(path)).get("objects", []):
+        if obj.get("program", "lambert_wit") not in listed:
+            failures += 1
+            print(f"FAIL {path}: program {obj['program']} is not one of {listed}")
+unknown = json.load(open(os.path.join(src, "tests", "bad_input", "unknown_program.json")))
+if all(obj.get("program") in listed for obj in unknown["objects"]):
     failures += 1
-    print(f"FAIL the schema names programs {in_schema}, softvs has {listed}")
+    print("FAIL unknown_program.json names a program softvs has")
 else:
     passed += 1
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "scenes/knobs.hpp"
 #include "test_util.hpp"
 #include "tools/image_io.hpp"
 
@@ -62,6 +63,17 @@ TEST(Cli, ProgramsListsEachProgramWithItsSignature) {
     EXPECT_NE(ae.find("float4x4 g_WVP"), std::string::npos) << ae;
     EXPECT_EQ(ae.find("g_WIT"), std::string::npos) << ae;
     EXPECT_EQ(ae.find("NORMAL"), std::string::npos) << ae;
+}
+
+// The command line's knob options are the knob table's rows, and `info` prints their values.
+TEST(Cli, EveryKnobOfTheTableIsAnOptionAndInfoShowsThem) {
+    const CliRun help = softvs("render --help");
+    for (const scenes::Knob& k : scenes::knob_table())
+        EXPECT_NE(help.out.find("--" + std::string(k.name) + " "), std::string::npos) << k.name;
+    const CliRun info = softvs("info " + scene("lpbench_sphere.json") + " --samples 4 --edges float");
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("edges=float interpolation=perspective samples=4"), std::string::npos)
+        << info.out;
 }
 
 TEST(Cli, RenderWritesPngWithStatsAndDepth) {
@@ -251,13 +263,12 @@ TEST(Cli, TradeoffWritesTableCsvAndPlot) {
     EXPECT_EQ(rows, 4);  // three configurations and the model error
     const ImageFile plot = read_image(dir / "tradeoff.png");
     EXPECT_GT(plot.width, 400);
-    // A scene with vertex colours is refused before any work (the reference is not compiled for it).
+    // A scene with vertex colours is studied too (every knob, per pixel and in double included).
     const CliRun colours =
         softvs("tradeoff " + (source_dir() / "tests/gltf_cases/interleaved_u8_colours.gltf").string() +
-               " --runs 1 --out " + (dir / "colours").string());
-    EXPECT_EQ(colours.exit_code, 2);
-    EXPECT_NE(colours.err.find("has vertex colours (COLOR_0)"), std::string::npos) << colours.err;
-    EXPECT_FALSE(fs::exists(dir / "colours" / "tradeoff.csv"));
+               " --runs 1 --size 48x32 --knobs default,double,per-pixel --out " + (dir / "colours").string());
+    EXPECT_EQ(colours.exit_code, 0) << colours.err;
+    EXPECT_TRUE(fs::exists(dir / "colours" / "tradeoff.csv"));
     // Unknown configuration names are refused, with the known ones listed.
     const CliRun bad = softvs("tradeoff " + scene("lpbench_sphere.json") + " --knobs default,bilinear");
     EXPECT_EQ(bad.exit_code, 2);

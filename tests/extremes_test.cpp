@@ -142,7 +142,7 @@ scenes::Scene squashed(double r) {
 class NonUniformScale : public ::testing::TestWithParam<double> {};
 TEST_P(NonUniformScale, FloatMatchesDoubleArithmetic) {
     scenes::Quality dbl;
-    dbl.arithmetic = programs::Arithmetic::float64;
+    dbl.arithmetic = Arithmetic::float64;
     const scenes::Scene s = squashed(GetParam());
     const RenderTarget f = render_with(s), d = render_with(s, dbl);
     EXPECT_EQ(non_finite_pixels(f), 0);

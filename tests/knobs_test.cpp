@@ -6,6 +6,7 @@
 #include <set>
 
 #include "scene_util.hpp"
+#include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
 #include "tools/tradeoff.hpp"
 
@@ -237,7 +238,6 @@ TEST(Knobs, VertexStageKnobsChangeTheImageByTheirPrecision) {
         edit(q);
         return diff(render_with(scene, q), base);
     };
-    using programs::Arithmetic;
     const Diff dbl = with([](scenes::Quality& q) { q.arithmetic = Arithmetic::float64; });
     const Diff fast = with([](scenes::Quality& q) { q.arithmetic = Arithmetic::fast_rsqrt; });
     const Diff wit_f =
@@ -330,7 +330,7 @@ TEST(Reference, MatchesAnalyticSphereAndFlatPlane) {
                      "material": { "ambient": [0.8, 0.5, 0.3], "diffuse": [0.8, 0.5, 0.3],
                                    "emissive": [0.05, 0.05, 0.05] } } ] })";
     const scenes::Scene scene = scenes::parse_scene(json, "sphere.json");
-    const tradeoff::Config ref = tradeoff::reference(programs::Shading::per_pixel, 96, 96);
+    const tradeoff::Config ref = tradeoff::reference(Shading::per_pixel, 96, 96);
     const RenderTarget img = render_with(scene, ref.quality);
     const auto offsets = scenes::sample_offsets(ref.quality.samples, ref.quality.pattern);
     const double tan_half = std::tan(15.0 * std::numbers::pi / 180);
@@ -465,6 +465,30 @@ TEST(TradeoffPlot, LabelsOnOnePointAllFindAPlace) {
     for (const tradeoff::Box& b : boxes) EXPECT_FALSE(tradeoff::overlap(b, marker[0]));
     EXPECT_GE(boxes[0].x0, 105) << "the first label sits right of its point, beside it";
     EXPECT_LE(boxes[0].x0, 108) << "the first label sits right of its point, beside it";
+}
+
+}  // namespace
+}  // namespace softvs::test
+
+namespace softvs::test {
+namespace {
+
+// The knob table is the one list of names: each value sets what it says and reads back as itself,
+// the first value of each knob is the default Quality's, and the command line offers each knob.
+TEST(KnobTable, EveryValueRoundTripsAndTheFirstIsTheDefault) {
+    for (const scenes::Knob& k : scenes::knob_table()) {
+        EXPECT_EQ(k.get(scenes::Quality{}), k.values.front()) << k.name;
+        for (const std::string& v : k.values) {
+            scenes::Quality q;
+            k.set(q, v);
+            EXPECT_EQ(k.get(q), v) << k.name;
+            EXPECT_EQ(q == scenes::Quality{}, v == k.values.front()) << k.name << "=" << v;
+        }
+    }
+    EXPECT_EQ(scenes::describe_knobs(scenes::Quality{}), "the defaults");
+    scenes::Quality q;
+    q.samples = 4, q.reversed_z = true;
+    EXPECT_EQ(scenes::describe_knobs(q), "samples=4 depth=reversed");
 }
 
 }  // namespace

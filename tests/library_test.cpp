@@ -10,44 +10,13 @@
 
 #include "test_util.hpp"
 #include "tools/image_io.hpp"
+#include "user_programs.hpp"
 
 namespace softvs::test {
 namespace {
 
 using namespace softvs::hlsl;
 
-// A program softvs does not ship: Blinn-Phong with a point light, per vertex. g_LightPos,
-// g_SpecularColor and g_SpecularPower are user globals; the rest softvs computes.
-struct BlinnPhong {
-    static constexpr const char* name = "blinn_phong";
-    static constexpr const char* summary = "Blinn-Phong, point light, per vertex";
-    struct In {
-        float4 POSITION;
-        float3 NORMAL;
-    };
-    struct Globals {
-        float4x4 g_WVP, g_World, g_WIT;
-        float3 g_EyePos, g_LightPos;
-        float4 g_LightDiffuse, g_MatDiffuse, g_SpecularColor;
-        float g_SpecularPower;
-    };
-    struct Out {
-        float4 SV_Position;
-        float4 COLOR0;
-    };
-    Out operator()(const In& in, const Globals& g) const {
-        Out out;
-        out.SV_Position = mul(in.POSITION, g.g_WVP);
-        const float3 P = float3(mul(in.POSITION, g.g_World));
-        const float3 N = normalize(mul(in.NORMAL, float3x3(g.g_WIT)));
-        const float3 L = normalize(g.g_LightPos - P);
-        const float3 H = normalize(L + normalize(g.g_EyePos - P));
-        const float diffuse = max(0, dot(N, L));
-        const float specular = diffuse > 0 ? std::pow(max(0, dot(N, H)), g.g_SpecularPower) : 0.0f;
-        out.COLOR0 = saturate(g.g_LightDiffuse * g.g_MatDiffuse * diffuse + g.g_SpecularColor * specular);
-        return out;
-    }
-};
 SOFTVS_REGISTER_PROGRAM(BlinnPhong);
 
 // A program whose colour is picked from an array global by an integer global.
@@ -71,12 +40,6 @@ struct Palette {
 };
 
 Scene sphere() { return load_scene(source_dir() / "scenes/lpbench_sphere.json"); }
-
-void give_blinn_phong_globals(GlobalValues& g) {
-    g.set("g_LightPos", float3(-2, 3, -4));
-    g.set("g_SpecularColor", float4(1, 1, 1, 1));
-    g.set("g_SpecularPower", 32.0f);
-}
 
 RenderOptions small(unsigned threads = 2) {
     RenderOptions o;
@@ -164,9 +127,9 @@ TEST(Library, SceneFileGlobalsEqualTheSameValuesFromCpp) {
     const std::string text = R"({
   "image": {"width": 64, "height": 48},
   "camera": {"eye": [0, 0, -4], "target": [0, 0, 0], "handedness": "right"},
-  "globals": {"g_LightPos": [-2, 3, -4], "g_SpecularColor": [1, 1, 1, 1]},
+  "globals": {"g_LightPos": [-3, 3, -5], "g_SpecularColor": [0.6, 0.6, 0.6, 1]},
   "objects": [{"mesh": {"type": "uv_sphere", "segments": [32, 16]}, "program": "blinn_phong",
-               "globals": {"g_SpecularPower": 32}}]
+               "globals": {"g_SpecularPower": 64}}]
 })";
     const Scene from_file = scenes::parse_scene(text, "globals.json");
     Scene from_cpp = scenes::parse_scene(R"({
@@ -224,11 +187,12 @@ TEST(Library, SavesAndViewsAsAnImageBuf) {
     save(image, file);
     const ImageFile back = read_image(file);
     ASSERT_EQ(back.width, 64);
-    EXPECT_EQ(back.pixels[(24 * 64 + 32) * 4 + 2], image.pixel(32, 24).b);
+    const std::size_t blue = (24 * 64 + 32) * 4 + 2;
+    EXPECT_EQ(to_unorm8(back.pixels[blue]), image.rgba8_pixels()[blue]);
     const OIIO::ImageBuf buf = image_buf(image);
     float px[4];
     buf.getpixel(32, 24, px, 4);
-    EXPECT_EQ(px[2], image.pixel(32, 24).b);
+    EXPECT_EQ(to_unorm8(px[2]), image.rgba8_pixels()[blue]);
 }
 
 // ---- every combination of knobs ------------------------------------------------------------------

@@ -307,11 +307,13 @@ TEST(Globals, AmbientEmissiveDeclaresNoWit) {
 // Why: describe_globals lists exactly the members with their HLSL types, in declaration order (what
 // `softvs programs` prints), read from the struct itself.
 TEST(Globals, LambertWitDeclaredGlobalsInDeclarationOrder) {
-    EXPECT_EQ(describe_globals<LambertWit::Globals>(),
-              (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT", "float3 g_LightDir",
-                                        "float4 g_LightDiffuse", "float4 g_LightAmbient", "float4 g_MatDiffuse",
-                                        "float4 g_MatAmbient", "float4 g_MatEmissive"}));
-    EXPECT_EQ(describe_globals<Normals::Globals>(), (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT"}));
+    EXPECT_EQ(
+        describe_globals<LambertWit::Globals>(),
+        (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT", "float3 g_LightDir",
+                                  "float4 g_LightDiffuse", "float4 g_LightAmbient", "float4 g_MatDiffuse",
+                                  "float4 g_MatAmbient", "float4 g_MatEmissive"}));
+    EXPECT_EQ(describe_globals<Normals::Globals>(),
+              (std::vector<std::string>{"float4x4 g_WVP", "float4x4 g_WIT"}));
     EXPECT_TRUE(user_globals<LambertWit::Globals>().empty());
     EXPECT_EQ(declared_inputs<LambertWit::In>(), (std::vector<std::string>{"POSITION", "NORMAL"}));
 }

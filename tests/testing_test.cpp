@@ -8,6 +8,7 @@
 #include <softvs/testing.hpp>
 
 #include "test_util.hpp"
+#include "user_programs.hpp"
 
 namespace softvs::test {
 namespace {
@@ -104,6 +105,33 @@ TEST(TestingKit, TheMirroredTwinIsLitLikeItsTwin) {
     EXPECT_REGIONS_NEAR(image, left, right, Flip::horizontal, 2.0 / 255);
     EXPECT_NONFATAL_FAILURE(EXPECT_REGIONS_NEAR(image, left, right, Flip::vertical, 2.0 / 255), "differ");
 }
+
+// What a suite of lighting tests is: the same user program rendered in-process again and again
+// (256x256, on 1 to 4 threads), each render against the one reviewed golden, exactly. The suite's
+// wall time is the figure README.md quotes for a test render.
+class HundredRenders : public ::testing::TestWithParam<int> {
+  protected:
+    static void SetUpTestSuite() {
+        scene_ = new Scene(load_scene(source_dir() / "scenes/lpbench_sphere.json"));
+        give_blinn_phong_globals(scene_->globals);
+        scene_->objects[0].material.diffuse = {0.7, 0.45, 0.25};
+    }
+    static void TearDownTestSuite() { delete scene_; }
+    static Scene* scene_;
+};
+Scene* HundredRenders::scene_ = nullptr;
+
+TEST_P(HundredRenders, EqualsTheGolden) {
+    RenderOptions o;
+    o.width = o.height = 256;
+    o.threads = unsigned(1 + GetParam() % 4);
+    EXPECT_IMAGE_NEAR(render(*scene_, BlinnPhong{}, o), source_dir() / "tests/golden/blinn_phong_256.png",
+                      0.0);
+}
+INSTANTIATE_TEST_SUITE_P(Suite, HundredRenders, ::testing::Range(0, 100),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             return "render_" + std::to_string(i.param);
+                         });
 
 }  // namespace
 }  // namespace softvs::test

@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
 #include "tools/cli_main.hpp"
 #include "tools/command_line.hpp"
@@ -104,6 +105,7 @@ int run_info(const cli::Command& c) {
     std::ostream& o = std::cout;
     o << "scene      " << scene.source << "\n"
       << "image      " << width << "x" << height << "\n"
+      << "knobs      " << scenes::describe_knobs(opt.quality, true) << "\n"
       << "cameras    " << scene.cameras.size()
       << (scene.cameras.empty() ? " (the automatic camera frames the scene)" : "") << "\n";
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "scenes/json_locate.hpp"
+#include "scenes/knobs.hpp"
 #include "tools/image_io.hpp"
 #include "vertex_programs/registry.hpp"
 
@@ -17,56 +18,25 @@ namespace {
 
 void add_knob_options(CLI::App* cmd, KnobArgs& k) {
     const std::string group = "Speed/accuracy knobs (defaults: the lesson's pipeline; see README)";
-    auto choice = [&](const char* name, std::string& value, std::vector<std::string> allowed,
-                      const std::string& help) {
-        cmd->add_option(name, value, help)
-            ->check(CLI::IsMember(std::move(allowed)))
+    for (const scenes::Knob& knob : scenes::knob_table()) {
+        std::string& value = k.values[knob.name];
+        value = knob.values.front();
+        cmd->add_option("--" + std::string(knob.name), value, knob.help)
+            ->check(CLI::IsMember(knob.values))
             ->group(group)
             ->capture_default_str();
-    };
-    choice("--arithmetic", k.arithmetic, {"float", "double", "fast-rsqrt"},
-           "vertex-stage arithmetic: float (D3D9), double, or float with a fast rsqrt + 1 Newton step in "
-           "normalize");
-    choice("--normal-matrix", k.normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
-           "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
-           "World 3x3");
-    cmd->add_option("--subpixel-bits", k.subpixel_bits, "setup's snapping grid, 1/2^B px")
-        ->check(CLI::IsMember({4, 8, 12, 16}))
+    }
+    cmd->add_option("--color-buffer", k.color_buffer,
+                    "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced")
+        ->check(CLI::IsMember({"auto", "float", "rgba8"}))
         ->group(group)
         ->capture_default_str();
-    choice("--edges", k.edges, {"fixed", "float"},
-           "edge functions: exact fixed point (snapped), or float (unsnapped, as a naive rasterizer)");
-    choice("--interpolation", k.interpolation, {"perspective", "affine"},
-           "perspective-correct varyings, or affine (screen-linear, the PS1 look)");
-    cmd->add_option("--samples", k.samples, "samples per pixel, resolved with a box filter")
-        ->check(CLI::IsMember({1, 4, 16, 64}))
-        ->group(group)
-        ->capture_default_str();
-    choice("--sample-pattern", k.pattern, {"ordered", "rotated"},
-           "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)");
-    choice("--shading", k.shading, {"vertex", "pixel"},
-           "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs");
-    choice("--depth", k.depth, {"forward", "reversed"},
-           "float depth: forward (LESS, 0 at near) or reversed-Z");
-    choice("--color-buffer", k.color_buffer, {"auto", "float", "rgba8"},
-           "colour buffer: auto (8-bit for .png/.tif/.jpg, float for .exr), or forced");
 }
 
 // The knobs as a Quality (every combination is compiled in).
 scenes::Quality to_quality(const KnobArgs& k) {
     scenes::Quality q;
-    q.arithmetic = k.arithmetic == "double"       ? Arithmetic::float64
-                   : k.arithmetic == "fast-rsqrt" ? Arithmetic::fast_rsqrt
-                                                  : Arithmetic::float32;
-    q.normal_matrix = k.normal_matrix == "wit-float"  ? NormalMatrix::inverse_transpose_float
-                      : k.normal_matrix == "cofactor" ? NormalMatrix::cofactor_sign
-                      : k.normal_matrix == "world"    ? NormalMatrix::world
-                                                      : NormalMatrix::inverse_transpose_double;
-    q.raster = {k.subpixel_bits, k.interpolation == "affine", k.edges == "float"};
-    q.samples = k.samples;
-    q.pattern = k.pattern == "rotated" ? scenes::SamplePattern::rotated : scenes::SamplePattern::ordered;
-    q.shading = k.shading == "pixel" ? Shading::per_pixel : Shading::per_vertex;
-    q.reversed_z = k.depth == "reversed";
+    for (const scenes::Knob& knob : scenes::knob_table()) knob.set(q, k.values.at(knob.name));
     return q;
 }
 
@@ -198,6 +168,7 @@ CommandLine::CommandLine()
 
     info_ = app_.add_subcommand("info", "show what would be drawn: cameras, objects, matrices, globals");
     add_scene_options(info_, c_.scene);
+    add_knob_options(info_, c_.render.knobs);
     add_limit_options(info_, limits_);
 
     TradeoffArgs& ta = c_.tradeoff;
@@ -228,6 +199,7 @@ Command CommandLine::parse(int argc, const char* const* argv) {
         check_render_args(c_.render, c_.options);
     } else if (info_->parsed()) {
         c_.subcommand = Subcommand::info;
+        c_.options.quality = to_quality(c_.render.knobs);
     } else if (tradeoff_->parsed()) {
         c_.subcommand = Subcommand::tradeoff;
         c_.options.threads = c_.tradeoff.threads;

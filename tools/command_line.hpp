@@ -5,6 +5,7 @@
 // limits already converted and range-checked.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,12 +26,11 @@ struct SceneArgs {
     bool quiet = false, verbose = false;
 };
 
-// The speed/accuracy knobs, as `render` options. Defaults: the lesson's pipeline.
+// The speed/accuracy knobs, as `render` options: one value per row of scenes::knob_table(), by
+// name, and the colour buffer. Defaults: the lesson's pipeline.
 struct KnobArgs {
-    std::string arithmetic = "float", normal_matrix = "wit-double", edges = "fixed",
-                interpolation = "perspective", shading = "vertex", pattern = "ordered", depth = "forward",
-                color_buffer = "auto";
-    int subpixel_bits = 8, samples = 1;
+    std::map<std::string, std::string> values;
+    std::string color_buffer = "auto";
 };
 
 struct RenderArgs {

@@ -7,6 +7,6 @@ apt-get update -qq
 apt-get install -y -qq --no-install-recommends \
     g++ cmake make pkg-config git ca-certificates \
     libopenimageio-dev openimageio-tools libtinygltf-dev libglm-dev nlohmann-json3-dev \
-    libgtest-dev libbenchmark-dev libcli11-dev zlib1g-dev python3 python3-jsonschema fonts-dejavu-core \
+    libgtest-dev libbenchmark-dev libcli11-dev zlib1g-dev libpng-dev python3 python3-jsonschema fonts-dejavu-core \
     clang libclang-rt-14-dev llvm >/dev/null
 echo "install-deps: done"

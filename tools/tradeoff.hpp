@@ -36,7 +36,7 @@ std::vector<Config> standard_configs();
 // the known names for an unknown one.
 std::vector<Config> select(const std::string& names);
 // The reference, in the given shading model.
-Config reference(programs::Shading shading, int width, int height);
+Config reference(Shading shading, int width, int height);
 
 struct Errors {
     double max_abs = 0, rmse = 0, psnr = 0;

@@ -11,12 +11,11 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "scenes/knobs.hpp"
 #include "scenes/procedural.hpp"
 
 namespace softvs::tradeoff {
 namespace {
-
-using programs::Shading;
 
 Config make(std::string name, auto&& edit) {
     Config c;
@@ -79,8 +78,8 @@ std::vector<Config> standard_configs() {
         make("subpixel 16", [](Config& c) { c.quality.raster.subpixel_bits = 16; }),
         make("float edges", [](Config& c) { c.quality.raster.float_edges = true; }),
         make("affine", [](Config& c) { c.quality.raster.affine = true; }),
-        make("double", [](Config& c) { c.quality.arithmetic = programs::Arithmetic::float64; }),
-        make("fast rsqrt", [](Config& c) { c.quality.arithmetic = programs::Arithmetic::fast_rsqrt; }),
+        make("double", [](Config& c) { c.quality.arithmetic = Arithmetic::float64; }),
+        make("fast rsqrt", [](Config& c) { c.quality.arithmetic = Arithmetic::fast_rsqrt; }),
         make("WIT float", [](Config& c) { c.quality.normal_matrix = NormalMatrix::inverse_transpose_float; }),
         make("cofactor", [](Config& c) { c.quality.normal_matrix = NormalMatrix::cofactor_sign; }),
         make("World (wrong)", [](Config& c) { c.quality.normal_matrix = NormalMatrix::world; }),
@@ -117,7 +116,7 @@ Config reference(Shading shading, int width, int height) {
     c.name = shading == Shading::per_pixel ? "reference (per-pixel)" : "reference (per-vertex)";
     c.quality.samples = 64;  // n-rooks: unlike any pattern it judges (render.cpp)
     c.quality.pattern = scenes::SamplePattern::rotated;
-    c.quality.arithmetic = programs::Arithmetic::float64;
+    c.quality.arithmetic = Arithmetic::float64;
     // 16 subpixel bits limit the image to 4096 px a side (fixed_point.hpp); 12 above.
     c.quality.raster.subpixel_bits = std::max(width, height) <= 4096 ? 16 : 12;
     c.quality.shading = shading;
@@ -137,12 +136,6 @@ Study run(const scenes::Scene& scene, const scenes::RenderOptions& base_in,
           const std::function<void(std::size_t, std::size_t)>& progress) {
     const int w = base_in.width > 0 ? base_in.width : scene.width,
               h = base_in.height > 0 ? base_in.height : scene.height;
-    for (const scenes::Object& o : scene.objects)
-        if (!o.mesh->colors.empty())
-            throw std::invalid_argument(
-                "object \"" + o.name +
-                "\" has vertex colours (COLOR_0): the trade-off study's reference (double, "
-                "per pixel) is not compiled for vertex-coloured meshes");
     // The study holds four float images at once (the two references, the default's, the one being
     // judged: RGBA + depth) and compare()'s two OpenImageIO copies; each render gets what is left.
     constexpr std::uint64_t kHeldBytesPerPixel = 4 * (16 + 4) + 2 * 16;
@@ -198,29 +191,21 @@ std::string markdown(const Study& s) {
 
 std::string csv(const Study& s) {
     std::ostringstream o;
-    o << "configuration,arithmetic,normal_matrix,subpixel_bits,float_edges,affine,samples,pattern,shading,"
-         "reversed_z,color,median_ms,max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default,"
+    o << "configuration";
+    for (const scenes::Knob& k : scenes::knob_table()) o << ',' << k.name;
+    o << ",color-buffer,median_ms,max_abs,rmse,psnr,pixels_over_1_255,pixels_changed_vs_default,"
          "max_change_vs_default\n";
     auto psnr = [](double p) { return std::isinf(p) ? 999.0 : p; };  // 999: identical images
     for (const Row& r : s.rows) {
-        const scenes::Quality& q = r.config.quality;
-        const char* arithmetic = q.arithmetic == programs::Arithmetic::float64      ? "double"
-                                 : q.arithmetic == programs::Arithmetic::fast_rsqrt ? "fast_rsqrt"
-                                                                                    : "float";
-        const char* normal = q.normal_matrix == NormalMatrix::inverse_transpose_float ? "wit_float"
-                             : q.normal_matrix == NormalMatrix::cofactor_sign         ? "cofactor"
-                             : q.normal_matrix == NormalMatrix::world                 ? "world"
-                                                                                      : "wit_double";
-        o << '"' << r.config.name << "\"," << arithmetic << ',' << normal << ',' << q.raster.subpixel_bits
-          << ',' << (q.raster.float_edges ? 1 : 0) << ',' << (q.raster.affine ? 1 : 0) << ',' << q.samples
-          << ',' << (q.pattern == scenes::SamplePattern::rotated ? "rotated" : "ordered") << ','
-          << (q.shading == Shading::per_pixel ? "per_pixel" : "per_vertex") << ',' << (q.reversed_z ? 1 : 0)
-          << ',' << (r.config.color == ColorFormat::rgba8 ? "rgba8" : "rgba32f") << ',' << r.median_ms << ','
+        o << '"' << r.config.name << '"';
+        for (const scenes::Knob& k : scenes::knob_table()) o << ',' << k.get(r.config.quality);
+        o << ',' << (r.config.color == ColorFormat::rgba8 ? "rgba8" : "float") << ',' << r.median_ms << ','
           << r.error.max_abs << ',' << r.error.rmse << ',' << psnr(r.error.psnr) << ','
           << r.error.pixels_over_1_255 << ',' << r.vs_default.pixels_over_1_255 << ',' << r.vs_default.max_abs
           << '\n';
     }
-    o << "\"model error (per-vertex vs per-pixel reference)\",,,,,,,,,,,," << s.model_error.max_abs << ','
+    o << "\"model error (per-vertex vs per-pixel reference)\""
+      << std::string(scenes::knob_table().size() + 3, ',') << s.model_error.max_abs << ','
       << s.model_error.rmse << ',' << psnr(s.model_error.psnr) << ',' << s.model_error.pixels_over_1_255
       << ",,\n";
     return o.str();

@@ -28,9 +28,6 @@ std::string names();                         // "a, b, c" for messages
 // under a name already taken is reported on stderr and ignored.
 bool add(Program program);
 
-using softvs::Arithmetic;
-using softvs::Shading;
-
 }  // namespace softvs::programs
 
 #define SOFTVS_DETAIL_CONCAT2(a, b) a##b

@@ -49,10 +49,10 @@
 #include <vector>
 
 #include "rasterizer/draw.hpp"
+#include "rasterizer/draw_state.hpp"
 #include "rasterizer/float_env.hpp"
 #include "rasterizer/hlsl.hpp"
 #include "rasterizer/program.hpp"
-#include "rasterizer/draw_state.hpp"
 #include "rasterizer/stage1_vertex.hpp"
 #include "rasterizer/stage2_clip.hpp"
 #include "rasterizer/stage3_setup.hpp"
@@ -94,8 +94,8 @@ void raster_all(const std::vector<Triangle>& triangles, RenderTarget& target, Pi
     const Viewport vp{target.width(), target.height()};
     for (const Triangle& t : triangles) {
         if constexpr (kDepth == DepthTest::less)
-            rasterize_rows(program, globals, DefaultPixels<ColorFormat::rgba8>{}, t, vp, t.row_begin, t.row_end,
-                           target, stats);
+            rasterize_rows(program, globals, DefaultPixels<ColorFormat::rgba8>{}, t, vp, t.row_begin,
+                           t.row_end, target, stats);
         else
             rasterize_rows(program, globals, AnyPixels{kDepth}, t, vp, t.row_begin, t.row_end, target, stats);
     }
