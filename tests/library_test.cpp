@@ -266,6 +266,25 @@ TEST(Knobs, EveryPairOfKnobsRenders) {
     EXPECT_GT(pairs, 80);
 }
 
+// Where two knobs are independent the pair gives what the one gives alone: on one convex, back-face
+// culled object no two fragments compete for a pixel, so the depth knob (forward or reversed-Z)
+// cannot change any image, whatever else is set.
+TEST(Knobs, ReversedZChangesNoImageOfAConvexObjectWithAnyOtherKnob) {
+    const Scene s = sphere();
+    for (const Knob& k : knobs()) {
+        if (std::string(k.name) == "depth") continue;
+        for (std::size_t i = 0; i < k.values.size(); ++i) {
+            RenderOptions o;
+            o.width = 40, o.height = 30, o.format = ColorFormat::rgba32f;
+            k.values[i](o);
+            const RenderTarget forward = scenes::render_scene(s, o).target;
+            o.quality.reversed_z = true;
+            const RenderTarget reversed = scenes::render_scene(s, o).target;
+            EXPECT_EQ(forward.color_f32(), reversed.color_f32()) << k.name << "#" << i;
+        }
+    }
+}
+
 TEST(Knobs, RandomFullCombinationsRender) {
     const Scene s = sphere();
     const std::vector<Knob> all = knobs();
