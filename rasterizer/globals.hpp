@@ -141,13 +141,16 @@ class GlobalValues {
             store(array[k], v.numbers.data() + k * detail::global_shape<T>::numbers);
         values_[name] = std::move(v);
     }
+    // A value already in numbers and shape (the scene file's).
     void set(const std::string& name, GlobalValue value) { values_[name] = std::move(value); }
 
+    // The value given for `name`, or nullptr.
     const GlobalValue* find(std::string_view name) const {
         auto it = values_.find(name);
         return it == values_.end() ? nullptr : &it->second;
     }
     bool empty() const { return values_.empty(); }
+    // Every value, by name.
     const std::map<std::string, GlobalValue, std::less<>>& all() const { return values_; }
 
   private:
