@@ -143,9 +143,9 @@ ImageComparison compare_with_golden(const Image& image, const std::filesystem::p
                     "; the actual image is " + c.actual.string();
         return c;
     }
-    // An 8-bit image is compared in its own steps (a PNG's v/255 as OpenImageIO reads it need not be
-    // the float the image's byte v gives).
-    if (image.format() == ColorFormat::rgba8)
+    // An 8-bit image is compared in its own steps (a file's v/255 as OpenImageIO reads it need not be
+    // the float the image's byte v gives; a PNG's bytes are in those steps already).
+    if (image.format() == ColorFormat::rgba8 && golden_bytes.empty())
         for (hlsl::float4& e : expected)
             for (int k = 0; k < 4; ++k) e[k] = float(to_unorm8(e[k])) / 255.0f;
     double sum_sq = 0;

@@ -266,6 +266,12 @@ void guard_json_after_parsing(std::string_view text, const std::string& source, 
                          "\" appears twice in one object; which value was meant?");
 }
 
+std::string join(const std::vector<std::string>& names) {
+    std::string s;
+    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
 std::string excerpt(std::string_view text, std::size_t max_chars) {
     if (text.size() <= max_chars) return std::string(text);
     return std::string(text.substr(0, max_chars)) + "... (" + std::to_string(text.size()) + " characters)";

@@ -55,4 +55,7 @@ void guard_json_after_parsing(std::string_view text, const std::string& source, 
 // what they refuse, never all of a 100 KB value.
 std::string excerpt(std::string_view text, std::size_t max_chars = 60);
 
+// "a, b, c": a list of names for a message.
+std::string join(const std::vector<std::string>& names);
+
 }  // namespace softvs::scenes

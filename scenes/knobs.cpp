@@ -3,43 +3,33 @@
 namespace softvs::scenes {
 namespace {
 
-template <typename C, typename T>
-T field_type(T C::*);
-template <auto Member>
-using FieldType = decltype(field_type(Member));
-
-// A knob whose values name the values of an enum (or bool) field of Quality, in the same order. The
-// get and set functions are plain function pointers, so the tables live in statics, one per field.
-template <auto Member>
-Knob choice(const char* name, std::vector<std::string> values, std::vector<FieldType<Member>> meanings,
+// A knob whose values name the values of an enum (or bool) field of Quality, in the same order.
+template <typename T>
+Knob choice(const char* name, T Quality::*field, std::vector<std::string> values, std::vector<T> meanings,
             const char* help) {
-    using T = FieldType<Member>;
-    static const std::vector<T> kMeanings = meanings;
-    static const std::vector<std::string> kValues = values;
     return {name, values, help,
-            [](const Quality& q) {
-                for (std::size_t i = 0; i < kMeanings.size(); ++i)
-                    if (q.*Member == kMeanings[i]) return kValues[i];
+            [=](const Quality& q) {
+                for (std::size_t i = 0; i < meanings.size(); ++i)
+                    if (q.*field == meanings[i]) return values[i];
                 return std::string("?");
             },
-            [](Quality& q, const std::string& v) {
-                for (std::size_t i = 0; i < kValues.size(); ++i)
-                    if (v == kValues[i]) q.*Member = kMeanings[i];
+            [=](Quality& q, const std::string& v) {
+                for (std::size_t i = 0; i < values.size(); ++i)
+                    if (v == values[i]) q.*field = meanings[i];
             }};
 }
 
 std::vector<Knob> make_table() {
     return {
-        choice<&Quality::arithmetic>("arithmetic", {"float", "double", "fast-rsqrt"},
-                                     {Arithmetic::float32, Arithmetic::float64, Arithmetic::fast_rsqrt},
-                                     "vertex-stage arithmetic: float (D3D9), double, or float with a fast "
-                                     "rsqrt + 1 Newton step in normalize"),
-        choice<&Quality::normal_matrix>(
-            "normal-matrix", {"wit-double", "wit-float", "cofactor", "world"},
-            {NormalMatrix::inverse_transpose_double, NormalMatrix::inverse_transpose_float,
-             NormalMatrix::cofactor_sign, NormalMatrix::world},
-            "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
-            "World 3x3"),
+        choice("arithmetic", &Quality::arithmetic, {"float", "double", "fast-rsqrt"},
+               {Arithmetic::float32, Arithmetic::float64, Arithmetic::fast_rsqrt},
+               "vertex-stage arithmetic: float (D3D9), double, or float with a fast "
+               "rsqrt + 1 Newton step in normalize"),
+        choice("normal-matrix", &Quality::normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
+               {NormalMatrix::inverse_transpose_double, NormalMatrix::inverse_transpose_float,
+                NormalMatrix::cofactor_sign, NormalMatrix::world},
+               "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
+               "World 3x3"),
         {"subpixel-bits",
          {"8", "4", "12", "16"},
          "setup's snapping grid, 1/2^B px",
@@ -60,14 +50,13 @@ std::vector<Knob> make_table() {
          "samples per pixel, resolved with a box filter",
          [](const Quality& q) { return std::to_string(q.samples); },
          [](Quality& q, const std::string& v) { q.samples = std::stoi(v); }},
-        choice<&Quality::pattern>(
-            "sample-pattern", {"ordered", "rotated"}, {SamplePattern::ordered, SamplePattern::rotated},
-            "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)"),
-        choice<&Quality::shading>(
-            "shading", {"vertex", "pixel"}, {Shading::per_vertex, Shading::per_pixel},
-            "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs"),
-        choice<&Quality::reversed_z>("depth", {"forward", "reversed"}, {false, true},
-                                     "float depth: forward (LESS, 0 at near) or reversed-Z"),
+        choice("sample-pattern", &Quality::pattern, {"ordered", "rotated"},
+               {SamplePattern::ordered, SamplePattern::rotated},
+               "ordered grid, or rotated grid (D3D11's standard patterns; n-rooks for 64)"),
+        choice("shading", &Quality::shading, {"vertex", "pixel"}, {Shading::per_vertex, Shading::per_pixel},
+               "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs"),
+        choice("depth", &Quality::reversed_z, {"forward", "reversed"}, {false, true},
+               "float depth: forward (LESS, 0 at near) or reversed-Z"),
     };
 }
 

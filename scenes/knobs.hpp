@@ -3,6 +3,7 @@
 // its code, and one row here.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,8 @@ struct Knob {
     const char* name;                 // the option without "--", and the CSV column
     std::vector<std::string> values;  // the default first
     const char* help;
-    std::string (*get)(const Quality&);
-    void (*set)(Quality&, const std::string& value);  // `value` is one of `values`
+    std::function<std::string(const Quality&)> get;
+    std::function<void(Quality&, const std::string& value)> set;  // `value` is one of `values`
 };
 
 // Every knob, in the order `softvs render --help` lists them.

@@ -5,6 +5,7 @@
 #include <optional>
 #include <variant>
 
+#include "json_locate.hpp"
 #include "vertex_programs/registry.hpp"
 
 namespace softvs::scenes {
@@ -43,12 +44,6 @@ const hlsl::double4x4 kReverseZ =
 }  // namespace
 
 namespace {
-std::string join(const std::vector<std::string>& names) {
-    std::string s;
-    for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-}
-
 // The program that draws `object`: the override, the named one, or the object's own (nullptr when
 // the name is unknown).
 const Program* program_for(const Object& object, const RenderOptions& options) {
@@ -121,20 +116,21 @@ void check_globals(const Scene& scene, const Draws& draws) {
     auto refuse = [](const GlobalValue& v, const std::string& name, const std::string& why) {
         throw GlobalsError((v.where.empty() ? name : v.where) + ": " + why);
     };
+    auto refuse_known = [&](const std::string& name, const GlobalValue& v) {
+        if (is_known_global(name)) refuse(v, name, "softvs computes " + name + " itself; it cannot be given");
+    };
     for (std::size_t i = 0; i < draws.size(); ++i)
         for (const auto& [name, value] : scene.objects[i].globals.all()) {
-            if (is_known_global(name))
-                refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
-            if (!declares(*draws[i].program, name))
+            refuse_known(name, value);
+            const Program& p = *draws[i].program;
+            if (!declares(p, name))
                 refuse(value, name,
-                       "the program " + draws[i].program->name + " declares no global " + name +
-                           (draws[i].program->user_globals.empty()
-                                ? " (it has no user globals)"
-                                : "; its user globals: " + join(draws[i].program->user_globals)));
+                       "the program " + p.name + " declares no global " + name +
+                           (p.user_globals.empty() ? " (it has no user globals)"
+                                                   : "; its user globals: " + join(p.user_globals)));
         }
     for (const auto& [name, value] : scene.globals.all()) {
-        if (is_known_global(name))
-            refuse(value, name, "softvs computes " + name + " itself; it cannot be given");
+        refuse_known(name, value);
         bool used = false;
         for (const auto& d : draws) used = used || declares(*d.program, name);
         if (!used) refuse(value, name, "no program in this render declares a global " + name);

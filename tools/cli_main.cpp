@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/json_locate.hpp"
 #include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
 #include "tools/cli_main.hpp"
@@ -270,13 +271,15 @@ int run_tradeoff(const cli::Command& c) {
     return 0;
 }
 
+// Prints the error and returns the exit code that goes with it.
+int report(const std::exception& e, int code) {
+    std::cerr << "softvs: " << e.what() << "\n";
+    return code;
+}
+
 int run_programs() {
+    using scenes::join;
     for (const Program& p : programs::all()) {
-        auto join = [](const std::vector<std::string>& v) {
-            std::string s;
-            for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
-            return s;
-        };
         std::cout << p.name << " — " << p.summary << "\n"
                   << "  In:      " << join(p.inputs) << "\n"
                   << "  Globals: " << join(p.globals) << "\n"
@@ -311,23 +314,17 @@ int main(int argc, char** argv) {
         }
         return kExitRenderFailed;
     } catch (const CLI::ValidationError& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitBadInput;
+        return report(e, kExitBadInput);
     } catch (const scenes::SceneError& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitBadInput;
+        return report(e, kExitBadInput);
     } catch (const OutputError& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitBadInput;
+        return report(e, kExitBadInput);
     } catch (const std::invalid_argument& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitBadInput;
+        return report(e, kExitBadInput);
     } catch (const ImageError& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitRenderFailed;
+        return report(e, kExitRenderFailed);
     } catch (const WriteError& e) {
-        std::cerr << "softvs: " << e.what() << "\n";
-        return kExitRenderFailed;
+        return report(e, kExitRenderFailed);
     } catch (const std::bad_alloc&) {
         std::cerr << "softvs: rendering failed: out of memory (the estimate was within --max-memory; "
                      "the machine has less free)\n";
