@@ -40,9 +40,31 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 
 # ---- the pipeline, in the order data flows through it ---------------------------------------------
+# The span kernels (rasterizer/span_kernel.hpp), one object per instruction set; the widest the CPU
+# supports is chosen at run time (rasterizer/span_dispatch.cpp). -Wno-psabi: the vectors never cross
+# a function boundary between units compiled for different instruction sets. -Wno-maybe-uninitialized:
+# GCC 12's own avx512fintrin.h warns about its _mm512_undefined_* placeholders when inlined.
+set(SOFTVS_SPAN_ISAS sse2 avx2 avx512)
+set(SOFTVS_SPAN_FLAGS_sse2 -msse2 -DSOFTVS_SPAN_LANES=4)
+set(SOFTVS_SPAN_FLAGS_avx2 -mavx2 -DSOFTVS_SPAN_LANES=8)
+set(SOFTVS_SPAN_FLAGS_avx512 -mavx512f -mavx512vl -mavx512dq -mavx512bw -DSOFTVS_SPAN_LANES=16
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+set(SOFTVS_SPAN_OBJECTS)
+foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
+  add_library(softvs_span_${isa} OBJECT rasterizer/span_kernel.cpp)
+  target_compile_definitions(softvs_span_${isa} PRIVATE SOFTVS_SPAN_NS=${isa})
+  target_compile_options(softvs_span_${isa} PRIVATE ${SOFTVS_SPAN_FLAGS_${isa}} -Wno-psabi)
+  target_include_directories(softvs_span_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(softvs_span_${isa} PRIVATE softvs_flags)
+  list(APPEND SOFTVS_SPAN_OBJECTS $<TARGET_OBJECTS:softvs_span_${isa}>)
+endforeach()
+
 add_library(softvs_rasterizer
+  rasterizer/band_target.cpp
   rasterizer/globals.cpp
   rasterizer/mesh.cpp
+  rasterizer/span_dispatch.cpp
+  ${SOFTVS_SPAN_OBJECTS}
   rasterizer/target.cpp
   rasterizer/thread_pool.cpp)
 target_include_directories(softvs_rasterizer PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

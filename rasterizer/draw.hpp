@@ -7,7 +7,8 @@
 //   5 scanline       one thread per band, triangles in submission order   (stage5_scanline.hpp)
 //
 // A Frame collects draws: Frame::draw runs stages 1-4 at once (in parallel over chunks of vertices
-// and of triangles), Frame::finish runs stage 5 for all of them together, in parallel over bands.
+// and of triangles), Frame::finish runs stage 5 for all of them together, in parallel over bands,
+// each band in its worker's band buffer (band_target.hpp) with the frame's clear done there.
 // Deferring the scanline stage to the end of the frame is what makes it scale: one small object
 // touches a few bands, but a frame of many objects gives every band work. The image is bit-identical
 // for any thread count because every band (hence every pixel) has one owner that replays the
@@ -16,11 +17,13 @@
 
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <variant>
 #include <vector>
 
+#include "band_target.hpp"
 #include "draw_state.hpp"
 #include "program.hpp"
 #include "stage1_vertex.hpp"
@@ -34,15 +37,6 @@
 
 namespace softvs {
 
-// Clears the target band by band, each band by the thread that will own it while drawing (the
-// clear is a full pass over memory; on a 1080p target it costs more than a small scene's draws).
-inline void clear(RenderTarget& target, hlsl::float4 color, float depth, ThreadPool& pool) {
-    pool.parallel_for(std::size_t(band_count(target.height())), [&](std::size_t band, unsigned) {
-        const int y0 = int(band) * kBandRows;
-        target.clear_rows(y0, std::min(target.height(), y0 + kBandRows), color, depth);
-    });
-}
-
 namespace detail {
 template <typename Indices>
 std::uint32_t index_at(const Indices& ib, std::size_t i) {
@@ -55,7 +49,7 @@ std::uint32_t index_at(const Indices& ib, std::size_t i) {
 // One draw's set-up, binned triangles, waiting for the scanline stage.
 struct BinnedDraw {
     virtual ~BinnedDraw() = default;
-    virtual void raster_band(int band, RenderTarget& target, PipelineStats& stats) const = 0;
+    virtual void raster_band(int band, BandTarget& target, PipelineStats& stats) const = 0;
 };
 
 // S is the pixel state (stage6_output_merger.hpp): compiled constants for the default state,
@@ -70,8 +64,8 @@ struct BinnedDrawOf : BinnedDraw {
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
     std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
 
-    void raster_band(int band, RenderTarget& target, PipelineStats& stats) const override {
-        const int y0 = band * kBandRows, y1 = std::min(target.height(), y0 + kBandRows);
+    void raster_band(int band, BandTarget& target, PipelineStats& stats) const override {
+        const int y0 = band * kBandRows, y1 = std::min(viewport.height, y0 + kBandRows);
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
                 const auto& t = chunk.triangles[i];
@@ -142,7 +136,12 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, C
 
 class Frame {
   public:
-    Frame(RenderTarget& target, ThreadPool& pool) : target_(target), pool_(pool), per_worker_(pool.size()) {}
+    Frame(RenderTarget& target, ThreadPool& pool)
+        : target_(target), pool_(pool), per_worker_(pool.size()), bands_(pool.size()) {}
+
+    // Clears the target when the frame is finished, band by band, before that band's draws: the
+    // clear is done in each worker's band buffer (band_target.hpp), never as a pass over memory.
+    void clear(hlsl::float4 color, float depth = 1.0f) { clear_ = ClearValues{color, depth}; }
 
     // Stages 1-4 of one draw of `mesh` with `program`. Throws std::invalid_argument for a mesh the
     // program cannot read or whose indices are out of range, or a subpixel grid too coarse for the
@@ -162,6 +161,7 @@ class Frame {
                           fixed::Grid::with_bits(state.raster.subpixel_bits),
                           state.raster.float_edges};
         vp.grid.check_viewport(vp.width, vp.height);
+        span::kernels();  // chosen here, on the caller's thread: a bad SOFTVS_SPAN_ISA throws here
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
                 add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp);
@@ -174,15 +174,21 @@ class Frame {
         add<P>(program, globals, any, mesh, state.cull, vp);
     }
 
-    // Stage 5 for every draw so far, in parallel over bands; returns what the frame did. The frame
-    // can then be used again (its buffers are kept, so the same draws again allocate nothing).
+    // The clear, if one was asked for, and stage 5 for every draw so far, in parallel over bands;
+    // returns what the frame did. The frame can then be used again (its buffers are kept, so the
+    // same draws again allocate nothing).
     PipelineStats finish() {
         pool_.parallel_for(std::size_t(band_count(target_.height())), [&](std::size_t band, unsigned worker) {
             PipelineStats st;
-            for (std::size_t k = 0; k < used_; ++k) draws_[k]->raster_band(int(band), target_, st);
+            const int y0 = int(band) * kBandRows, y1 = std::min(target_.height(), y0 + kBandRows);
+            BandTarget& rows = bands_[worker];
+            rows.begin(target_, y0, y1, clear_);
+            for (std::size_t k = 0; k < used_; ++k) draws_[k]->raster_band(int(band), rows, st);
+            rows.end(target_);
             per_worker_[worker] += st;
         });
         used_ = 0;
+        clear_.reset();
         PipelineStats total;
         for (PipelineStats& s : per_worker_) total += s, s = {};
         return total;
@@ -224,6 +230,8 @@ class Frame {
     std::vector<PipelineStats> per_worker_;
     std::vector<std::unique_ptr<detail::BinnedDraw>> draws_;  // draws_[0, used_) belong to this frame
     std::size_t used_ = 0;
+    std::vector<BandTarget> bands_;  // one per worker
+    std::optional<ClearValues> clear_;
 };
 
 // One draw on its own: a frame of one.

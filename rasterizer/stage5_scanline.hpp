@@ -13,15 +13,19 @@
 //
 // Inside the span, the three edge functions are stepped exactly in int64 and give the barycentric
 // weights for depth and varyings; nothing is accumulated in float. Each covered sample then goes to
-// the output merger (stage6_output_merger.hpp).
+// the output merger (stage6_output_merger.hpp). For the commonest case — no pixel stage, COLOR0
+// written under the default state — a span is done by the span kernel (span_kernel.hpp) instead,
+// 4 to 16 pixels a step with the same operations, so the same bytes.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 
 #include "fixed_point.hpp"
+#include "span_kernel.hpp"
 #include "stage3_setup.hpp"
 #include "stage6_output_merger.hpp"
 #include "stats.hpp"
@@ -66,10 +70,44 @@ hlsl::float4 fragment_color(const P& program, const typename P::Out& frag,
 }
 
 namespace detail {
-template <bool kFloatEdges, typename P, typename S>
+// Whether the span kernel (span_kernel.hpp) can run P under pixel state S: no pixel stage, COLOR0 four
+// perspective-correct floats of an all-float Out, and the default state. The program's other varyings
+// reach no pixel then, so the kernel interpolates COLOR0 only.
+template <typename P, typename S>
+consteval bool span_kernel_runs() {
+    using Out = typename P::Out;
+    using Layout = OutputLayout<Out>;
+    if constexpr (requires(const P& p, const Out& o, const typename P::Globals& g) { p.pixel(o, g); })
+        return false;
+    else if constexpr (!requires(Out o) {
+                           { o.COLOR0 } -> std::convertible_to<hlsl::float4>;
+                       })
+        return false;
+    else if constexpr (!S::default_grid || !Layout::is_float_array ||
+                       sizeof(Out::COLOR0) != 4 * sizeof(float))
+        return false;
+    else {
+        constexpr std::size_t first = offsetof(Out, COLOR0) / sizeof(float);
+        for (std::size_t k = first; k < first + 4; ++k)
+            if (Layout::interpolation[k] != Interpolation::perspective) return false;
+        return !S::affine && S::depth_test == DepthTest::less && S::depth_write && S::blend == Blend::replace;
+    }
+}
+
+// The span kernel's per-triangle constants: COLOR0's floats of t.
+template <typename Out, std::size_t V>
+span::GouraudTriangle gouraud_triangle(const SetupTriangle<V>& t) {
+    constexpr std::size_t k0 = offsetof(Out, COLOR0) / sizeof(float) - 4;  // among the varyings
+    span::GouraudTriangle g{t.inv_area2, t.z0, t.dz1, t.dz2, {t.kw[0], t.kw[1], t.kw[2]}, {}, {}, {}};
+    for (std::size_t ch = 0; ch < 4; ++ch)
+        g.c0[ch] = t.a0[k0 + ch], g.dc1[ch] = t.da1[k0 + ch], g.dc2[ch] = t.da2[k0 + ch];
+    return g;
+}
+
+template <bool kFloatEdges, typename P, typename S, typename Target>
 void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
                     const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
-                    int row_begin, int row_end, RenderTarget& target, PipelineStats& stats) {
+                    int row_begin, int row_end, Target& target, PipelineStats& stats) {
     using Out = typename P::Out;
     using Layout = OutputLayout<Out>;
     constexpr std::size_t V = Layout::varying_floats;
@@ -186,6 +224,15 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             else
                 walkers[n_walkers++].start(grid, X[b], Y[b], X[a], Y[a], left, row_begin);
         }
+        // The span kernel's doubles are exact while area2 < 2^53 (span_kernel.hpp).
+        constexpr bool kKernel = span_kernel_runs<P, S>();
+        span::GouraudTriangle gouraud{};
+        bool use_kernel = false;
+        if constexpr (kKernel) {
+            gouraud = gouraud_triangle<Out>(t);
+            use_kernel = signed_area2<std::int32_t, std::int64_t>(X, Y) < span::kMaxExactArea2;
+        }
+        const span::Kernels& kernels = span::kernels();
         for (int row = row_begin; row < row_end; ++row) {
             std::int64_t x_begin = 0, x_end = width;
             for (int k = 0; k < n_walkers; ++k) {
@@ -206,6 +253,21 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
                 step[i] = -grid.one * ey[i];
             }
             float* depth = target.depth_row(row);
+            if constexpr (kKernel) {
+                if (use_kernel) {
+                    const span::SpanStart start{{double(e[0]), double(e[1]), double(e[2])},
+                                                {double(step[0]), double(step[1]), double(step[2])}};
+                    const int count = int(x_end - x_begin);
+                    tested += std::uint64_t(count);
+                    if constexpr (S::format == ColorFormat::rgba8)
+                        written += kernels.rgba8(gouraud, start, count, depth + x_begin,
+                                                 target.color_u8_row(row) + 4 * x_begin);
+                    else
+                        written += kernels.rgba32f(gouraud, start, count, depth + x_begin,
+                                                   target.color_f32_row(row) + 4 * x_begin);
+                    continue;
+                }
+            }
             for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
                 fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]));
         }
@@ -217,13 +279,14 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
 }  // namespace detail
 
 // Rasterizes rows [row_begin, row_end) of triangle t (already clamped to t's own rows) into the
-// target, with program P's outputs and, when it has one, its pixel stage. S is the pixel state
-// (stage6_output_merger.hpp); the grid and the edge mode are the draw's (Viewport). The two edge
-// modes are two functions: one loop each, each small enough to keep its fragment code inlined.
-template <typename P, typename S>
+// target (a RenderTarget, or a worker's BandTarget: band_target.hpp), with program P's outputs and, when it
+// has one, its pixel stage. S is the pixel state (stage6_output_merger.hpp); the grid and the edge mode are
+// the draw's (Viewport). The two edge modes are two functions: one loop each, each small enough to keep its
+// fragment code inlined.
+template <typename P, typename S, typename Target>
 void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
                     const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
-                    int row_begin, int row_end, RenderTarget& target, PipelineStats& stats) {
+                    int row_begin, int row_end, Target& target, PipelineStats& stats) {
     if (!S::default_grid && vp.float_edges)
         detail::rasterize_rows<true>(program, globals, state, t, vp, row_begin, row_end, target, stats);
     else

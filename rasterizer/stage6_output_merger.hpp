@@ -54,8 +54,8 @@ inline bool depth_passes(const S& state, float z, float stored) {
 }
 
 // The colour write: replace, or add (saturating for 8 bits), into the target's format.
-template <typename S>
-inline void write_color(const S& state, RenderTarget& target, int row, std::int64_t x,
+template <typename S, typename Target>
+inline void write_color(const S& state, Target& target, int row, std::int64_t x,
                         const hlsl::float4& c) {
     if (state.format == ColorFormat::rgba32f) {
         float* dst = target.color_f32_row(row) + 4 * x;

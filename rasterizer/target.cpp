@@ -6,7 +6,7 @@
 
 namespace softvs {
 
-RenderTarget::RenderTarget(int width, int height, ColorFormat format)
+RenderTarget::RenderTarget(int width, int height, ColorFormat format, bool keep_depth)
     : width_(width), height_(height), format_(format) {
     if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide ||
         static_cast<long long>(width) * height > kMaxPixels)
@@ -18,13 +18,13 @@ RenderTarget::RenderTarget(int width, int height, ColorFormat format)
         color_f32_.resize(n * 4);
     else
         color_u8_.resize(n * 4);
-    depth_.assign(n, 1.0f);
+    if (keep_depth) depth_.assign(n, 1.0f);
 }
 
 void RenderTarget::clear_rows(int y0, int y1, hlsl::float4 color, float depth) {
     if (y0 >= y1) return;
     const std::size_t row = std::size_t(width_);
-    std::fill(depth_.begin() + y0 * row, depth_.begin() + y1 * row, depth);
+    if (keeps_depth()) std::fill(depth_.begin() + y0 * row, depth_.begin() + y1 * row, depth);
     // Fill row y0 pixel by pixel, then copy it: a memcpy streams at memory speed, a per-channel loop
     // does not (the clear of a 1080p target is a large share of a light frame).
     auto fill = [&](auto* data, const auto(&px)[4]) {

@@ -30,12 +30,15 @@ class RenderTarget {
     static constexpr int kMaxSide = 32768;
     static constexpr long long kMaxPixels = 1ll << 27;  // 128 Mpx: 2.5 GiB as float colour + depth
 
-    // A new target is cleared: colour (0, 0, 0, 0), depth 1.
-    RenderTarget(int width, int height, ColorFormat format);
+    // A new target is cleared: colour (0, 0, 0, 0), depth 1. Without keep_depth it has no depth
+    // buffer of its own: a frame's depth then lives only in the workers' band buffers
+    // (band_target.hpp), for a render whose depth nobody reads (a quarter less memory traffic).
+    RenderTarget(int width, int height, ColorFormat format, bool keep_depth = true);
 
     int width() const { return width_; }
     int height() const { return height_; }
     ColorFormat format() const { return format_; }
+    bool keeps_depth() const { return !depth_.empty(); }
 
     void clear(hlsl::float4 color, float depth = 1.0f) { clear_rows(0, height_, color, depth); }
     void clear_rows(int y0, int y1, hlsl::float4 color, float depth);  // rows [y0, y1)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <thread>
 #include <variant>
 
 #include "json_locate.hpp"
@@ -85,7 +86,10 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
     const Quality& q = options.quality;
     MemoryEstimate e;
     const std::uint64_t colour = options.format == ColorFormat::rgba32f ? 16 : 4;
-    e.targets = pixels * (colour + sizeof(float));  // colour and depth
+    e.targets = pixels * (colour + (options.keep_depth ? sizeof(float) : 0));  // colour and depth
+    // The workers' band buffers (band_target.hpp): a band of colour and depth each.
+    const std::uint64_t threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
+    e.targets += std::max<std::uint64_t>(1, threads) * kBandRows * width * (16 + sizeof(float));
     const bool sampled =
         q.samples > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f);
     if (sampled) e.targets += pixels * (16 + sizeof(float) + 4 * sizeof(double));  // float target + sum
@@ -186,7 +190,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     const auto samples = sample_offsets(q.samples, q.pattern);
     const float clear_depth = q.reversed_z ? 0.0f : 1.0f;
 
-    RenderResult result{RenderTarget(width, height, options.format), {}, {}};
+    RenderResult result{RenderTarget(width, height, options.format, options.keep_depth), {}, {}};
     ThreadPool pool(options.threads, options.denormals);
     // Supersampling renders the frame once per sample position into a float target and averages
     // (a box filter), in sample order: deterministic, and each sample follows the exact raster rules.
@@ -194,7 +198,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     // rounded to 8 bits at the end (once: the same as an 8-bit target would store).
     std::optional<RenderTarget> sample_target;
     if (samples.size() > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f))
-        sample_target.emplace(width, height, ColorFormat::rgba32f);
+        sample_target.emplace(width, height, ColorFormat::rgba32f, options.keep_depth);
     RenderTarget& drawn = sample_target ? *sample_target : result.target;
     Frame frame(drawn, pool);  // all objects are rasterized together, band by band
     std::vector<double> sum;
@@ -203,7 +207,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
         result.stats = {};
         if (sample_target) sum.assign(drawn.color_f32().size(), 0.0);
         for (const auto& [dx, dy] : samples) {
-            clear(drawn, hlsl::float4(scene.background), clear_depth, pool);
+            frame.clear(hlsl::float4(scene.background), clear_depth);
             for (Draw& d : draws) {
                 d.raster.sample_dx = dx, d.raster.sample_dy = dy;
                 d.program->add_to(frame, {d.state, d.globals, *d.mesh, d.raster});

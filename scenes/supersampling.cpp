@@ -54,7 +54,7 @@ void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& 
             for (int i = 0; i < w * 4; ++i) dst[i] = to_unorm8(float(src[i] / count));
         }
     }
-    std::copy(last.depth().begin(), last.depth().end(), out.depth_row(0));
+    if (out.keeps_depth()) std::copy(last.depth().begin(), last.depth().end(), out.depth_row(0));
 }
 
 }  // namespace softvs::scenes

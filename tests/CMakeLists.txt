@@ -29,6 +29,14 @@ softvs_test(knobs_test)
 softvs_test(reliability_test)
 softvs_test(library_test)
 target_link_libraries(library_test PRIVATE softvs_library)
+softvs_test(span_kernel_test)
+# The kernel-against-scalar tests once more under each instruction set's kernels.
+foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
+  add_test(NAME SpanKernel.EqualsTheScalarFragmentCode.${isa}
+           COMMAND span_kernel_test --gtest_filter=SpanKernel.EqualsTheScalarFragmentCode*)
+  set_tests_properties(SpanKernel.EqualsTheScalarFragmentCode.${isa} PROPERTIES
+                       ENVIRONMENT SOFTVS_SPAN_ISA=${isa} LABELS "span_kernel_test" SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endforeach()
 softvs_test(testing_test)
 target_link_libraries(testing_test PRIVATE softvs_testing)
 # The numerical extremes: ctest -L extremes runs them all.

@@ -72,6 +72,7 @@ int run_render(const cli::Command& c) {
                   << ", camera \"" << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", "
                   << cam.eye.z << ")\n";
     }
+    opt.keep_depth = !a.depth_out.empty();
     const scenes::RenderResult r = scenes::render_scene(scene, opt);
     outputs.write(colour, encode_color(a.output, r.target));
     if (!a.depth_out.empty()) outputs.write(depth, encode_depth(a.depth_out, r.target));

@@ -353,7 +353,7 @@ void BM_Write(benchmark::State& state) {
     const SphereData& d = sphere(64, 32);
     RenderTarget target(kWidth, kHeight, ColorFormat::rgba8);
     ThreadPool pool(1);
-    clear(target, kBackground, 1.0f, pool);
+    target.clear(kBackground, 1.0f);
     DrawState raster;
     raster.cull = kCull;
     draw(Program{}, d.globals, d.mesh, raster, target, pool);  // a real frame: PNG size depends on it
@@ -378,7 +378,7 @@ void BM_FrameEndToEnd(benchmark::State& state) {
     raster.cull = kCull;
     std::uint64_t fragments = 0;
     for (auto _ : state) {
-        clear(target, kBackground, 1.0f, pool);
+        frame.clear(kBackground, 1.0f);
         frame.draw(Program{}, globals, mesh, raster);
         fragments += frame.finish().fragments_written;
         benchmark::DoNotOptimize(target.color_u8_row(0));
@@ -502,7 +502,7 @@ void frame_benchmark(benchmark::State& state, const Draw& draw_once) {
     DrawState raster;
     raster.cull = kCull;
     for (auto _ : state) {
-        clear(target, kBackground, 1.0f, pool);
+        frame.clear(kBackground, 1.0f);
         draw_once(frame, s, mesh, raster);
         benchmark::DoNotOptimize(frame.finish());
         benchmark::ClobberMemory();
@@ -543,7 +543,7 @@ void BM_Frame_Denormals(benchmark::State& state) {
     DrawState raster;
     raster.cull = kCull;
     for (auto _ : state) {
-        clear(target, kBackground, 1.0f, pool);
+        frame.clear(kBackground, 1.0f);
         frame.draw(Program{}, make_globals<Program::Globals>(s), mesh, raster);
         benchmark::DoNotOptimize(frame.finish());
         benchmark::ClobberMemory();

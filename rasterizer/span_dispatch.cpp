@@ -1,0 +1,84 @@
+// span_dispatch.cpp — which span kernel runs (span_kernel.hpp): the widest instruction set the CPU
+// and the OS support, chosen once.
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "rasterizer/span_kernel.hpp"
+
+namespace softvs::span {
+
+// The kernels of each instruction set, defined in span_kernel.cpp compiled with its -m flags.
+#define SOFTVS_SPAN_DECLARE(ns)                                                                \
+    namespace ns {                                                                             \
+    std::uint64_t rgba8(const GouraudTriangle&, const SpanStart&, int, float*, std::uint8_t*); \
+    std::uint64_t rgba32f(const GouraudTriangle&, const SpanStart&, int, float*, float*);      \
+    }
+SOFTVS_SPAN_DECLARE(sse2)
+SOFTVS_SPAN_DECLARE(avx2)
+SOFTVS_SPAN_DECLARE(avx512)
+#undef SOFTVS_SPAN_DECLARE
+
+std::string_view to_string(Isa isa) {
+    switch (isa) {
+        case Isa::sse2:
+            return "sse2";
+        case Isa::avx2:
+            return "avx2";
+        case Isa::avx512:
+            return "avx512";
+    }
+    return "?";
+}
+
+bool supported(Isa isa) {
+    // __builtin_cpu_supports also checks that the OS saves the YMM/ZMM registers (XCR0).
+    switch (isa) {
+        case Isa::sse2:
+            return true;  // x86-64's baseline
+        case Isa::avx2:
+            return __builtin_cpu_supports("avx2");
+        case Isa::avx512:
+            return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                   __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+    }
+    return false;
+}
+
+Kernels kernels_for(Isa isa) {
+    switch (isa) {
+        case Isa::sse2:
+            return {isa, sse2::rgba8, sse2::rgba32f};
+        case Isa::avx2:
+            return {isa, avx2::rgba8, avx2::rgba32f};
+        case Isa::avx512:
+            return {isa, avx512::rgba8, avx512::rgba32f};
+    }
+    throw std::logic_error("unknown instruction set");
+}
+
+namespace {
+Kernels choose() {
+    if (const char* name = std::getenv("SOFTVS_SPAN_ISA"); name && *name) {
+        for (Isa isa : {Isa::sse2, Isa::avx2, Isa::avx512})
+            if (to_string(isa) == name) {
+                if (!supported(isa))
+                    throw std::runtime_error(std::string("SOFTVS_SPAN_ISA=") + name +
+                                             ": this CPU does not support it");
+                return kernels_for(isa);
+            }
+        throw std::runtime_error(std::string("SOFTVS_SPAN_ISA=") + name +
+                                 ": not an instruction set (sse2, avx2, avx512)");
+    }
+    for (Isa isa : {Isa::avx512, Isa::avx2})
+        if (supported(isa)) return kernels_for(isa);
+    return kernels_for(Isa::sse2);
+}
+}  // namespace
+
+const Kernels& kernels() {
+    static const Kernels chosen = choose();  // a property of the machine, fixed for the process
+    return chosen;
+}
+
+}  // namespace softvs::span

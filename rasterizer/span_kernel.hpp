@@ -1,0 +1,71 @@
+// span_kernel.hpp — the default pixel state's inner loop: one span of one row, 8 pixels a step.
+//
+// This is stage 5's fragment code (stage5_scanline.hpp) for the commonest case, a program without a
+// pixel stage whose COLOR0 is interpolated perspective-correct and written as the pixel's colour (the
+// D3D9 fixed-function pixel stage), under the default state (LESS, depth write, replace). Each lane
+// does exactly the scalar code's IEEE operations in the same order — no FMA, no reciprocal
+// approximation, the same rounding — so the image is the same to the bit, whichever kernel runs:
+//
+//   e_i   = float(E_i)                                   the exact integer edge functions, rounded once
+//   z     = (z0 + e1*inv_area2*dz1) + e2*inv_area2*dz2   depth, screen-linear; LESS; write
+//   q_i   = (e_i*kw_i) / ((e0*kw0 + e1*kw1) + e2*kw2)     perspective-correct weights (as 1/x, then *)
+//   c     = (c0 + q1*dc1) + q2*dc2                        COLOR0, per channel
+//   rgba8 = round_half_even(saturate(c) * 255)            D3D's UNORM conversion (NaN -> 0)
+//
+// The edge functions are exact int64 in the scalar code. Here they are doubles: a covered pixel's E_i
+// lies in [0, area2], so while area2 < 2^53 every E_i of the span, and every step between two of
+// them, is an integer a double holds exactly, and float(double(E)) is float(E). The caller checks
+// area2 and keeps the scalar loop for larger triangles (possible only far into the guard band).
+//
+// The kernels are compiled once per instruction set (span_kernel.cpp: SSE2, AVX2, AVX-512) and the
+// best one the CPU and OS support is chosen at run time (span_dispatch.cpp). The vectors are GCC/Clang
+// vector extensions: plain IEEE operations per lane, in the source's order, for both compilers — no
+// library in between whose emulations (of float conversion, min/max with NaN) we would have to audit.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace softvs::span {
+
+// Per triangle: what the scalar fragment code reads from SetupTriangle, COLOR0's floats only.
+struct GouraudTriangle {
+    float inv_area2, z0, dz1, dz2;
+    float kw[3];
+    float c0[4], dc1[4], dc2[4];
+};
+
+// Per span: the edge functions at its first pixel centre and their step to the next pixel.
+struct SpanStart {
+    double e[3], step[3];
+};
+
+// One span of `count` pixels: depth and colour point at its first pixel. Returns the fragments that
+// passed the depth test (written).
+using Rgba8Kernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, int count, float* depth,
+                                      std::uint8_t* color);
+using Rgba32fKernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, int count, float* depth,
+                                        float* color);
+
+enum class Isa { sse2, avx2, avx512 };
+std::string_view to_string(Isa isa);
+
+struct Kernels {
+    Isa isa;
+    Rgba8Kernel rgba8;
+    Rgba32fKernel rgba32f;
+};
+
+// Whether this CPU (and its OS) runs `isa`'s kernels.
+bool supported(Isa isa);
+// The kernels of one instruction set (for tests and benchmarks: every supported one must give the
+// same bytes).
+Kernels kernels_for(Isa isa);
+// The kernels the pipeline uses: the best supported set, or the one the environment variable
+// SOFTVS_SPAN_ISA names (sse2, avx2, avx512; for measuring one against another), chosen once.
+const Kernels& kernels();
+
+// The largest area2 for which the doubles are exact (see above).
+inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;
+
+}  // namespace softvs::span

@@ -1,0 +1,178 @@
+// span_kernel_test.cpp — the span kernels give the scalar fragment code's bytes, on every
+// instruction set: random triangles and spans, colours outside [0, 1] and NaN, depth ties and NaN,
+// tails of every length, triangles too large for the kernel's doubles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "rasterizer/float_env.hpp"
+#include "rasterizer/span_kernel.hpp"
+#include "rasterizer/stage3_setup.hpp"
+#include "rasterizer/stage5_scanline.hpp"
+#include "vertex_programs/lambert_wit.hpp"
+
+namespace {
+
+using namespace softvs;
+using Program = programs::LambertWit;
+using Vertex = ClipVertex<OutputLayout<Program::Out>::floats>;
+using Triangle = SetupTriangle<OutputLayout<Program::Out>::varying_floats>;
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A colour channel: mostly in [0, 1], sometimes outside it, sometimes NaN or an exact 0 or 1.
+float random_channel(std::mt19937& rng) {
+    std::uniform_int_distribution<int> kind(0, 9);
+    std::uniform_real_distribution<float> u(0, 1), wide(-2, 3);
+    switch (kind(rng)) {
+        case 0:
+            return wide(rng);
+        case 1:
+            return 1.0f;
+        case 2:
+            return 0.0f;
+        case 3:
+            return kind(rng) == 0 ? kNaN : -0.0f;
+        default:
+            return u(rng);
+    }
+}
+
+// A depth buffer row: cleared, random, ties with what will be drawn, and NaN.
+void fill_depth(std::mt19937& rng, std::vector<float>& depth) {
+    std::uniform_real_distribution<float> u(0, 1);
+    std::uniform_int_distribution<int> kind(0, 19);
+    for (float& d : depth) {
+        const int k = kind(rng);
+        d = k < 10 ? 1.0f : k == 10 ? kNaN : u(rng);
+    }
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+TEST(SpanKernel, EveryInstructionSetWritesTheSameBytes) {
+    ScopedFloatEnvironment env;
+    std::mt19937 rng(20261216);
+    std::uniform_real_distribution<double> area(1, 1e15);
+    std::uniform_real_distribution<float> u(0, 1);
+    std::uniform_int_distribution<int> length(1, 70), step(-4000, 4000);
+    const span::Kernels reference = span::kernels_for(span::Isa::sse2);
+    int compared = 0;
+    for (span::Isa isa : {span::Isa::avx2, span::Isa::avx512}) {
+        if (!span::supported(isa)) {
+            std::printf("SKIPPED: this CPU has no %s\n", std::string(span::to_string(isa)).c_str());
+            continue;
+        }
+        const span::Kernels k = span::kernels_for(isa);
+        for (int trial = 0; trial < 4000; ++trial) {
+            const double a2 = std::floor(area(rng));
+            span::GouraudTriangle g{float(1 / a2),
+                                    u(rng),
+                                    u(rng) - 0.5f,
+                                    u(rng) - 0.5f,
+                                    {1, u(rng), trial % 7 == 0 ? 1e-35f : u(rng)},
+                                    {},
+                                    {},
+                                    {}};
+            for (int ch = 0; ch < 4; ++ch)
+                g.c0[ch] = random_channel(rng), g.dc1[ch] = random_channel(rng) - g.c0[ch],
+                g.dc2[ch] = random_channel(rng) - g.c0[ch];
+            if (trial % 2) g.dc1[3] = g.dc2[3] = 0;  // constant alpha
+            span::SpanStart s{};
+            for (int i = 0; i < 3; ++i) s.e[i] = std::floor(a2 * u(rng)), s.step[i] = double(256 * step(rng));
+            const int n = length(rng);
+            std::vector<float> depth_a(std::size_t(n) + 3), color_fa(4 * depth_a.size());
+            fill_depth(rng, depth_a);
+            std::vector<float> depth_b = depth_a, color_fb = color_fa, depth_c = depth_a, depth_d = depth_a;
+            std::vector<std::uint8_t> color_a(4 * depth_a.size(), 7), color_b = color_a;
+            const auto wa = reference.rgba8(g, s, n, depth_a.data(), color_a.data());
+            const auto wb = k.rgba8(g, s, n, depth_b.data(), color_b.data());
+            ASSERT_EQ(wa, wb) << span::to_string(isa) << " trial " << trial;
+            ASSERT_EQ(color_a, color_b) << span::to_string(isa) << " trial " << trial;
+            ASSERT_TRUE(same_bits(depth_a, depth_b)) << span::to_string(isa) << " trial " << trial;
+            const auto wc = reference.rgba32f(g, s, n, depth_c.data(), color_fa.data());
+            const auto wd = k.rgba32f(g, s, n, depth_d.data(), color_fb.data());
+            ASSERT_EQ(wc, wd);
+            ASSERT_TRUE(same_bits(color_fa, color_fb)) << span::to_string(isa) << " trial " << trial;
+            ASSERT_TRUE(same_bits(depth_c, depth_d));
+            ++compared;
+        }
+    }
+    if (compared == 0) GTEST_SKIP() << "only SSE2 on this CPU: nothing to compare it with";
+}
+
+// A random clip-space triangle: mostly on screen, some reaching far into the guard band (area2 past
+// 2^53, where the scalar loop runs), with random w for perspective.
+Vertex random_vertex(std::mt19937& rng, double reach) {
+    std::uniform_real_distribution<float> xy(float(-reach), float(reach)), z(0, 1), w(0.5f, 4);
+    const float ww = w(rng);
+    Vertex v{};
+    v[0] = xy(rng) * ww, v[1] = xy(rng) * ww, v[2] = z(rng) * ww, v[3] = ww;
+    for (std::size_t ch = 4; ch < v.size(); ++ch) v[ch] = random_channel(rng);
+    return v;
+}
+
+template <ColorFormat F>
+void expect_kernel_matches_scalar(std::uint32_t seed) {
+    ScopedFloatEnvironment env;
+    constexpr int kW = 97, kH = 61;  // odd sizes: spans end at every lane position
+    std::mt19937 rng(seed);
+    const Program program;
+    const Program::Globals globals{};
+    const Viewport vp{kW, kH};
+    int drawn = 0, huge = 0;
+    for (int trial = 0; trial < 1500; ++trial) {
+        const double reach = trial % 10 == 0 ? 4e4 : trial % 3 == 0 ? 0.3 : 1.5;
+        const Vertex a = random_vertex(rng, reach), b = random_vertex(rng, reach),
+                     c = random_vertex(rng, reach);
+        Triangle t;
+        if (setup_triangle(a, b, c, vp, CullMode::none, t) != SetupResult::drawn) continue;
+        ++drawn;
+        if (detail::signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) >= span::kMaxExactArea2)
+            ++huge;
+        RenderTarget kernel(kW, kH, F), scalar(kW, kH, F);
+        std::vector<float> depth(std::size_t(kW) * kH);
+        fill_depth(rng, depth);
+        std::memcpy(kernel.depth_row(0), depth.data(), depth.size() * sizeof(float));
+        std::memcpy(scalar.depth_row(0), depth.data(), depth.size() * sizeof(float));
+        PipelineStats sk, ss;
+        rasterize_rows(program, globals, DefaultPixels<F>{}, t, vp, t.row_begin, t.row_end, kernel, sk);
+        rasterize_rows(program, globals, AnyPixels{.format = F}, t, vp, t.row_begin, t.row_end, scalar, ss);
+        ASSERT_EQ(sk.fragments_tested, ss.fragments_tested) << "trial " << trial;
+        ASSERT_EQ(sk.fragments_written, ss.fragments_written) << "trial " << trial;
+        ASSERT_TRUE(same_bits(kernel.depth(), scalar.depth())) << "trial " << trial;
+        if constexpr (F == ColorFormat::rgba8)
+            ASSERT_EQ(kernel.color_u8(), scalar.color_u8()) << "trial " << trial;
+        else
+            ASSERT_TRUE(same_bits(kernel.color_f32(), scalar.color_f32())) << "trial " << trial;
+    }
+    EXPECT_GT(drawn, 1000);
+    EXPECT_GT(huge, 10);  // the scalar fallback ran too
+}
+
+// Under the kernels this process chose: ctest runs these once more per instruction set, with
+// SOFTVS_SPAN_ISA naming it (skipped when the CPU lacks it).
+bool chosen_isa_runs_here() {
+    const char* name = std::getenv("SOFTVS_SPAN_ISA");
+    for (span::Isa isa : {span::Isa::sse2, span::Isa::avx2, span::Isa::avx512})
+        if (name && span::to_string(isa) == name && !span::supported(isa)) return false;
+    std::printf("span kernels: %s\n", std::string(span::to_string(span::kernels().isa)).c_str());
+    return true;
+}
+TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba8) {
+    if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(1);
+}
+TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba32f) {
+    if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
+    expect_kernel_matches_scalar<ColorFormat::rgba32f>(2);
+}
+
+}  // namespace
