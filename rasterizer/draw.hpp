@@ -62,6 +62,7 @@ struct BinnedDrawOf : BinnedDraw {
     S pixel_state{};
     Viewport viewport{};
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
+    std::vector<std::uint8_t> codes;                            // and each vertex's clip outcode
     std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
 
     void raster_band(int band, BandTarget& target, PipelineStats& stats) const override {
@@ -77,14 +78,14 @@ struct BinnedDrawOf : BinnedDraw {
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
 template <typename Layout, std::size_t N, std::size_t V>
-void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, CullMode cull,
-                   const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
+                   const GuardBand& guard, const Mesh& mesh, CullMode cull, const Viewport& vp,
+                   ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
                    std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
-    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
     chunks.resize((triangles + chunk_size - 1) / chunk_size);
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
@@ -97,11 +98,11 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const Mesh& mesh, C
                 ClipPolygon<N> poly;
                 for (std::size_t tri = c * chunk_size; tri < end; ++tri) {
                     ++st.triangles_in;
-                    const auto& a = shaded[detail::index_at(ib, 3 * tri)];
-                    const auto& b = shaded[detail::index_at(ib, 3 * tri + 1)];
-                    const auto& d = shaded[detail::index_at(ib, 3 * tri + 2)];
-                    const std::uint32_t ca = outcode(a.data(), guard), cb = outcode(b.data(), guard),
-                                        cc = outcode(d.data(), guard);
+                    const std::uint32_t ia = detail::index_at(ib, 3 * tri),
+                                        ibb = detail::index_at(ib, 3 * tri + 1),
+                                        id = detail::index_at(ib, 3 * tri + 2);
+                    const auto &a = shaded[ia], &b = shaded[ibb], &d = shaded[id];
+                    const std::uint32_t ca = codes[ia], cb = codes[ibb], cc = codes[id];
                     if (ca & cb & cc) {
                         ++st.triangles_outside;
                         continue;
@@ -203,10 +204,11 @@ class Frame {
         d.globals = globals;
         d.pixel_state = pixel_state;
         d.viewport = vp;
-        run_vertex_stage(program, globals, mesh, d.shaded, pool_);
+        const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
+        run_vertex_stage(program, globals, mesh, d.shaded, pool_, &d.codes, guard);
         per_worker_[0].vertices_shaded += d.shaded.size();
-        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, mesh, cull, vp, pool_, d.chunks,
-                                                             per_worker_);
+        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, guard, mesh, cull, vp, pool_,
+                                                             d.chunks, per_worker_);
     }
 
     // The slot for the next draw: the previous frame's draw in that position when it has the same

@@ -54,8 +54,9 @@ struct Grid {
         return g;
     }
 
-    // The first pixel index whose centre (one*p + half) is >= the fixed-point coordinate v.
-    constexpr std::int64_t first_centre_at_or_after(std::int64_t v) const { return ceil_div(v - half, one); }
+    // The first pixel index whose centre (one*p + half) is >= the fixed-point coordinate v:
+    // ceil((v - half) / one) = -floor((half - v) / one), a shift since one = 2^bits (>> floors).
+    constexpr std::int64_t first_centre_at_or_after(std::int64_t v) const { return -((half - v) >> bits); }
 
     // The guard band must be at least twice the image in each direction.
     void check_viewport(int width, int height) const {

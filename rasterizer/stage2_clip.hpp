@@ -49,6 +49,7 @@ enum ClipPlane : std::uint32_t {
     kPlaneTop = 1u << 6,
 };
 inline constexpr int kClipPlaneCount = 7;
+static_assert(kClipPlaneCount <= 8, "outcodes are stored as one byte per vertex (stage1_vertex.hpp)");
 
 // Signed distance to plane `p` (>= 0 is inside), in double so that the intersection parameter
 // below is computed from exact products of the float inputs.

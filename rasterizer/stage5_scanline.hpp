@@ -104,6 +104,93 @@ span::GouraudTriangle gouraud_triangle(const SetupTriangle<V>& t) {
     return g;
 }
 
+// The three edge functions of a set-up triangle in fixed point. Edge i runs from vertex i+1 to
+// vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the area of (v_{i+1}, v_{i+2}, P),
+// positive inside (area2 > 0) and equal to area2 at vertex i. Exact in int64 (fixed_point.hpp).
+struct FixedEdges {
+    std::int64_t ex[3], ey[3], ox[3], oy[3];
+    std::int32_t x_min, x_max;  // the vertices' extent in x
+    FixedEdges(const std::int32_t (&X)[3], const std::int32_t (&Y)[3]) {
+        for (int i = 0; i < 3; ++i) {
+            const int a = (i + 1) % 3, b = (i + 2) % 3;
+            ex[i] = std::int64_t(X[b]) - X[a], ey[i] = std::int64_t(Y[b]) - Y[a];
+            ox[i] = X[a], oy[i] = Y[a];
+        }
+        x_min = std::min({X[0], X[1], X[2]}), x_max = std::max({X[0], X[1], X[2]});
+    }
+    // E_i at the pixel centre (x, row), and its step to the next pixel, -2^B*ey.
+    std::int64_t at(int i, const fixed::Grid& grid, std::int64_t x, int row) const {
+        return ex[i] * (grid.one * row + grid.half - oy[i]) - ey[i] * (grid.one * x + grid.half - ox[i]);
+    }
+    std::int64_t step(int i, const fixed::Grid& grid) const { return -grid.one * ey[i]; }
+};
+
+// The scanline walk: for each row, each non-horizontal edge bounds the span (see the top of this
+// file), and span(row, x_begin, x_end, e, step) gets E at the span's first pixel and its step.
+template <typename Span>
+void walk_spans(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end, int width,
+                Span&& span) {
+    EdgeWalker walkers[3];
+    int n_walkers = 0;
+    for (int i = 0; i < 3; ++i) {
+        if (edges.ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
+        // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
+        const bool left = edges.ey[i] < 0;
+        const std::int64_t xa = edges.ox[i], ya = edges.oy[i], xb = xa + edges.ex[i], yb = ya + edges.ey[i];
+        if (edges.ey[i] > 0)
+            walkers[n_walkers++].start(grid, xa, ya, xb, yb, left, row_begin);
+        else
+            walkers[n_walkers++].start(grid, xb, yb, xa, ya, left, row_begin);
+    }
+    const std::int64_t step[3] = {edges.step(0, grid), edges.step(1, grid), edges.step(2, grid)};
+    for (int row = row_begin; row < row_end; ++row) {
+        std::int64_t x_begin = 0, x_end = width;
+        for (int k = 0; k < n_walkers; ++k) {
+            const std::int64_t b = walkers[k].bound();
+            if (walkers[k].left)
+                x_begin = std::max(x_begin, b);
+            else
+                x_end = std::min(x_end, b);
+            walkers[k].next_row();
+        }
+        if (x_begin >= x_end) continue;
+        std::int64_t e[3] = {edges.at(0, grid, x_begin, row), edges.at(1, grid, x_begin, row),
+                             edges.at(2, grid, x_begin, row)};
+        span(row, x_begin, x_end, e, step);
+    }
+}
+
+// Small triangles skip the walk: its edge set-up (two 64-bit divisions per edge) costs more than
+// testing every pixel centre of their bounding box. The test is the walk's, exactly: a centre is
+// inside a left edge (ey < 0) when E >= 0 and inside a right edge (ey > 0) when E > 0, and for the
+// rows setup keeps a horizontal edge has E >= 0 (a top edge's centres are on or below it, a bottom
+// edge's strictly above). So covered means E_i + bias_i > 0 for all i, bias 1 except on right edges.
+inline constexpr std::int64_t kSmallBoxPixels = 32;
+inline constexpr int kMinKernelSpan = 4;  // shorter spans: the scalar loop (measured, bench_stages)
+
+inline bool small_triangle(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end) {
+    const std::int64_t columns = ((std::int64_t(edges.x_max) - edges.x_min) >> grid.bits) + 2;
+    return columns * (row_end - row_begin) <= kSmallBoxPixels;
+}
+
+template <typename Covered>
+void cover_small(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end, int width,
+                 Covered&& covered) {
+    // The first and last pixel whose centre is within [x_min, x_max] (shifts: floor for negatives).
+    const std::int64_t first =
+        std::max<std::int64_t>(0, ((edges.x_min - grid.half + grid.one - 1) >> grid.bits));
+    const std::int64_t last = std::min<std::int64_t>(width - 1, (edges.x_max - grid.half) >> grid.bits);
+    if (first > last) return;
+    std::int64_t bias[3], step[3];
+    for (int i = 0; i < 3; ++i) bias[i] = edges.ey[i] > 0 ? 0 : 1, step[i] = edges.step(i, grid);
+    for (int row = row_begin; row < row_end; ++row) {
+        std::int64_t e[3] = {edges.at(0, grid, first, row), edges.at(1, grid, first, row),
+                             edges.at(2, grid, first, row)};
+        for (std::int64_t x = first; x <= last; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
+            if (e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0) covered(row, x, e);
+    }
+}
+
 template <bool kFloatEdges, typename P, typename S, typename Target>
 void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
                     const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
@@ -205,71 +292,44 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
     } else {
         static constexpr fixed::Grid kDefaultGrid{};
         const fixed::Grid& grid = S::default_grid ? kDefaultGrid : vp.grid;
-        const std::int32_t(&X)[3] = t.X.fixed;
-        const std::int32_t(&Y)[3] = t.Y.fixed;
-        // Edge i runs from vertex i+1 to vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the
-        // area of (v_{i+1}, v_{i+2}, P), positive inside (area2 > 0) and equal to area2 at vertex i.
-        std::int64_t ex[3], ey[3], ox[3], oy[3];
-        EdgeWalker walkers[3];
-        int n_walkers = 0;
-        for (int i = 0; i < 3; ++i) {
-            const int a = (i + 1) % 3, b = (i + 2) % 3;
-            ex[i] = std::int64_t(X[b]) - X[a], ey[i] = std::int64_t(Y[b]) - Y[a];
-            ox[i] = X[a], oy[i] = Y[a];
-            if (ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
-            // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
-            const bool left = ey[i] < 0;
-            if (ey[i] > 0)
-                walkers[n_walkers++].start(grid, X[a], Y[a], X[b], Y[b], left, row_begin);
-            else
-                walkers[n_walkers++].start(grid, X[b], Y[b], X[a], Y[a], left, row_begin);
-        }
-        // The span kernel's doubles are exact while area2 < 2^53 (span_kernel.hpp).
-        constexpr bool kKernel = span_kernel_runs<P, S>();
-        span::GouraudTriangle gouraud{};
-        bool use_kernel = false;
-        if constexpr (kKernel) {
-            gouraud = gouraud_triangle<Out>(t);
-            use_kernel = signed_area2<std::int32_t, std::int64_t>(X, Y) < span::kMaxExactArea2;
-        }
-        const span::Kernels& kernels = span::kernels();
-        for (int row = row_begin; row < row_end; ++row) {
-            std::int64_t x_begin = 0, x_end = width;
-            for (int k = 0; k < n_walkers; ++k) {
-                const std::int64_t b = walkers[k].bound();
-                if (walkers[k].left)
-                    x_begin = std::max(x_begin, b);
-                else
-                    x_end = std::min(x_end, b);
-                walkers[k].next_row();
-            }
-            if (x_begin >= x_end) continue;
-
-            // Edge functions at the first pixel centre of the span, then stepped by dE/dx = -2^B*ey.
-            const std::int64_t py = grid.one * row + grid.half, px0 = grid.one * x_begin + grid.half;
-            std::int64_t e[3], step[3];
-            for (int i = 0; i < 3; ++i) {
-                e[i] = ex[i] * (py - oy[i]) - ey[i] * (px0 - ox[i]);
-                step[i] = -grid.one * ey[i];
-            }
+        const FixedEdges edges(t.X.fixed, t.Y.fixed);
+        auto scalar_span = [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
+                               const std::int64_t(&step)[3]) {
             float* depth = target.depth_row(row);
-            if constexpr (kKernel) {
-                if (use_kernel) {
-                    const span::SpanStart start{{double(e[0]), double(e[1]), double(e[2])},
-                                                {double(step[0]), double(step[1]), double(step[2])}};
-                    const int count = int(x_end - x_begin);
-                    tested += std::uint64_t(count);
-                    if constexpr (S::format == ColorFormat::rgba8)
-                        written += kernels.rgba8(gouraud, start, count, depth + x_begin,
-                                                 target.color_u8_row(row) + 4 * x_begin);
-                    else
-                        written += kernels.rgba32f(gouraud, start, count, depth + x_begin,
-                                                   target.color_f32_row(row) + 4 * x_begin);
-                    continue;
-                }
-            }
             for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
                 fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]));
+        };
+        if (small_triangle(edges, grid, row_begin, row_end)) {
+            cover_small(edges, grid, row_begin, row_end, width,
+                        [&](int row, std::int64_t x, const std::int64_t(&e)[3]) {
+                            fragment(row, x, target.depth_row(row), float(e[0]), float(e[1]), float(e[2]));
+                        });
+        } else if constexpr (span_kernel_runs<P, S>()) {
+            // The span kernel's doubles are exact while area2 < 2^53 (span_kernel.hpp); short spans
+            // are cheaper in the scalar code than the kernel's per-span set-up.
+            const bool exact =
+                signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
+            const span::GouraudTriangle gouraud = gouraud_triangle<Out>(t);
+            const span::Kernels& kernels = span::kernels();
+            walk_spans(edges, grid, row_begin, row_end, width,
+                       [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
+                           const std::int64_t(&step)[3]) {
+                           const int count = int(x_end - x_begin);
+                           if (!exact || count < kMinKernelSpan)
+                               return scalar_span(row, x_begin, x_end, e, step);
+                           const span::SpanStart start{{double(e[0]), double(e[1]), double(e[2])},
+                                                       {double(step[0]), double(step[1]), double(step[2])}};
+                           tested += std::uint64_t(count);
+                           float* depth = target.depth_row(row) + x_begin;
+                           if constexpr (S::format == ColorFormat::rgba8)
+                               written += kernels.rgba8(gouraud, start, count, depth,
+                                                        target.color_u8_row(row) + 4 * x_begin);
+                           else
+                               written += kernels.rgba32f(gouraud, start, count, depth,
+                                                          target.color_f32_row(row) + 4 * x_begin);
+                       });
+        } else {
+            walk_spans(edges, grid, row_begin, row_end, width, scalar_span);
         }
     }
     stats.fragments_tested += tested;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <immintrin.h>
+
 namespace softvs {
 
 ThreadPool::ThreadPool(unsigned threads, Denormals denormals) : denormals_(denormals) {
@@ -31,20 +33,32 @@ void ThreadPool::run_indices(unsigned worker) {
     }
 }
 
+namespace {
+// About 50 us of polling (a pause is 40-140 cycles), then sleep. Polling only shortens the wait: the
+// decisions are all taken under the lock, as without it.
+constexpr int kPollIterations = 1000;
+template <typename Ready>
+void poll(Ready&& ready) {
+    for (int i = 0; i < kPollIterations && !ready(); ++i) _mm_pause();
+}
+}  // namespace
+
 void ThreadPool::worker_loop(unsigned worker) {
     unsigned long seen = 0;
     for (;;) {
+        poll([&] { return posted_.load(std::memory_order_acquire) != seen; });
         {
             std::unique_lock lock(mutex_);
             wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
             if (stopping_) return;
             seen = generation_;
-            ++busy_;
+            running_.store(++busy_, std::memory_order_release);
         }
         run_indices(worker);
         {
             std::lock_guard lock(mutex_);
-            if (--busy_ == 0) done_.notify_all();
+            running_.store(--busy_, std::memory_order_release);
+            if (busy_ == 0) done_.notify_all();
         }
     }
 }
@@ -62,9 +76,11 @@ void ThreadPool::parallel_for(std::size_t n, const Job& job) {
         count_ = n;
         next_ = 0;
         ++generation_;
+        posted_.store(generation_, std::memory_order_release);
     }
     wake_.notify_all();
     run_indices(0);
+    poll([&] { return running_.load(std::memory_order_acquire) == 0; });
     std::unique_lock lock(mutex_);
     // Wait until every index is handed out and every worker that joined this job has finished.
     done_.wait(lock, [&] { return next_ >= count_ && busy_ == 0; });

@@ -7,6 +7,7 @@
 // indexes per-thread scratch such as statistics counters.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
@@ -45,6 +46,11 @@ class ThreadPool {
     unsigned busy_ = 0;
     unsigned long generation_ = 0;
     bool stopping_ = false;
+    // Copies of generation_ and busy_ (written under the lock) that threads poll for a short while
+    // before they sleep on the condition variables: a frame is a few dozen parallel_for calls
+    // microseconds apart, and a wake-up through the kernel costs about as much as a small job.
+    std::atomic<unsigned long> posted_{0};
+    std::atomic<unsigned> running_{0};
 };
 
 }  // namespace softvs

@@ -1,6 +1,8 @@
 // raster_rules_test — the rules a rasterizer must get exactly right: shared edges covered once,
 // the top-left rule on exact pixel centres, the pixel-centre convention, perspective-correct and
 // screen-linear interpolation against analytic values, and clipping that leaves no cracks.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -12,6 +14,46 @@ namespace softvs::test {
 namespace {
 
 constexpr int kSize = 64;  // a power of two: pixel <-> clip conversions are exact
+
+// Small triangles are covered by testing every pixel centre of their box instead of walking their
+// edges (stage5_scanline.hpp); both must cover the same pixels, ties on centres included. Vertices on
+// a quarter-pixel grid put many centres exactly on edges and vertices; some reach off the image.
+TEST(Coverage, SmallTriangleBoxTestCoversWhatTheWalkCovers) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> quarter(-8, 4 * 12);  // -2 .. 12 px in quarter pixels
+    const fixed::Grid grid{};
+    constexpr int kWidth = 10, kHeight = 10;
+    int compared = 0, covered_total = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        std::int32_t X[3], Y[3];
+        for (int i = 0; i < 3; ++i) X[i] = quarter(rng) * 64, Y[i] = quarter(rng) * 64;
+        const std::int64_t area2 = softvs::detail::signed_area2<std::int32_t, std::int64_t>(X, Y);
+        if (area2 == 0) continue;
+        if (area2 < 0) std::swap(X[1], X[2]), std::swap(Y[1], Y[2]);
+        const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
+        const int row_begin = int(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
+        const int row_end = int(std::min<std::int64_t>(kHeight, grid.first_centre_at_or_after(y_max)));
+        const softvs::detail::FixedEdges edges(X, Y);
+        std::vector<std::array<std::int64_t, 5>> walked, boxed;  // row, x, E0, E1, E2
+        softvs::detail::walk_spans(edges, grid, row_begin, row_end, kWidth,
+                                   [&](int row, std::int64_t x0, std::int64_t x1, std::int64_t(&e)[3],
+                                       const std::int64_t(&step)[3]) {
+                                       for (std::int64_t x = x0; x < x1; ++x) {
+                                           walked.push_back({row, x, e[0], e[1], e[2]});
+                                           for (int i = 0; i < 3; ++i) e[i] += step[i];
+                                       }
+                                   });
+        softvs::detail::cover_small(edges, grid, row_begin, row_end, kWidth,
+                                    [&](int row, std::int64_t x, const std::int64_t(&e)[3]) {
+                                        boxed.push_back({row, x, e[0], e[1], e[2]});
+                                    });
+        ASSERT_EQ(walked, boxed) << "trial " << trial << ": (" << X[0] << "," << Y[0] << ") (" << X[1] << ","
+                                 << Y[1] << ") (" << X[2] << "," << Y[2] << ")";
+        ++compared, covered_total += int(walked.size());
+    }
+    EXPECT_GT(compared, 15000);
+    EXPECT_GT(covered_total, 100000);  // not a test of empty sets
+}
 
 // A grid of quads over the whole viewport, interior vertices jittered by whole subpixels (fixed
 // seed), split along alternating diagonals. Every pixel must be written exactly once.
