@@ -21,14 +21,75 @@ void stream_copy(void* dst, const void* src, std::size_t bytes) {
     std::memcpy(d, s, bytes);
 }
 
+// COLOR0 at one pixel in scalar code, for runs too short for a kernel: the scalar fragment code's
+// operations in its order (stage5_scanline.hpp), which the kernels reproduce lane by lane.
+hlsl::float4 gouraud_color(const span::GouraudTriangle& g, float e0, float e1, float e2) {
+    const float p0 = e0 * g.kw[0], p1 = e1 * g.kw[1], p2 = e2 * g.kw[2];
+    const float inv_p = 1.0f / (p0 + p1 + p2);
+    const float q1 = p1 * inv_p, q2 = p2 * inv_p;
+    hlsl::float4 c;
+    for (int ch = 0; ch < 4; ++ch) c[ch] = g.c0[ch] + q1 * g.dc1[ch] + q2 * g.dc2[ch];
+    return c;
+}
+
 template <typename T>
 void fill_pixels(std::vector<T>& data, const T (&px)[4]) {
     for (std::size_t i = 0; i < data.size(); i += 4) std::copy(px, px + 4, data.begin() + std::ptrdiff_t(i));
 }
 }  // namespace
 
+std::uint32_t BandTarget::defer(const DeferredTriangle& t) {
+    if (deferred_.empty()) ids_.assign(std::size_t(y1_ - y0_) * std::size_t(width_), kNoTriangle);
+    deferred_.push_back(t);
+    return std::uint32_t(deferred_.size() - 1);
+}
+
+std::uint64_t BandTarget::resolve() {
+    if (deferred_.empty()) return 0;
+    std::uint64_t colored = 0;
+    for (int row = y0_; row < y1_; ++row) {
+        const std::uint32_t* ids = id_row(row);
+        for (int x = 0; x < width_;) {
+            const std::uint32_t id = ids[x];
+            int end = x + 1;
+            while (end < width_ && ids[end] == id) ++end;
+            if (id != kNoTriangle) resolve_run(deferred_[id], row, x, end), colored += std::uint64_t(end - x);
+            x = end;
+        }
+    }
+    deferred_.clear();
+    return colored;
+}
+
+// The colours of pixels [x0, x1) of `row`, all kept by t: by the kernel for runs long enough to pay
+// its set-up, else by the scalar fragment code's operations (gouraud_color).
+void BandTarget::resolve_run(const DeferredTriangle& t, int row, int x0, int x1) {
+    std::int64_t e[3];
+    for (int i = 0; i < 3; ++i) e[i] = t.c[i] + t.rx[i] * x0 + t.ry[i] * row;
+    const int count = x1 - x0;
+    if (t.exact && count >= span::kMinKernelSpan) {
+        const span::SpanStart start{{double(e[0]), double(e[1]), double(e[2])},
+                                    {double(t.rx[0]), double(t.rx[1]), double(t.rx[2])}};
+        if (format_ == ColorFormat::rgba8)
+            span::kernels().color_rgba8(t.g, start, count, color_u8_row(row) + 4 * x0);
+        else
+            span::kernels().color_rgba32f(t.g, start, count, color_f32_row(row) + 4 * x0);
+        return;
+    }
+    for (int x = x0; x < x1; ++x, e[0] += t.rx[0], e[1] += t.rx[1], e[2] += t.rx[2]) {
+        const hlsl::float4 c = gouraud_color(t.g, float(e[0]), float(e[1]), float(e[2]));
+        if (format_ == ColorFormat::rgba8) {
+            std::uint8_t* dst = color_u8_row(row) + 4 * x;
+            for (int ch = 0; ch < 4; ++ch) dst[ch] = to_unorm8(c[ch]);
+        } else {
+            std::copy_n(&c[0], 4, color_f32_row(row) + 4 * x);
+        }
+    }
+}
+
 void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::optional<ClearValues>& clear) {
     width_ = target.width(), y0_ = y0, y1_ = y1, format_ = target.format();
+    deferred_.clear();
     const std::size_t first = std::size_t(y0) * std::size_t(width_),
                       n = std::size_t(y1 - y0) * std::size_t(width_);
     depth_.resize(n);  // the capacity stays: the same band size again allocates nothing

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hlsl.hpp"
+#include "span_kernel.hpp"
 #include "target.hpp"
 
 namespace softvs {
@@ -23,8 +24,26 @@ struct ClearValues {
     float depth = 1.0f;
 };
 
+// A triangle whose colour is deferred (see BandTarget): the span kernel's constants and its edge
+// functions as planes, E_i(x, row) = c_i + rx_i*x + ry_i*row at pixel centres, exact in int64 (the
+// same polynomial as FixedEdges::at, and its bound: fixed_point.hpp).
+struct DeferredTriangle {
+    span::GouraudTriangle g;
+    std::int64_t c[3], rx[3], ry[3];
+    bool exact;  // area2 < 2^53: the kernels' doubles hold every E exactly (span_kernel.hpp)
+};
+
+// Deferred shading. Under the default state a fragment's colour depends on its triangle and pixel
+// only, and the last fragment to pass the depth test is the one the pixel keeps; so for a large
+// triangle drawn by the span kernel, stage 5 does the depth test and write and records the triangle's
+// id per pixel, and resolve() computes each kept pixel's colour once, with the same operations the
+// fragment would have used (so the same bytes). Overdrawn fragments are depth-tested and written but
+// their colours, which no pixel keeps, are never computed. A draw that writes colour itself (small
+// triangles, which are set up per pixel anyway, clear the id of each pixel they write; any other
+// pixel state or program resolves first) keeps the order exact.
 class BandTarget {
   public:
+    static constexpr std::uint32_t kNoTriangle = ~std::uint32_t(0);
     // Rows [y0, y1) of `target`: cleared when `clear` is set, else the target's own (its depth, or
     // the clear depth 1 when it keeps none).
     void begin(const RenderTarget& target, int y0, int y1, const std::optional<ClearValues>& clear);
@@ -40,7 +59,18 @@ class BandTarget {
     }
     float* color_f32_row(int y) { return color_f32_.data() + std::size_t(y - y0_) * std::size_t(width_) * 4; }
 
+    // Deferred triangles: their ids (from defer), recorded per pixel (id_row, valid while deferring),
+    // and resolved into colour. resolve() returns the pixels it coloured.
+    std::uint32_t defer(const DeferredTriangle& t);
+    bool deferring() const { return !deferred_.empty(); }
+    std::uint32_t* id_row(int y) { return ids_.data() + std::size_t(y - y0_) * std::size_t(width_); }
+    std::uint64_t resolve();
+
   private:
+    void resolve_run(const DeferredTriangle& t, int row, int x0, int x1);
+
+    std::vector<DeferredTriangle> deferred_;
+    std::vector<std::uint32_t> ids_;
     int width_ = 0, y0_ = 0, y1_ = 0;
     ColorFormat format_ = ColorFormat::rgba8;
     std::vector<float> depth_, color_f32_;  // kept from band to band: no allocation per band

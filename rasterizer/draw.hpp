@@ -67,6 +67,8 @@ struct BinnedDrawOf : BinnedDraw {
 
     void raster_band(int band, BandTarget& target, PipelineStats& stats) const override {
         const int y0 = band * kBandRows, y1 = std::min(viewport.height, y0 + kBandRows);
+        // A draw that writes colour itself comes after the deferred colours of earlier draws.
+        if constexpr (!span_kernel_runs<P, S>()) stats.colors_computed += target.resolve();
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
                 const auto& t = chunk.triangles[i];
@@ -185,6 +187,7 @@ class Frame {
             BandTarget& rows = bands_[worker];
             rows.begin(target_, y0, y1, clear_);
             for (std::size_t k = 0; k < used_; ++k) draws_[k]->raster_band(int(band), rows, st);
+            st.colors_computed += rows.resolve();
             rows.end(target_);
             per_worker_[worker] += st;
         });

@@ -6,8 +6,10 @@
 // the whole program, and crash a CPU without AVX-512.
 #include "rasterizer/span_kernel.hpp"
 
-// The intrinsics are static or gnu_inline always_inline: none is emitted as a shared symbol.
+// The intrinsics are static or gnu_inline always_inline: none is emitted as a shared symbol; the
+// std::array instantiations are of this unit's own (internal) types.
 #include <immintrin.h>
+#include <array>
 
 #ifndef SOFTVS_SPAN_NS
 #error "SOFTVS_SPAN_NS names the instruction set this unit is compiled for"
@@ -36,10 +38,14 @@ inline f32v concat(f32h l, f32h h) { return __builtin_shufflevector(l, h, 0, 1, 
 #else
 constexpr i32v kLaneIndex = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 constexpr f64h kLowLanes = {0, 1, 2, 3, 4, 5, 6, 7}, kHighLanes = {8, 9, 10, 11, 12, 13, 14, 15};
-inline f32v concat(f32h l, f32h h) {
-    return __builtin_shufflevector(l, h, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+inline f32v concat(f32h l, f32h h) {  // one vinsertf32x8 (a shuffle would zero-extend l and h first)
+    return _mm512_insertf32x8(_mm512_castps256_ps512(l), h, 1);
 }
 #endif
+
+// *p = m ? v : *p per lane: AVX-512 stores through a mask register (no load, no blend).
+template <typename V, typename T>
+inline void store_where(T* p, i32v m, V v);
 
 // Lane-wise m ? a : b, for a comparison's mask m (all ones or all zeros per lane).
 inline f32v select(i32v m, f32v a, f32v b) { return f32v((m & i32v(a)) | (~m & i32v(b))); }
@@ -54,6 +60,15 @@ inline V load(const T* p) {
 template <typename V, typename T>
 inline void store(T* p, V v) {
     __builtin_memcpy(p, &v, sizeof v);
+}
+
+template <typename V, typename T>
+inline void store_where(T* p, i32v m, V v) {
+#if SOFTVS_SPAN_LANES == 16
+    _mm512_mask_storeu_epi32(p, _mm512_movepi32_mask(__m512i(m)), __m512i(v));
+#else
+    store(p, select(m, v, load<V>(p)));
+#endif
 }
 
 // The instruction set's own max, min and float-to-int conversion (the vector types are the
@@ -89,6 +104,8 @@ struct EdgeLanes {
     }
 };
 
+using Edges = std::array<EdgeLanes, 3>;
+
 // The triangle's constants, one per lane, loaded once per span (the stores to depth and colour
 // could alias the GouraudTriangle as far as the compiler knows, so it would reload them per step).
 struct Constants {
@@ -102,54 +119,83 @@ struct Constants {
     }
 };
 
-// The depth test and write and the COLOR0 interpolation for kLanes pixels whose edge functions are
-// e0, e1, e2; `live` masks the lanes inside the span. Returns the lanes that passed, and the four
-// channels in `c`.
-struct Step {
-    i32v passed;
-    f32v c[4];
-};
-template <int kChannels = 4>
-inline Step shade(const Constants& g, const EdgeLanes (&e)[3], i32v live, float* depth) {
-    const f32v e0 = e[0].rounded(), e1 = e[1].rounded(), e2 = e[2].rounded();
+// The depth test and write for kLanes pixels whose edge functions are e; `live` masks the lanes
+// inside the span. Returns the lanes that passed.
+inline i32v depth_step(const Constants& g, const Edges& e, i32v live, float* depth) {
+    const f32v e1 = e[1].rounded(), e2 = e[2].rounded();
     const f32v s1 = e1 * g.inv_area2, s2 = e2 * g.inv_area2;
     const f32v z = (g.z0 + s1 * g.dz1) + s2 * g.dz2;
     const f32v stored = load<f32v>(depth);
-    Step out;
-    out.passed = (z < stored) & live;
-    store(depth, select(out.passed, z, stored));
+    const i32v passed = (z < stored) & live;
+    store_where(depth, passed, z);
+    return passed;
+}
 
+// COLOR0, perspective-correct, for kLanes pixels: the first kChannels channels.
+struct Color {
+    f32v c[4];
+};
+template <int kChannels = 4>
+inline Color color_step(const Constants& g, const Edges& e) {
+    const f32v e0 = e[0].rounded(), e1 = e[1].rounded(), e2 = e[2].rounded();
     const f32v p0 = e0 * g.kw0, p1 = e1 * g.kw1, p2 = e2 * g.kw2;
     const f32v inv_p = 1.0f / ((p0 + p1) + p2);
     const f32v q1 = p1 * inv_p, q2 = p2 * inv_p;
+    Color out;
     for (int ch = 0; ch < kChannels; ++ch) out.c[ch] = (g.c0[ch] + q1 * g.dc1[ch]) + q2 * g.dc2[ch];
     return out;
 }
 
-// Runs `body(e, live, depth_at_x, color_at_x)` over the span, kLanes pixels a step; the last,
+// The 8-bit pixels of a Color. With kConstantAlpha, alpha is c0's byte: when dc1 = dc2 = 0,
+// (c0 + q1*0) + q2*0 is c0 or, for c0 = -0, +0 — the same byte — provided q1 and q2 are finite (0*inf
+// would be NaN, whose byte is 0). They are when every kw_i >= 2^-100: some E_i >= 1 (they are integers
+// summing to area2 >= 1), so the sum of the p_i is a normal float >= 2^-100 even with FTZ, 1/sum is
+// finite, and q_i = p_i * (1/sum) <= (1 + 2^-24)^2. The lesson's programs have alpha 1 everywhere.
+template <bool kConstantAlpha>
+inline i32v rgba8_pixels(const Color& c, i32v alpha) {
+    const i32v a = kConstantAlpha ? alpha : to_unorm8(c.c[3]) << 24;
+    return to_unorm8(c.c[0]) | (to_unorm8(c.c[1]) << 8) | (to_unorm8(c.c[2]) << 16) |
+           a;  // bytes R, G, B, A in memory (little-endian)
+}
+bool constant_alpha(const GouraudTriangle& t) {
+    constexpr float kMinWeight = 0x1p-100f;
+    return t.dc1[3] == 0 && t.dc2[3] == 0 && t.kw[0] >= kMinWeight && t.kw[1] >= kMinWeight &&
+           t.kw[2] >= kMinWeight;
+}
+
+// Runs `body(e, live, a, b)` over the span, kLanes pixels a step, with a and b pointing at the step's
+// first pixel in two per-pixel buffers (kA and kB elements a pixel; kB = 0: no second buffer). The last,
 // partial step works on copies of the span's tail so that nothing past the span is read or written.
-template <typename Pixel, typename Body>
-inline void for_each_step(const SpanStart& s, int count, float* depth, Pixel* color, Body&& body) {
-    EdgeLanes e[3];
-    f64h step[3];
-    for (int i = 0; i < 3; ++i) {
-        e[i] = {s.e[i] + kLowLanes * s.step[i], s.e[i] + kHighLanes * s.step[i]};
-        step[i] = (f64h{} + double(kLanes)) * s.step[i];
-    }
+template <int kA, int kB, typename A, typename B, typename Body>
+inline void for_each_step(const SpanStart& s, int count, A* a, B* b, Body&& body) {
+    // E at pixels x .. x + kLanes - 1: every product and sum is an integer below 2^53 for pixels in
+    // the span (|x * step| <= |E(x) - E(0)| <= area2), so exact, as stepping by adds is.
+    auto lanes_at = [&](int x) {
+        EdgeLanes e[3];
+        for (int i = 0; i < 3; ++i)
+            e[i] = {s.e[i] + (kLowLanes + double(x)) * s.step[i],
+                    s.e[i] + (kHighLanes + double(x)) * s.step[i]};
+        return std::to_array(e);
+    };
     int x = 0;
-    for (; x + kLanes <= count; x += kLanes) {
-        body(e, ~i32v{}, depth + x, color + 4 * x);
-        for (int i = 0; i < 3; ++i) e[i].low += step[i], e[i].high += step[i];
+    if (count >= kLanes) {
+        auto e = lanes_at(0);
+        f64h step[3];
+        for (int i = 0; i < 3; ++i) step[i] = (f64h{} + double(kLanes)) * s.step[i];
+        for (; x + kLanes <= count; x += kLanes) {
+            body(e, ~i32v{}, a + kA * x, b + kB * x);
+            for (int i = 0; i < 3; ++i) e[i].low += step[i], e[i].high += step[i];
+        }
     }
     if (x == count) return;
     const unsigned tail = unsigned(count - x);
-    float depth_tail[kLanes] = {};
-    Pixel color_tail[4 * kLanes] = {};
-    __builtin_memcpy(depth_tail, depth + x, sizeof(float) * tail);
-    __builtin_memcpy(color_tail, color + 4 * x, sizeof(Pixel) * 4 * tail);
-    body(e, kLaneIndex < int(tail), depth_tail, color_tail);
-    __builtin_memcpy(depth + x, depth_tail, sizeof(float) * tail);
-    __builtin_memcpy(color + 4 * x, color_tail, sizeof(Pixel) * 4 * tail);
+    A a_tail[kA * kLanes] = {};
+    B b_tail[(kB > 0 ? kB : 1) * kLanes] = {};
+    __builtin_memcpy(a_tail, a + kA * x, sizeof(A) * kA * tail);
+    if constexpr (kB > 0) __builtin_memcpy(b_tail, b + kB * x, sizeof(B) * kB * tail);
+    body(lanes_at(x), kLaneIndex < int(tail), a_tail, b_tail);
+    __builtin_memcpy(a + kA * x, a_tail, sizeof(A) * kA * tail);
+    if constexpr (kB > 0) __builtin_memcpy(b + kB * x, b_tail, sizeof(B) * kB * tail);
 }
 
 inline std::uint64_t passed_lanes(i32v passed_count) {
@@ -158,54 +204,83 @@ inline std::uint64_t passed_lanes(i32v passed_count) {
     return n;
 }
 
-}  // namespace
-
-namespace {
-// The 8-bit kernel, with alpha interpolated or, kConstantAlpha, known to be c0's: when dc1 = dc2 = 0,
-// (c0 + q1*0) + q2*0 is c0 or, for c0 = -0, +0 — the same byte — provided q1 and q2 are finite (0*inf
-// would be NaN, whose byte is 0). They are when every kw_i >= 2^-100: some E_i >= 1 (they are integers
-// summing to area2 >= 1), so the sum of the p_i is a normal float >= 2^-100 even with FTZ, 1/sum is
-// finite, and q_i = p_i * (1/sum) <= (1 + 2^-24)^2. The lesson's programs have alpha 1 everywhere.
 template <bool kConstantAlpha>
 std::uint64_t rgba8_span(const Constants& g, const SpanStart& s, int count, float* depth,
                          std::uint8_t* color) {
-    const i32v alpha = kConstantAlpha ? to_unorm8(g.c0[3]) << 24 : i32v{};
+    constexpr int kChannels = kConstantAlpha ? 3 : 4;
+    const i32v alpha = to_unorm8(g.c0[3]) << 24;
     i32v passed = {};
-    for_each_step(s, count, depth, color, [&](const EdgeLanes(&e)[3], i32v live, float* d, std::uint8_t* c) {
-        const Step st = shade < kConstantAlpha ? 3 : 4 > (g, e, live, d);
-        const i32v a = kConstantAlpha ? alpha : to_unorm8(st.c[3]) << 24;
-        const i32v rgba = to_unorm8(st.c[0]) | (to_unorm8(st.c[1]) << 8) | (to_unorm8(st.c[2]) << 16) |
-                          a;  // bytes R, G, B, A in memory (little-endian)
-        store(c, select(st.passed, rgba, load<i32v>(c)));
-        passed += st.passed;  // -1 per passing lane
+    for_each_step<1, 4>(s, count, depth, color, [&](const Edges& e, i32v live, float* d, std::uint8_t* c) {
+        const i32v pass = depth_step(g, e, live, d);
+        const i32v rgba = rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha);
+        store_where(c, pass, rgba);
+        passed += pass;  // -1 per passing lane
     });
     return passed_lanes(passed);
 }
+
+template <bool kConstantAlpha>
+void color_rgba8_span(const Constants& g, const SpanStart& s, int count, std::uint8_t* color) {
+    constexpr int kChannels = kConstantAlpha ? 3 : 4;
+    const i32v alpha = to_unorm8(g.c0[3]) << 24;
+    for_each_step<4, 0>(
+        s, count, color, static_cast<char*>(nullptr), [&](const Edges& e, i32v live, std::uint8_t* c, char*) {
+            const i32v rgba = rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha);
+            store_where(c, live, rgba);
+        });
+}
+
+void store_rgba32f(const Color& c, i32v mask, float* color) {
+    for (int j = 0; j < kLanes; ++j)
+        if (mask[j])
+            for (int ch = 0; ch < 4; ++ch) color[4 * j + ch] = c.c[ch][j];
+}
+
 }  // namespace
 
 std::uint64_t rgba8(const GouraudTriangle& triangle, const SpanStart& s, int count, float* depth,
                     std::uint8_t* color) {
     const Constants g(triangle);
-    constexpr float kMinWeight = 0x1p-100f;
-    const bool constant_alpha = triangle.dc1[3] == 0 && triangle.dc2[3] == 0 &&
-                                triangle.kw[0] >= kMinWeight && triangle.kw[1] >= kMinWeight &&
-                                triangle.kw[2] >= kMinWeight;
-    return constant_alpha ? rgba8_span<true>(g, s, count, depth, color)
-                          : rgba8_span<false>(g, s, count, depth, color);
+    return constant_alpha(triangle) ? rgba8_span<true>(g, s, count, depth, color)
+                                    : rgba8_span<false>(g, s, count, depth, color);
 }
 
 std::uint64_t rgba32f(const GouraudTriangle& triangle, const SpanStart& s, int count, float* depth,
                       float* color) {
     const Constants g(triangle);
     i32v passed = {};
-    for_each_step(s, count, depth, color, [&](const EdgeLanes(&e)[3], i32v live, float* d, float* c) {
-        const Step st = shade(g, e, live, d);
-        for (int j = 0; j < kLanes; ++j)
-            if (st.passed[j])
-                for (int ch = 0; ch < 4; ++ch) c[4 * j + ch] = st.c[ch][j];
-        passed += st.passed;
+    for_each_step<1, 4>(s, count, depth, color, [&](const Edges& e, i32v live, float* d, float* c) {
+        const i32v pass = depth_step(g, e, live, d);
+        store_rgba32f(color_step(g, e), pass, c);
+        passed += pass;
     });
     return passed_lanes(passed);
+}
+
+std::uint64_t depth_only(const GouraudTriangle& triangle, const SpanStart& s, int count, float* depth,
+                         std::uint32_t* ids, std::uint32_t id) {
+    const Constants g(triangle);
+    const i32v owner = i32v{} + std::int32_t(id);
+    i32v passed = {};
+    for_each_step<1, 1>(s, count, depth, ids, [&](const Edges& e, i32v live, float* d, std::uint32_t* o) {
+        const i32v pass = depth_step(g, e, live, d);
+        store_where(o, pass, owner);
+        passed += pass;
+    });
+    return passed_lanes(passed);
+}
+
+void color_rgba8(const GouraudTriangle& triangle, const SpanStart& s, int count, std::uint8_t* color) {
+    const Constants g(triangle);
+    constant_alpha(triangle) ? color_rgba8_span<true>(g, s, count, color)
+                             : color_rgba8_span<false>(g, s, count, color);
+}
+
+void color_rgba32f(const GouraudTriangle& triangle, const SpanStart& s, int count, float* color) {
+    const Constants g(triangle);
+    for_each_step<4, 0>(
+        s, count, color, static_cast<char*>(nullptr),
+        [&](const Edges& e, i32v live, float* c, char*) { store_rgba32f(color_step(g, e), live, c); });
 }
 
 }  // namespace softvs::span::SOFTVS_SPAN_NS

@@ -47,6 +47,14 @@ using Rgba8Kernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, 
 using Rgba32fKernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, int count, float* depth,
                                         float* color);
 
+// Deferred shading (band_target.hpp) splits the same work in two: the depth test and write,
+// recording which triangle (`id`) each passing pixel now shows, and later the colour of the pixels a
+// triangle kept, computed once per pixel whatever the overdraw.
+using DepthKernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, int count, float* depth,
+                                      std::uint32_t* ids, std::uint32_t id);
+using ColorRgba8Kernel = void (*)(const GouraudTriangle&, const SpanStart&, int count, std::uint8_t* color);
+using ColorRgba32fKernel = void (*)(const GouraudTriangle&, const SpanStart&, int count, float* color);
+
 enum class Isa { sse2, avx2, avx512 };
 std::string_view to_string(Isa isa);
 
@@ -54,6 +62,9 @@ struct Kernels {
     Isa isa;
     Rgba8Kernel rgba8;
     Rgba32fKernel rgba32f;
+    DepthKernel depth_only;
+    ColorRgba8Kernel color_rgba8;
+    ColorRgba32fKernel color_rgba32f;
 };
 
 // Whether this CPU (and its OS) runs `isa`'s kernels.
@@ -67,5 +78,7 @@ const Kernels& kernels();
 
 // The largest area2 for which the doubles are exact (see above).
 inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;
+// Spans shorter than this are cheaper in scalar code than in a kernel's per-span set-up.
+inline constexpr int kMinKernelSpan = 4;
 
 }  // namespace softvs::span

@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "band_target.hpp"
 #include "fixed_point.hpp"
 #include "span_kernel.hpp"
 #include "stage3_setup.hpp"
@@ -166,7 +167,6 @@ void walk_spans(const FixedEdges& edges, const fixed::Grid& grid, int row_begin,
 // rows setup keeps a horizontal edge has E >= 0 (a top edge's centres are on or below it, a bottom
 // edge's strictly above). So covered means E_i + bias_i > 0 for all i, bias 1 except on right edges.
 inline constexpr std::int64_t kSmallBoxPixels = 32;
-inline constexpr int kMinKernelSpan = 4;  // shorter spans: the scalar loop (measured, bench_stages)
 
 inline bool small_triangle(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end) {
     const std::int64_t columns = ((std::int64_t(edges.x_max) - edges.x_min) >> grid.bits) + 2;
@@ -191,6 +191,56 @@ void cover_small(const FixedEdges& edges, const fixed::Grid& grid, int row_begin
     }
 }
 
+inline span::SpanStart span_start(const std::int64_t (&e)[3], const std::int64_t (&step)[3]) {
+    return {{double(e[0]), double(e[1]), double(e[2])}, {double(step[0]), double(step[1]), double(step[2])}};
+}
+
+// A target that defers colour (BandTarget, band_target.hpp), rather than one written directly.
+template <typename Target>
+concept DeferringTarget = requires(Target& t, const DeferredTriangle& d) {
+    { t.defer(d) } -> std::same_as<std::uint32_t>;
+};
+
+// The deferred triangle of a set-up triangle: its edge functions as planes in x and row, from
+// FixedEdges::at: E_i = ex*(one*row + half - oy) - ey*(one*x + half - ox).
+inline DeferredTriangle deferred_triangle(const span::GouraudTriangle& g, const FixedEdges& edges,
+                                          const fixed::Grid& grid, bool exact) {
+    DeferredTriangle d{g, {}, {}, {}, exact};
+    for (int i = 0; i < 3; ++i) {
+        d.rx[i] = -edges.ey[i] * grid.one, d.ry[i] = edges.ex[i] * grid.one;
+        d.c[i] = edges.ex[i] * (grid.half - edges.oy[i]) - edges.ey[i] * (grid.half - edges.ox[i]);
+    }
+    return d;
+}
+
+// Stage 5 of a deferred triangle: the depth test and write of each covered pixel, recording the
+// triangle's id where it passes (the fragment code's depth operations, in kernels or scalar code).
+template <typename Target>
+void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, const FixedEdges& edges,
+                 const fixed::Grid& grid, int row_begin, int row_end, Target& target, std::uint64_t& tested,
+                 std::uint64_t& written) {
+    const std::uint32_t id = target.defer(d);
+    const span::Kernels& kernels = span::kernels();
+    walk_spans(edges, grid, row_begin, row_end, target.width(),
+               [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
+                   const std::int64_t(&step)[3]) {
+                   const int count = int(x_end - x_begin);
+                   tested += std::uint64_t(count);
+                   float* depth = target.depth_row(row);
+                   std::uint32_t* ids = target.id_row(row);
+                   if (d.exact && count >= span::kMinKernelSpan) {
+                       written += kernels.depth_only(g, span_start(e, step), count, depth + x_begin,
+                                                     ids + x_begin, id);
+                       return;
+                   }
+                   for (std::int64_t x = x_begin; x < x_end; ++x, e[1] += step[1], e[2] += step[2]) {
+                       const float s1 = float(e[1]) * g.inv_area2, s2 = float(e[2]) * g.inv_area2;
+                       const float z = g.z0 + s1 * g.dz1 + s2 * g.dz2;
+                       if (z < depth[x]) depth[x] = z, ids[x] = id, ++written;
+                   }
+               });
+}
+
 template <bool kFloatEdges, typename P, typename S, typename Target>
 void rasterize_rows(const P& program, const typename P::Globals& globals, const S& state,
                     const SetupTriangle<OutputLayout<typename P::Out>::varying_floats>& t, const Viewport& vp,
@@ -203,6 +253,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
     // Counted locally and added once: per-worker counters touched per pixel would share cache lines
     // between threads (false sharing) and cost more than the pixels.
     std::uint64_t tested = 0, written = 0;
+    bool colors_deferred = false;  // by the band (band_target.hpp): counted when they are resolved
 
     // One covered sample: e0, e1, e2 are the three edge functions there (each twice the area of the
     // sub-triangle opposite its vertex, so e_i / area2 is vertex i's screen-linear weight).
@@ -302,7 +353,11 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         if (small_triangle(edges, grid, row_begin, row_end)) {
             cover_small(edges, grid, row_begin, row_end, width,
                         [&](int row, std::int64_t x, const std::int64_t(&e)[3]) {
+                            const std::uint64_t before = written;
                             fragment(row, x, target.depth_row(row), float(e[0]), float(e[1]), float(e[2]));
+                            if constexpr (DeferringTarget<Target>)  // this pixel's colour is written: final
+                                if (written != before && target.deferring())
+                                    target.id_row(row)[x] = BandTarget::kNoTriangle;
                         });
         } else if constexpr (span_kernel_runs<P, S>()) {
             // The span kernel's doubles are exact while area2 < 2^53 (span_kernel.hpp); short spans
@@ -310,28 +365,33 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             const bool exact =
                 signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
             const span::GouraudTriangle gouraud = gouraud_triangle<Out>(t);
-            const span::Kernels& kernels = span::kernels();
-            walk_spans(edges, grid, row_begin, row_end, width,
-                       [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
-                           const std::int64_t(&step)[3]) {
-                           const int count = int(x_end - x_begin);
-                           if (!exact || count < kMinKernelSpan)
-                               return scalar_span(row, x_begin, x_end, e, step);
-                           const span::SpanStart start{{double(e[0]), double(e[1]), double(e[2])},
-                                                       {double(step[0]), double(step[1]), double(step[2])}};
-                           tested += std::uint64_t(count);
-                           float* depth = target.depth_row(row) + x_begin;
-                           if constexpr (S::format == ColorFormat::rgba8)
-                               written += kernels.rgba8(gouraud, start, count, depth,
-                                                        target.color_u8_row(row) + 4 * x_begin);
-                           else
-                               written += kernels.rgba32f(gouraud, start, count, depth,
-                                                          target.color_f32_row(row) + 4 * x_begin);
-                       });
+            if constexpr (DeferringTarget<Target>) {
+                defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid, row_begin,
+                            row_end, target, tested, written);
+                colors_deferred = true;
+            } else {
+                const span::Kernels& kernels = span::kernels();
+                walk_spans(edges, grid, row_begin, row_end, width,
+                           [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
+                               const std::int64_t(&step)[3]) {
+                               const int count = int(x_end - x_begin);
+                               if (!exact || count < span::kMinKernelSpan)
+                                   return scalar_span(row, x_begin, x_end, e, step);
+                               tested += std::uint64_t(count);
+                               float* depth = target.depth_row(row) + x_begin;
+                               if constexpr (S::format == ColorFormat::rgba8)
+                                   written += kernels.rgba8(gouraud, span_start(e, step), count, depth,
+                                                            target.color_u8_row(row) + 4 * x_begin);
+                               else
+                                   written += kernels.rgba32f(gouraud, span_start(e, step), count, depth,
+                                                              target.color_f32_row(row) + 4 * x_begin);
+                           });
+            }
         } else {
             walk_spans(edges, grid, row_begin, row_end, width, scalar_span);
         }
     }
+    if (!colors_deferred) stats.colors_computed += written;
     stats.fragments_tested += tested;
     stats.fragments_written += written;
 }

@@ -55,8 +55,7 @@ inline bool depth_passes(const S& state, float z, float stored) {
 
 // The colour write: replace, or add (saturating for 8 bits), into the target's format.
 template <typename S, typename Target>
-inline void write_color(const S& state, Target& target, int row, std::int64_t x,
-                        const hlsl::float4& c) {
+inline void write_color(const S& state, Target& target, int row, std::int64_t x, const hlsl::float4& c) {
     if (state.format == ColorFormat::rgba32f) {
         float* dst = target.color_f32_row(row) + 4 * x;
         for (int ch = 0; ch < 4; ++ch) dst[ch] = state.blend == Blend::add ? dst[ch] + c[ch] : c[ch];

@@ -16,6 +16,8 @@ struct alignas(64) PipelineStats {
     std::uint64_t triangles_drawn = 0;    // sent to the scanline stage (after clipping, so may exceed in)
     std::uint64_t fragments_tested = 0;   // pixel centres covered, depth-tested
     std::uint64_t fragments_written = 0;  // passed the depth test and were written
+    std::uint64_t colors_computed = 0;    // fragment colours computed: one per fragment written, except
+                                          // for deferred triangles, one per pixel they keep at the end
 
     PipelineStats& operator+=(const PipelineStats& o) {
         vertices_shaded += o.vertices_shaded;
@@ -26,6 +28,7 @@ struct alignas(64) PipelineStats {
         triangles_drawn += o.triangles_drawn;
         fragments_tested += o.fragments_tested;
         fragments_written += o.fragments_written;
+        colors_computed += o.colors_computed;
         return *this;
     }
     friend std::ostream& operator<<(std::ostream& os, const PipelineStats& s) {
@@ -36,7 +39,8 @@ struct alignas(64) PipelineStats {
                   << "triangles culled    " << s.triangles_culled << "\n"
                   << "triangles drawn     " << s.triangles_drawn << "\n"
                   << "fragments tested    " << s.fragments_tested << "\n"
-                  << "fragments written   " << s.fragments_written << "\n";
+                  << "fragments written   " << s.fragments_written << "\n"
+                  << "colours computed    " << s.colors_computed << "\n";
     }
 };
 

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "rasterizer/draw.hpp"
 #include "rasterizer/float_env.hpp"
 #include "rasterizer/span_kernel.hpp"
 #include "rasterizer/stage3_setup.hpp"
@@ -173,6 +174,92 @@ TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba8) {
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba32f) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
     expect_kernel_matches_scalar<ColorFormat::rgba32f>(2);
+}
+
+// Deferred shading (band_target.hpp) against immediate shading: a frame of overlapping large,
+// medium and tiny triangles in three draws — deferred, one that writes colour itself (additive
+// blend: it must come after the deferred colours before it), deferred again — through Frame, and
+// the same triangles set up and rasterized one by one straight into a target, which shades every
+// fragment as it passes. Same colour bytes and depth bits, in both colour formats, 1 and 3 threads.
+Mesh random_mesh(std::mt19937& rng, int triangles) {
+    std::uniform_real_distribution<float> u(-1, 1), depth(-6, -1.5f), size(0, 1);
+    Mesh mesh;
+    for (int k = 0; k < triangles; ++k) {
+        // Large, small (a box of a few pixels: set up per pixel, written at once) and medium; the
+        // small ones in front, so that they overwrite pixels that deferred triangles hold.
+        const int kind = k % 4;
+        const float scale = kind == 0 ? 3.0f : kind == 1 ? 0.04f : 0.4f;
+        const hlsl::float3 centre(2 * u(rng), 2 * u(rng), kind == 1 ? -1.6f : depth(rng));
+        for (int v = 0; v < 3; ++v) {
+            mesh.positions.push_back(centre + scale * hlsl::float3(u(rng), u(rng), 0.3f * u(rng)));
+            mesh.normals.push_back(
+                glm::normalize(hlsl::float3(u(rng), u(rng), u(rng)) + hlsl::float3(0, 0, 1.5f)));
+        }
+    }
+    return mesh;
+}
+
+template <ColorFormat F>
+void expect_deferred_matches_immediate(unsigned threads) {
+    constexpr int kW = 211, kH = 97;  // several bands, an odd width
+    std::mt19937 rng(threads);
+    const Mesh meshes[3] = {random_mesh(rng, 120), random_mesh(rng, 40), random_mesh(rng, 120)};
+    ObjectState state;
+    state.proj = hlsl::perspective_fov_rh(1.0, double(kW) / kH, 0.5, 20);
+    state.light_dir = glm::normalize(hlsl::double3(-1, -1, -1));
+    state.mat_diffuse = {0.9, 0.6, 0.3, 1}, state.light_ambient = {0.2, 0.2, 0.2, 1};
+    const Program program;
+    const Program::Globals globals = make_globals<Program::Globals>(state);
+    DrawState deferred, additive;
+    deferred.cull = additive.cull = CullMode::none;
+    additive.blend = Blend::add;
+    const hlsl::float4 background(0.1f, 0.2f, 0.3f, 1);
+
+    RenderTarget framed(kW, kH, F);
+    ThreadPool pool(threads);
+    Frame frame(framed, pool);
+    frame.clear(background);
+    for (int d = 0; d < 3; ++d) frame.draw(program, globals, meshes[d], d == 1 ? additive : deferred);
+    const PipelineStats stats = frame.finish();
+
+    RenderTarget immediate(kW, kH, F);
+    immediate.clear(background, 1.0f);
+    const Viewport vp{kW, kH};
+    PipelineStats direct;
+    for (int d = 0; d < 3; ++d) {
+        std::vector<Vertex> shaded;
+        run_vertex_stage(program, globals, meshes[d], shaded, pool);
+        for (std::size_t i = 0; i + 2 < shaded.size(); i += 3) {
+            Triangle t;
+            if (setup_triangle(shaded[i], shaded[i + 1], shaded[i + 2], vp, CullMode::none, t) !=
+                SetupResult::drawn)
+                continue;
+            if (d == 1)
+                rasterize_rows(program, globals, AnyPixels{.blend = Blend::add, .format = F}, t, vp,
+                               t.row_begin, t.row_end, immediate, direct);
+            else
+                rasterize_rows(program, globals, DefaultPixels<F>{}, t, vp, t.row_begin, t.row_end, immediate,
+                               direct);
+        }
+    }
+    EXPECT_EQ(stats.fragments_tested, direct.fragments_tested);
+    EXPECT_EQ(stats.fragments_written, direct.fragments_written);
+    EXPECT_LT(stats.colors_computed, direct.colors_computed);     // overdrawn colours were not computed
+    EXPECT_GT(direct.fragments_written, std::uint64_t(kW) * kH);  // there is overdraw to skip
+    EXPECT_TRUE(same_bits(framed.depth(), immediate.depth()));
+    if constexpr (F == ColorFormat::rgba8)
+        EXPECT_EQ(framed.color_u8(), immediate.color_u8());
+    else
+        EXPECT_TRUE(same_bits(framed.color_f32(), immediate.color_f32()));
+}
+
+TEST(DeferredShading, GivesTheImmediateBytesRgba8) {
+    expect_deferred_matches_immediate<ColorFormat::rgba8>(1);
+    expect_deferred_matches_immediate<ColorFormat::rgba8>(3);
+}
+TEST(DeferredShading, GivesTheImmediateBytesRgba32f) {
+    expect_deferred_matches_immediate<ColorFormat::rgba32f>(1);
+    expect_deferred_matches_immediate<ColorFormat::rgba32f>(3);
 }
 
 }  // namespace

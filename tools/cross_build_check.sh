@@ -3,9 +3,11 @@
 #
 # Builds the `softvs` binary four times (GCC and Clang, -O0 and -O2; all with the project's own
 # -ffp-contract=off and no fast-math), renders the lesson and lpbench scenes with each of the
-# lesson's programs as 8-bit PNG and float EXR with every build, and compares the SHA-1 of the
-# pixels (`oiiotool --hash`: of the pixel data, not of the file, so that metadata cannot differ). Prints one line per image with its hash and whether all builds agree; exits 1
-# if any image differs.
+# lesson's programs as 8-bit PNG and float EXR with every build and every span-kernel instruction
+# set this CPU has (SOFTVS_SPAN_ISA: sse2, avx2, avx512; rasterizer/span_kernel.hpp), and compares
+# the SHA-1 of the pixels (`oiiotool --hash`: of the pixel data, not of the file, so that metadata
+# cannot differ). Prints one line per image with its hash and whether all runs agree; exits 1 if
+# any image differs.
 #
 #   tools/cross_build_check.sh [WORK_DIR]      (default /tmp/softvs-cross; about 10 min on 2 cores)
 set -euo pipefail
@@ -26,21 +28,30 @@ for compiler in gcc clang; do
     done
 done
 
+isas=(sse2)
+grep -qw avx2 /proc/cpuinfo && isas+=(avx2)
+grep -qw avx512f /proc/cpuinfo && grep -qw avx512vl /proc/cpuinfo && grep -qw avx512dq /proc/cpuinfo &&
+    grep -qw avx512bw /proc/cpuinfo && isas+=(avx512)
+echo "== span kernels: ${isas[*]}" >&2
+
 status=0
 for scene in lesson_three_programs lesson_nonuniform_sphere lpbench_sphere lpbench_torus; do
     for program in lambert_world lambert_wit half_lambert; do
         for ext in png exr; do
             hashes=()
             for name in "${builds[@]}"; do
-                out="$work/$name-$scene-$program.$ext"
-                "$work/$name/bin/softvs" render "$src/scenes/$scene.json" --program "$program" -q -o "$out"
-                hashes+=("$(oiiotool --hash --printinfo "$out" | sed -n 's/.*SHA-1: *\([0-9A-Fa-f]*\).*/\1/p')")
+                for isa in "${isas[@]}"; do
+                    out="$work/$name-$isa-$scene-$program.$ext"
+                    SOFTVS_SPAN_ISA=$isa "$work/$name/bin/softvs" render "$src/scenes/$scene.json" \
+                        --program "$program" -q -o "$out"
+                    hashes+=("$(oiiotool --hash --printinfo "$out" | sed -n 's/.*SHA-1: *\([0-9A-Fa-f]*\).*/\1/p')")
+                done
             done
             same=yes
             for h in "${hashes[@]}"; do [ "$h" = "${hashes[0]}" ] || same=no; done
             [ "$same" = yes ] || status=1
             printf '%-26s %-14s %-4s %s %s\n' "$scene" "$program" "$ext" "${hashes[0]}" \
-                "$([ "$same" = yes ] && echo "identical in ${builds[*]}" || echo "DIFFERENT: ${hashes[*]}")"
+                "$([ "$same" = yes ] && echo "identical in ${builds[*]} x ${isas[*]}" || echo "DIFFERENT: ${hashes[*]}")"
         done
     done
 done
