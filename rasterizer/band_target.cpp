@@ -32,14 +32,18 @@ hlsl::float4 gouraud_color(const span::GouraudTriangle& g, float e0, float e1, f
     return c;
 }
 
+// The first row pixel by pixel, then copies of it (a per-pixel loop over a band is slower than a
+// memcpy streaming at cache speed).
 template <typename T>
-void fill_pixels(std::vector<T>& data, const T (&px)[4]) {
-    for (std::size_t i = 0; i < data.size(); i += 4) std::copy(px, px + 4, data.begin() + std::ptrdiff_t(i));
+void fill_pixels(std::vector<T>& data, std::size_t row_pixels, const T (&px)[4]) {
+    const std::size_t row = 4 * row_pixels;
+    for (std::size_t i = 0; i < row; i += 4) std::copy(px, px + 4, data.begin() + std::ptrdiff_t(i));
+    for (std::size_t at = row; at < data.size(); at += row)
+        std::memcpy(data.data() + at, data.data(), row * sizeof(T));
 }
 }  // namespace
 
 std::uint32_t BandTarget::defer(const DeferredTriangle& t) {
-    if (deferred_.empty()) ids_.assign(std::size_t(y1_ - y0_) * std::size_t(width_), kNoTriangle);
     deferred_.push_back(t);
     return std::uint32_t(deferred_.size() - 1);
 }
@@ -48,14 +52,17 @@ std::uint64_t BandTarget::resolve() {
     if (deferred_.empty()) return 0;
     std::uint64_t colored = 0;
     for (int row = y0_; row < y1_; ++row) {
-        const std::uint32_t* ids = id_row(row);
-        for (int x = 0; x < width_;) {
+        Range& r = marked_[std::size_t(row - y0_)];
+        std::uint32_t* ids = id_row(row);
+        for (int x = r.lo; x < r.hi;) {
             const std::uint32_t id = ids[x];
             int end = x + 1;
-            while (end < width_ && ids[end] == id) ++end;
+            while (end < r.hi && ids[end] == id) ++end;
             if (id != kNoTriangle) resolve_run(deferred_[id], row, x, end), colored += std::uint64_t(end - x);
             x = end;
         }
+        if (r.lo < r.hi) std::fill(ids + r.lo, ids + r.hi, kNoTriangle);
+        r = Range{};
     }
     deferred_.clear();
     return colored;
@@ -93,14 +100,17 @@ void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::op
     const std::size_t first = std::size_t(y0) * std::size_t(width_),
                       n = std::size_t(y1 - y0) * std::size_t(width_);
     depth_.resize(n);  // the capacity stays: the same band size again allocates nothing
+    if (ids_.size() != n) ids_.assign(n, kNoTriangle);
+    marked_.assign(std::size_t(y1 - y0), Range{});
     (format_ == ColorFormat::rgba8 ? color_u8_.resize(4 * n) : color_f32_.resize(4 * n));
     if (clear) {
         std::fill(depth_.begin(), depth_.end(), clear->depth);
         const hlsl::float4& c = clear->color;
         if (format_ == ColorFormat::rgba8)
-            fill_pixels(color_u8_, {to_unorm8(c.r), to_unorm8(c.g), to_unorm8(c.b), to_unorm8(c.a)});
+            fill_pixels(color_u8_, std::size_t(width_),
+                        {to_unorm8(c.r), to_unorm8(c.g), to_unorm8(c.b), to_unorm8(c.a)});
         else
-            fill_pixels(color_f32_, {c.r, c.g, c.b, c.a});
+            fill_pixels(color_f32_, std::size_t(width_), {c.r, c.g, c.b, c.a});
         return;
     }
     if (target.keeps_depth())

@@ -9,7 +9,9 @@
 // ownership, then read back and written again by the draws).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -61,16 +63,26 @@ class BandTarget {
 
     // Deferred triangles: their ids (from defer), recorded per pixel (id_row, valid while deferring),
     // and resolved into colour. resolve() returns the pixels it coloured.
+    // Between resolves, ids are kNoTriangle outside each row's marked range [lo, hi): resolve scans
+    // and resets only what was marked, so a band costs in proportion to what it deferred.
     std::uint32_t defer(const DeferredTriangle& t);
     bool deferring() const { return !deferred_.empty(); }
     std::uint32_t* id_row(int y) { return ids_.data() + std::size_t(y - y0_) * std::size_t(width_); }
+    void mark(int y, int x0, int x1) {
+        Range& r = marked_[std::size_t(y - y0_)];
+        r.lo = std::min(r.lo, x0), r.hi = std::max(r.hi, x1);
+    }
     std::uint64_t resolve();
 
   private:
     void resolve_run(const DeferredTriangle& t, int row, int x0, int x1);
 
+    struct Range {
+        int lo = std::numeric_limits<int>::max(), hi = 0;
+    };
     std::vector<DeferredTriangle> deferred_;
-    std::vector<std::uint32_t> ids_;
+    std::vector<std::uint32_t> ids_;  // kNoTriangle outside the marked ranges
+    std::vector<Range> marked_;       // per row
     int width_ = 0, y0_ = 0, y1_ = 0;
     ColorFormat format_ = ColorFormat::rgba8;
     std::vector<float> depth_, color_f32_;  // kept from band to band: no allocation per band

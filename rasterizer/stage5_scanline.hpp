@@ -228,6 +228,7 @@ void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, cons
                    tested += std::uint64_t(count);
                    float* depth = target.depth_row(row);
                    std::uint32_t* ids = target.id_row(row);
+                   target.mark(row, int(x_begin), int(x_end));
                    if (d.exact && count >= span::kMinKernelSpan) {
                        written += kernels.depth_only(g, span_start(e, step), count, depth + x_begin,
                                                      ids + x_begin, id);
