@@ -63,6 +63,7 @@ struct BinnedDrawOf : BinnedDraw {
     Viewport viewport{};
     std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
     std::vector<std::uint8_t> codes;                            // and each vertex's clip outcode
+    std::vector<WindowVertex> windows;                          // and window position (setup)
     std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
 
     void raster_band(int band, BandTarget& target, PipelineStats& stats) const override {
@@ -81,8 +82,8 @@ struct BinnedDrawOf : BinnedDraw {
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
 template <typename Layout, std::size_t N, std::size_t V>
 void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
-                   const GuardBand& guard, const Mesh& mesh, CullMode cull, const Viewport& vp,
-                   ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+                   const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
+                   CullMode cull, const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
                    std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
@@ -109,8 +110,8 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                         ++st.triangles_outside;
                         continue;
                     }
-                    auto emit = [&](const ClipVertex<N>& p, const ClipVertex<N>& q, const ClipVertex<N>& r) {
-                        switch (setup_triangle(p, q, r, vp, cull, t)) {
+                    auto count = [&](SetupResult result) {
+                        switch (result) {
                             case SetupResult::drawn:
                                 ++st.triangles_drawn, chunk.add(t);
                                 break;
@@ -123,12 +124,13 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                         }
                     };
                     if ((ca | cb | cc) == 0) {
-                        emit(a, b, d);
+                        count(setup_triangle(a, b, d, windows[ia], windows[ibb], windows[id], vp, cull, t));
                         continue;
                     }
                     ++st.triangles_clipped;
                     clip_triangle<Layout>(a, b, d, ca | cb | cc, guard, poly);
-                    for (int k = 1; k + 1 < poly.count; ++k) emit(poly.v[0], poly.v[k], poly.v[k + 1]);
+                    for (int k = 1; k + 1 < poly.count; ++k)
+                        count(setup_triangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, cull, t));
                 }
             },
             mesh.indices);
@@ -208,10 +210,15 @@ class Frame {
         d.pixel_state = pixel_state;
         d.viewport = vp;
         const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
-        run_vertex_stage(program, globals, mesh, d.shaded, pool_, &d.codes, guard);
+        d.codes.resize(mesh.vertex_count()), d.windows.resize(mesh.vertex_count());
+        // Each vertex's outcode and window position once, not once per triangle that shares it.
+        run_vertex_stage(program, globals, mesh, d.shaded, pool_, [&](std::size_t i, const auto& v) {
+            d.codes[i] = std::uint8_t(outcode(v.data(), guard));
+            d.windows[i] = to_window(v.data(), vp);
+        });
         per_worker_[0].vertices_shaded += d.shaded.size();
-        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, guard, mesh, cull, vp, pool_,
-                                                             d.chunks, per_worker_);
+        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, d.windows, guard, mesh, cull,
+                                                             vp, pool_, d.chunks, per_worker_);
     }
 
     // The slot for the next draw: the previous frame's draw in that position when it has the same

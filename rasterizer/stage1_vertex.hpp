@@ -18,22 +18,25 @@
 
 namespace softvs {
 
-// Shades every vertex of `mesh` into `out`. With `codes`, also each output's clip outcode against
-// `guard` (stage2_clip.hpp): a vertex shared by six triangles is then tested once, not six times.
-template <VertexProgram P>
+// Shades every vertex of `mesh` into `out`, then calls after(i, out[i]) for each (in the same
+// parallel pass, while the vertex is in cache: draw.hpp computes what setup needs of it there).
+struct NothingAfter {
+    template <typename V>
+    void operator()(std::size_t, const V&) const {}
+};
+template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool,
-                      std::vector<std::uint8_t>* codes = nullptr, const GuardBand& guard = {}) {
+                      const After& after = {}) {
     const std::size_t n = mesh.vertex_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(n / (4 * pool.size()), 256, 4096);
     out.resize(n);
-    if (codes) codes->resize(n);
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         for (std::size_t i = chunk * chunk_size; i < end; ++i) {
             out[i] = OutputLayout<typename P::Out>::to_floats(
                 program(fetch_vertex<typename P::In>(mesh, i), globals));
-            if (codes) (*codes)[i] = std::uint8_t(outcode(out[i].data(), guard));
+            after(i, out[i]);
         }
     });
 }

@@ -72,38 +72,58 @@ inline bool culled(CullMode cull, bool clockwise) {
 }
 }  // namespace detail
 
-// Sets up the triangle (a, b, c) of clip vertices. Returns `culled` for back faces and zero area,
-// `outside` for non-finite or out-of-range positions (impossible after clipping unless the program
-// wrote NaN/Inf), and `drawn` with `t` filled.
+// A clip vertex after the divide by w and the viewport, snapped: what setup reads of a vertex, the
+// same for every triangle that shares it (so computed once per vertex, with its outcode, by the
+// vertex stage; see draw.hpp).
+struct WindowVertex {
+    std::int32_t X, Y;  // fixed point, 1/2^B px (unset with float edges)
+    float fX, fY;       // px, with float edges (unset otherwise)
+    float z;            // z/w
+    float w;
+    bool valid;  // finite and within the grid's range, w > 0
+};
+
+inline WindowVertex to_window(const float* p, const Viewport& vp) {
+    const fixed::Grid& grid = vp.grid;
+    WindowVertex v{};
+    const double inv_w = 1.0 / double(p[3]);
+    // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
+    // the image at centre + offset.
+    const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width - vp.sample_dx;
+    const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
+    const double zw = double(p[2]) * inv_w;
+    // The negated comparisons also catch NaN.
+    v.valid =
+        std::fabs(xw) <= grid.max_window && std::fabs(yw) <= grid.max_window && std::isfinite(zw) && p[3] > 0;
+    if (!v.valid) return v;
+    if (vp.float_edges) {
+        v.fX = float(xw), v.fY = float(yw);
+    } else {
+        v.X = std::int32_t(round_to_int(xw * double(grid.one)));
+        v.Y = std::int32_t(round_to_int(yw * double(grid.one)));
+    }
+    v.z = float(zw), v.w = p[3];
+    return v;
+}
+
+// Sets up the triangle (a, b, c) of clip vertices, whose window vertices are wa, wb, wc. Returns
+// `culled` for back faces and zero area, `outside` for non-finite or out-of-range positions
+// (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
 template <std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                           const WindowVertex& wa, const WindowVertex& wb, const WindowVertex& wc,
                            const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
     const fixed::Grid& grid = vp.grid;
     const ClipVertex<N>* v[3] = {&a, &b, &c};
+    const WindowVertex* wv[3] = {&wa, &wb, &wc};
     double w[3];
     float z[3];
     std::int32_t X[3], Y[3];
     float fX[3], fY[3];
     for (int i = 0; i < 3; ++i) {
-        const ClipVertex<N>& p = *v[i];
-        const double inv_w = 1.0 / double(p[3]);
-        // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
-        // the image at centre + offset.
-        const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width - vp.sample_dx;
-        const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
-        const double zw = double(p[2]) * inv_w;
-        // The negated comparisons also catch NaN.
-        if (!(std::fabs(xw) <= grid.max_window) || !(std::fabs(yw) <= grid.max_window) ||
-            !std::isfinite(zw) || !(p[3] > 0))
-            return SetupResult::outside;
-        if (vp.float_edges) {
-            fX[i] = float(xw), fY[i] = float(yw);
-        } else {
-            X[i] = std::int32_t(round_to_int(xw * double(grid.one)));
-            Y[i] = std::int32_t(round_to_int(yw * double(grid.one)));
-        }
-        z[i] = float(zw);
-        w[i] = p[3];
+        if (!wv[i]->valid) return SetupResult::outside;
+        X[i] = wv[i]->X, Y[i] = wv[i]->Y, fX[i] = wv[i]->fX, fY[i] = wv[i]->fY;
+        z[i] = wv[i]->z, w[i] = wv[i]->w;
     }
     double area2 = vp.float_edges ? double(detail::signed_area2<float, float>(fX, fY))
                                   : double(detail::signed_area2<std::int32_t, std::int64_t>(X, Y));
@@ -141,6 +161,14 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         for (int i = 0; i < 3; ++i) t.X.fixed[i] = X[i], t.Y.fixed[i] = Y[i];
     }
     return SetupResult::drawn;
+}
+
+// The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
+template <std::size_t N>
+SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
+    return setup_triangle(a, b, c, to_window(a.data(), vp), to_window(b.data(), vp), to_window(c.data(), vp),
+                          vp, cull, t);
 }
 
 }  // namespace softvs
