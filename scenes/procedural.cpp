@@ -103,4 +103,21 @@ Mesh make_plane(double size, int n) {
     return m.finish();
 }
 
+Mesh make_fill_quads(int layers, double distance, double fov_y, double aspect, bool back_to_front) {
+    Builder m;
+    const double tan_half = std::tan(fov_y / 2);
+    for (int k = 0; k < layers; ++k) {
+        const double z = 0.1 * k, hh = 0.95 * (distance + z) * tan_half, hw = hh * aspect;
+        // Counter-clockwise seen from -Z, where the camera is: the quads face it.
+        for (const auto& [x, y] : {std::pair{1.0, -1.0}, {-1.0, -1.0}, {-1.0, 1.0}, {1.0, 1.0}})
+            m.vertex({x * hw, y * hh, z}, {0.5 * x, 0.5 * y, -1.0});
+    }
+    for (int n = 0; n < layers; ++n) {
+        const auto b = std::uint32_t(4 * (back_to_front ? layers - 1 - n : n));
+        m.triangle(b, b + 1, b + 2);
+        m.triangle(b, b + 2, b + 3);
+    }
+    return m.finish();
+}
+
 }  // namespace softvs::scenes

@@ -18,5 +18,12 @@ Mesh make_torus(int u, int v, double major_radius = 1.0, double minor_radius = 0
 Mesh make_cube(double size = 1.0);
 // Square in the XZ plane centred at the origin, facing +Y, with n x n quads.
 Mesh make_plane(double size = 1.0, int n = 1);
+// lpbench's fill test: `layers` camera-facing quads (world = identity) for a camera at (0, 0, -distance)
+// looking along +Z with vertical fov `fov_y` (radians) into an image of `aspect` = width / height.
+// Quad k lies in the plane z = 0.1k with half-height hh = 0.95 (distance + 0.1k) tan(fov_y / 2) and
+// half-width hh * aspect, so every quad covers the same centred 95% x 95% of the image. Corners
+// (x, y) = (1,-1), (-1,-1), (-1,1), (1,1), "pillow" normals normalize(0.5x, 0.5y, -1), triangles
+// (0,1,2), (0,2,3). Back to front draws k = layers - 1 first (every layer passes the depth test).
+Mesh make_fill_quads(int layers, double distance, double fov_y, double aspect, bool back_to_front);
 
 }  // namespace softvs::scenes

@@ -163,7 +163,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
         ObjectState state;
         GlobalSources globals;
         DrawState raster;
-        const Mesh* mesh;
+        std::shared_ptr<const Mesh> mesh;  // made for this image's aspect, for meshes that depend on it
     };
     const Camera camera = choose_camera(scene, options.camera, double(width) / height);
     std::vector<Draw> draws;
@@ -184,7 +184,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
         if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);
         const GlobalSources globals{&object.globals, &scene.globals, "object \"" + object.name + "\"",
                                     program->name};
-        draws.push_back({program, state, globals, raster, object.mesh.get()});
+        draws.push_back({program, state, globals, raster, mesh_for(object, double(width) / height)});
     }
     check_globals(scene, draws);
     const auto samples = sample_offsets(q.samples, q.pattern);

@@ -48,9 +48,36 @@ std::uint64_t grid_mesh_bytes(int u, int v) {
     return vertices * 2 * sizeof(hlsl::float3) + quads * 6 * sizeof(std::uint32_t);
 }
 
-std::shared_ptr<const Mesh> read_mesh(const Node& n, Loader& loader) {
+// lpbench's fill quads, made for the scene's image aspect and again for any other one rendered.
+AspectMesh read_fill_quads(const Node& n, Loader& loader, double aspect) {
+    n.allow_only({"type", "layers", "order", "distance", "fov_y_degrees"});
+    const int layers = n.has("layers") ? n.at("layers").integer(1, 1 << 16) : 16;
+    const bool back_to_front = !n.has("order") || n.at("order").one_of({"b2f", "f2b"}) == "b2f";
+    const double distance =
+        n.has("distance") ? n.at("distance").number_in(1e-30, 1e30, "a distance from 1e-30 to 1e30") : 4.0;
+    const double fov = n.has("fov_y_degrees")
+                           ? n.at("fov_y_degrees").number_in(1e-3, 179.999, "degrees in (0, 180)") * kDegrees
+                           : 60 * kDegrees;
+    auto make = [=](double a) { return make_fill_quads(layers, distance, fov, a, back_to_front); };
+    std::ostringstream key;
+    key << std::setprecision(17) << "quads " << layers << (back_to_front ? " b2f" : " f2b") << " D "
+        << distance << " fov " << fov << " aspect " << aspect;
+    auto& mesh = loader.meshes[key.str()];
+    if (!mesh) {
+        loader.budget.charge(
+            std::uint64_t(layers) * (4 * 2 * sizeof(hlsl::float3) + 6 * sizeof(std::uint32_t)),
+            n.source().file + ": " + n.path() + " (" + key.str() + ")");
+        mesh = std::make_shared<const Mesh>(make(aspect));
+    }
+    return {mesh, aspect, make};
+}
+
+// `aspect` is the scene's image aspect, for meshes made to fill the view (they set `for_aspect`).
+std::shared_ptr<const Mesh> read_mesh(const Node& n, Loader& loader, double aspect,
+                                      std::optional<AspectMesh>& for_aspect) {
     n.object();
-    const std::string type = n.at("type").one_of({"uv_sphere", "torus", "cube", "plane"});
+    const std::string type = n.at("type").one_of({"uv_sphere", "torus", "cube", "plane", "quads"});
+    if (type == "quads") return (for_aspect = read_fill_quads(n, loader, aspect))->made;
     auto segments = [&](int default_u, int default_v, int min_v) {
         if (!n.has("segments")) return std::pair{default_u, default_v};
         const Node s = n.at("segments");
@@ -320,7 +347,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             if (o.has("node") || o.has("scene")) o.fail("\"node\" and \"scene\" go with \"gltf\"");
             Object obj;
             obj.name = name;
-            obj.mesh = read_mesh(o.at("mesh"), loader);
+            obj.mesh = read_mesh(o.at("mesh"), loader, double(s.width) / s.height, obj.for_aspect);
             obj.world = transform;
             if (material) obj.material = *material;
             obj.program = program;
@@ -439,7 +466,7 @@ Camera choose_camera(const Scene& scene, const std::string& choice, double aspec
     if (choice.empty() || choice == "auto") {
         if (choice.empty() && !scene.cameras.empty() && !scene.auto_camera_by_default)
             return scene.cameras[0];
-        return auto_camera(world_bounds(scene), scene.auto_camera_from, aspect);
+        return auto_camera(world_bounds(scene, aspect), scene.auto_camera_from, aspect);
     }
     for (const Camera& c : scene.cameras)
         if (c.name == choice) return c;
@@ -453,11 +480,19 @@ Camera choose_camera(const Scene& scene, const std::string& choice, double aspec
     throw SceneError(scene.source + ": no camera \"" + choice + "\"; there are: " + list);
 }
 
-Bounds world_bounds(const Scene& scene) {
+std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect) {
+    const std::optional<AspectMesh>& a = object.for_aspect;
+    if (!a || a->made != object.mesh || a->aspect == aspect) return object.mesh;
+    return std::make_shared<const Mesh>(a->remake(aspect));
+}
+
+Bounds world_bounds(const Scene& scene, double aspect) {
     Bounds b;
-    for (const Object& o : scene.objects)
-        for (const hlsl::float3& p : o.mesh->positions)
+    for (const Object& o : scene.objects) {
+        const std::shared_ptr<const Mesh> mesh = aspect > 0 ? mesh_for(o, aspect) : o.mesh;
+        for (const hlsl::float3& p : mesh->positions)
             b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
+    }
     return b;
 }
 

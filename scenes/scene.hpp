@@ -3,7 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +27,15 @@ struct Material {
     hlsl::double3 ambient{0.8, 0.8, 0.8}, diffuse{0.8, 0.8, 0.8}, emissive{0, 0, 0};
 };
 
+// A mesh made for one image aspect (width / height), as the "quads" fill test is: `remake` makes it for
+// another, so that it follows the size actually rendered (--size). It applies while the object's mesh
+// is `made`; a mesh put in its place is drawn as it is.
+struct AspectMesh {
+    std::shared_ptr<const Mesh> made;
+    double aspect = 1;
+    std::function<Mesh(double aspect)> remake;
+};
+
 struct Object {
     std::string name;  // for messages and `softvs info`: where it came from
     std::shared_ptr<const Mesh> mesh;
@@ -33,6 +44,7 @@ struct Object {
     std::string program;
     bool double_sided = false;  // glTF doubleSided: never culled
     GlobalValues globals;       // values for its program's user globals (searched before the scene's)
+    std::optional<AspectMesh> for_aspect;  // set when the mesh depends on the image's aspect
 };
 
 // Which faces are discarded: the back faces (default), the front faces, or none. Front faces are
@@ -67,7 +79,11 @@ Scene parse_scene(const std::string& json_text, const std::string& source_name,
 // Throws SceneError naming the cameras there are when `choice` matches none.
 Camera choose_camera(const Scene& scene, const std::string& choice, double aspect);
 
-// The world-space bounding box of everything the scene draws.
-Bounds world_bounds(const Scene& scene);
+// The mesh `object` draws into an image of this aspect (width / height).
+std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect);
+
+// The world-space bounding box of everything the scene draws into an image of this aspect (width /
+// height; 0: the meshes as loaded).
+Bounds world_bounds(const Scene& scene, double aspect = 0);
 
 }  // namespace softvs::scenes

@@ -17,7 +17,7 @@ import jsonschema
 SCHEMA_CATCHES = [
     "unknown_key.json", "wrong_type.json", "zero_size.json", "no_objects.json",
     "bad_segments.json", "unknown_mesh.json", "matrix_and_scale.json", "negative_colour.json",
-    "scene_mesh_and_gltf.json", "scene_camera_and_cameras.json",
+    "scene_mesh_and_gltf.json", "scene_camera_and_cameras.json", "bad_quads_order.json",
 ]
 
 src, binary = sys.argv[1], sys.argv[2]

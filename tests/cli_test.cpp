@@ -155,6 +155,8 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/bad_segments.json -o OUT", "objects[0].mesh.segments[0]: expected an integer from 3"},
         Bad{"BAD/near_after_far.json -o OUT", "camera: \"far\" must be greater than \"near\""},
         Bad{"BAD/unknown_mesh.json -o OUT", "objects[0].mesh.type: expected one of"},
+        Bad{"BAD/bad_quads_order.json -o OUT",
+            "bad_quads_order.json:1:68: objects[0].mesh.order: expected one of \"b2f\", \"f2b\""},
         Bad{"BAD/matrix_and_scale.json -o OUT", "objects[0].transform: \"matrix\" replaces"},
         Bad{"BAD/negative_colour.json -o OUT", "objects[0].material.diffuse[1]: expected a colour"},
         Bad{"BAD/eye_is_target.json -o OUT", "camera: \"eye\" and \"target\" are the same point"},
@@ -211,6 +213,108 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --arithmetic half", "--arithmetic"},
         Bad{"BAD/../../scenes/lpbench_sphere.json -o OUT --normal-matrix inverse", "--normal-matrix"}),
     bad_input_name);
+
+// The CSV fields of one line.
+std::vector<std::string> fields(const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream in(line);
+    for (std::string item; std::getline(in, item, ',');) f.push_back(item);
+    return f;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> v;
+    std::stringstream in(text);
+    for (std::string line; std::getline(in, line);) v.push_back(line);
+    return v;
+}
+
+// `softvs bench` prints lpbench's header and one lpbench-format line per workload and thread count.
+TEST(Cli, BenchPrintsLpbenchCsvLines) {
+    const CliRun r = softvs("bench --workload d --frames 1 --threads 1 --header");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> out = lines(r.out);
+    ASSERT_EQ(out.size(), 2u) << r.out;
+    EXPECT_EQ(out[0],
+              "driver,threads,mesh,tris,width,height,lighting,ms_per_frame_median,ms_min,ms_max,Mtris_per_s,"
+              "Mpix_per_s");
+    const std::vector<std::string> f = fields(out[1]);
+    ASSERT_EQ(f.size(), 12u) << out[1];
+    EXPECT_EQ(f[0], "softvs");
+    EXPECT_EQ(f[1], "1");
+    EXPECT_EQ(f[2], "sphere_64x32_g1");  // lpbench's name for --seg 64,32 (grid 1)
+    EXPECT_EQ(f[3], "3968");
+    EXPECT_EQ(f[4], "640");
+    EXPECT_EQ(f[5], "480");
+    EXPECT_EQ(f[6], "wit");
+    const double median = std::stod(f[7]), lo = std::stod(f[8]), hi = std::stod(f[9]);
+    EXPECT_GT(lo, 0);
+    EXPECT_EQ(lo, median);  // one timed frame
+    EXPECT_EQ(hi, median);
+    EXPECT_GT(std::stod(f[10]), 0);
+    EXPECT_GT(std::stod(f[11]), 0);
+    EXPECT_NE(r.err.find("softvs bench: (d) sphere_64x32_g1 640x480: peak RSS "), std::string::npos) << r.err;
+}
+
+// Workloads in the table's order, each with every thread count, at --size; and scene files.
+TEST(Cli, BenchRunsEachWorkloadWithEachThreadCount) {
+    const CliRun r =
+        softvs("bench --workload d,c --threads 1,2 --threads 3 --frames 2 --size 64x48 --scene " +
+               scene("lpbench_torus.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> out = lines(r.out);
+    ASSERT_EQ(out.size(), 9u) << r.out;
+    const char* expected[9][3] = {
+        {"quads_L16_b2f", "1", "32"},     {"quads_L16_b2f", "2", "32"},     {"quads_L16_b2f", "3", "32"},
+        {"sphere_64x32_g1", "1", "3968"}, {"sphere_64x32_g1", "2", "3968"}, {"sphere_64x32_g1", "3", "3968"},
+        {"lpbench_torus", "1", "4096"},   {"lpbench_torus", "2", "4096"},   {"lpbench_torus", "3", "4096"}};
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const std::vector<std::string> f = fields(out[i]);
+        ASSERT_EQ(f.size(), 12u) << out[i];
+        EXPECT_EQ(f[2], expected[i][0]) << out[i];
+        EXPECT_EQ(f[1], expected[i][1]) << out[i];
+        EXPECT_EQ(f[3], expected[i][2]) << out[i];
+        EXPECT_EQ(f[4] + "x" + f[5], "64x48") << out[i];
+    }
+    const CliRun help = softvs("bench --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("s  sphere_512x256_g1 640x480"), std::string::npos) << help.out;
+}
+
+// The fill quads are made for the size rendered: 0.95 (4 + 1.5) tan(30°) = 3.01666 high, times the
+// aspect wide, for the last layer.
+TEST(Cli, InfoShowsTheQuadsMadeForTheSize) {
+    const CliRun wide = softvs("info " + scene("lpbench_quads16.json") + " --size 400x100");
+    ASSERT_EQ(wide.exit_code, 0) << wide.err;
+    EXPECT_NE(wide.out.find("bounds     (-12.0666, -3.01666, 0) .. (12.0666, 3.01666, 1.5)"),
+              std::string::npos)
+        << wide.out;
+    const CliRun own = softvs("info " + scene("lpbench_quads16.json"));
+    EXPECT_NE(own.out.find("bounds     (-5.36294, -3.01666, 0) .. (5.36294, 3.01666, 1.5)"),
+              std::string::npos)
+        << own.out;
+}
+
+// Bad bench options: exit 2, a message naming the option (or file), nothing on stdout.
+TEST(Cli, BenchRefusesBadOptions) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"--workload d,x", "--workload: unknown workload \"x\"; known: a, b, c, d, e, s, all"},
+        {"--threads 0", "--threads"},
+        {"--threads 1,two", "--threads"},
+        {"--frames 0", "--frames"},
+        {"--size 640by480", "--size: expected WxH"},
+        {"--size 0x480", "--size"},
+        {"--workload d --scenes /no/such/dir", "/no/such/dir/lpbench_sphere.json"},
+        {"--scene /no/such.json", "/no/such.json"},
+        {"--workload d --max-memory 1K", "--max-memory"},
+        {"--colour red", "--colour"}};
+    for (const auto& [args, expect] : cases) {
+        const CliRun r = softvs("bench " + args);
+        EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+        EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+    }
+}
 
 // Every knob as a render option: each renders, and changes the image (or, for reversed-Z on a
 // scene without z-fighting, does not).

@@ -2,6 +2,8 @@
 //
 //   softvs render SCENE.json|MODEL.gltf|MODEL.glb -o OUT.png|.exr|.tif|.jpg [options]
 //   softvs info SCENE [options]          what will be drawn, and how
+//   softvs tradeoff SCENE [options]      each knob's time against its error
+//   softvs bench [--workload a,b,...]    lpbench's workloads timed, lpbench's CSV lines
 //   softvs programs                      each program with its In, Globals and Out
 //
 // Exit codes: 0 success, 1 rendering failed, 2 usage or bad input. Errors and notes go to stderr,
@@ -22,6 +24,7 @@
 #include "scenes/json_locate.hpp"
 #include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
+#include "tools/bench_command.hpp"
 #include "tools/cli_main.hpp"
 #include "tools/command_line.hpp"
 #include "tools/image_io.hpp"
@@ -84,13 +87,10 @@ int run_render(const cli::Command& c) {
         if (r.frame_ms.size() == 1) {
             std::cout << "render ms           " << r.frame_ms[0] << "\n";
         } else {  // the first frame is a warm-up (first touch of the buffers); the rest are timed
-            std::vector<double> ms(r.frame_ms.begin() + 1, r.frame_ms.end());
-            std::sort(ms.begin(), ms.end());
-            const std::size_t n = ms.size();
-            const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
+            const bench::FrameTimes t = bench::summarize(r.frame_ms, 1);
             std::cout << "first frame ms      " << r.frame_ms[0] << "\n"
-                      << "frame ms median     " << median << " (min " << ms.front() << ", max " << ms.back()
-                      << ", " << n << " frames)\n";
+                      << "frame ms median     " << t.median << " (min " << t.min << ", max " << t.max << ", "
+                      << t.count << " frames)\n";
         }
     }
     return 0;
@@ -126,7 +126,8 @@ int run_info(const cli::Command& c) {
       << scene.light.ambient.g << ", " << scene.light.ambient.b << ")\n";
     std::size_t triangles = 0;
     int warnings = 0;
-    const scenes::Bounds all = scenes::world_bounds(scene);
+    const double aspect = double(width) / height;
+    const scenes::Bounds all = scenes::world_bounds(scene, aspect);
     o << "bounds     (" << all.min.x << ", " << all.min.y << ", " << all.min.z << ") .. (" << all.max.x
       << ", " << all.max.y << ", " << all.max.z << ")\n"
       << "objects    " << scene.objects.size() << "\n";
@@ -136,7 +137,8 @@ int run_info(const cli::Command& c) {
         const Program* p = programs::find(pname);
         const double det = glm::determinant(hlsl::double3x3(ob.world));
         scenes::Bounds b;
-        for (const hlsl::float3& v : ob.mesh->positions)
+        const std::shared_ptr<const Mesh> mesh = scenes::mesh_for(ob, aspect);  // as drawn at this size
+        for (const hlsl::float3& v : mesh->positions)
             b.add(hlsl::double3(ob.world * hlsl::double4(hlsl::double3(v), 1.0)));
         const CullMode cull = scenes::cull_mode(scene, cam, ob);
         triangles += ob.mesh->triangle_count();
@@ -272,6 +274,11 @@ int run_tradeoff(const cli::Command& c) {
     return 0;
 }
 
+int run_bench(const cli::Command& c) {
+    bench::run(c.bench, c.limits, std::cout, std::cerr);
+    return 0;
+}
+
 // Prints the error and returns the exit code that goes with it.
 int report(const std::exception& e, int code) {
     std::cerr << "softvs: " << e.what() << "\n";
@@ -310,6 +317,8 @@ int main(int argc, char** argv) {
                 return run_info(c);
             case cli::Subcommand::tradeoff:
                 return run_tradeoff(c);
+            case cli::Subcommand::bench:
+                return run_bench(c);
             case cli::Subcommand::programs:
                 return run_programs();
         }

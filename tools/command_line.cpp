@@ -101,19 +101,22 @@ scenes::Limits to_limits(const LimitArgs& l) {
     return limits;
 }
 
+// --size, converted and checked (nothing given: 0 x 0, the scene's own size).
+void check_size(const std::string& size, int& width, int& height) {
+    if (size.empty()) return;
+    if (!parse_size(size, width, height))
+        throw CLI::ValidationError("--size",
+                                   "expected WxH, e.g. 640x480, got \"" + scenes::excerpt(size) + "\"");
+    if (width < 1 || height < 1 || width > RenderTarget::kMaxSide || height > RenderTarget::kMaxSide ||
+        static_cast<long long>(width) * height > RenderTarget::kMaxPixels)
+        throw CLI::ValidationError("--size", "each side must be 1.." +
+                                                 std::to_string(RenderTarget::kMaxSide) + ", at most " +
+                                                 std::to_string(RenderTarget::kMaxPixels) + " pixels in all");
+}
+
 // The options shared by render, info and tradeoff, converted and checked.
 void check_scene_args(const SceneArgs& a, scenes::RenderOptions& opt) {
-    if (!a.size.empty()) {
-        if (!parse_size(a.size, opt.width, opt.height))
-            throw CLI::ValidationError("--size",
-                                       "expected WxH, e.g. 640x480, got \"" + scenes::excerpt(a.size) + "\"");
-        if (opt.width < 1 || opt.height < 1 || opt.width > RenderTarget::kMaxSide ||
-            opt.height > RenderTarget::kMaxSide ||
-            static_cast<long long>(opt.width) * opt.height > RenderTarget::kMaxPixels)
-            throw CLI::ValidationError(
-                "--size", "each side must be 1.." + std::to_string(RenderTarget::kMaxSide) + ", at most " +
-                              std::to_string(RenderTarget::kMaxPixels) + " pixels in all");
-    }
+    check_size(a.size, opt.width, opt.height);
     if (!a.program.empty() && !programs::find(a.program))
         throw CLI::ValidationError("--program", "unknown program \"" + scenes::excerpt(a.program) +
                                                     "\"; known: " + programs::names());
@@ -188,7 +191,42 @@ CommandLine::CommandLine()
         ->check(CLI::Range(1u, 256u));
     add_limit_options(tradeoff_, limits_);
 
+    add_bench();
     programs_ = app_.add_subcommand("programs", "list the vertex programs with their In, Globals and Out");
+}
+
+void CommandLine::add_bench() {
+    bench::Args& ba = c_.bench;
+    bench_ = app_.add_subcommand(
+        "bench",
+        "time lpbench's workloads (../shared/anchors/llvmpipe) and print lpbench's CSV line for each");
+    bench_->add_option("--workload", ba.workloads, "workloads, comma separated, or all (default: all; below)")
+        ->delimiter(',');
+    bench_->add_option(
+        "--scene", ba.scene_files,
+        "time this scene file too, at its size or --size (alone when no --workload is given; mesh column: "
+        "the file's stem)");
+    bench_
+        ->add_option("--threads", ba.threads,
+                     "thread counts, caller included: a list (1,2) or repeated (default: all cores)")
+        ->delimiter(',')
+        ->check(CLI::Range(1u, 256u));
+    bench_->add_option("--frames", ba.frames, "timed frames per run, after 2 warm-up frames (as lpbench)")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
+    bench_->add_option("--size", bench_size_, "image size WxH for every workload, overriding theirs");
+    bench_->add_flag("--header", ba.header, "print the CSV header line first");
+    bench_->add_option(
+        "--scenes", ba.scenes_dir,
+        "the folder of the shipped scenes (default: " + bench::default_scenes_dir().string() + ")");
+    add_limit_options(bench_, limits_);
+    std::string table =
+        "Workloads (a frame = clear + all draws + finish; CSV columns as lpbench's, driver softvs;\n"
+        "the peak RSS of each workload goes to stderr):\n";
+    for (const bench::Workload& w : bench::workloads())
+        table += "  " + std::string(w.id) + "  " + w.mesh + " " + std::to_string(w.width) + "x" +
+                 std::to_string(w.height) + "  (scenes/" + w.scene + "; lpbench " + w.lpbench + ")\n";
+    bench_->footer(table);
 }
 
 Command CommandLine::parse(int argc, const char* const* argv) {
@@ -200,6 +238,13 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     } else if (info_->parsed()) {
         c_.subcommand = Subcommand::info;
         c_.options.quality = to_quality(c_.render.knobs);
+    } else if (bench_->parsed()) {
+        c_.subcommand = Subcommand::bench;
+        check_size(bench_size_, c_.bench.width, c_.bench.height);
+        for (const std::string& id : c_.bench.workloads)
+            if (id != "all" && !bench::find_workload(id))
+                throw CLI::ValidationError("--workload", "unknown workload \"" + scenes::excerpt(id) +
+                                                             "\"; known: " + bench::workload_ids() + ", all");
     } else if (tradeoff_->parsed()) {
         c_.subcommand = Subcommand::tradeoff;
         c_.options.threads = c_.tradeoff.threads;
@@ -208,7 +253,8 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     } else {
         c_.subcommand = Subcommand::programs;
     }
-    if (c_.subcommand != Subcommand::programs) check_scene_args(c_.scene, c_.options);
+    if (c_.subcommand != Subcommand::programs && c_.subcommand != Subcommand::bench)
+        check_scene_args(c_.scene, c_.options);
     return c_;
 }
 

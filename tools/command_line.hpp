@@ -16,6 +16,7 @@
 
 #include "scenes/limits.hpp"
 #include "scenes/render.hpp"
+#include "tools/bench_command.hpp"
 
 namespace softvs::cli {
 
@@ -54,13 +55,14 @@ struct LimitArgs {
     std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
 };
 
-enum class Subcommand { render, info, tradeoff, programs };
+enum class Subcommand { render, info, tradeoff, bench, programs };
 
 struct Command {
     Subcommand subcommand = Subcommand::programs;
     SceneArgs scene;
     RenderArgs render;
     TradeoffArgs tradeoff;
+    bench::Args bench;              // its --size already converted into width and height
     scenes::RenderOptions options;  // size, program, camera, threads, format and knobs, checked
     scenes::Limits limits;
 };
@@ -77,7 +79,9 @@ class CommandLine {
     CLI::App app_;
     Command c_;
     LimitArgs limits_;
-    CLI::App *render_, *info_, *tradeoff_, *programs_;
+    std::string bench_size_;
+    CLI::App *render_, *info_, *tradeoff_, *bench_, *programs_;
+    void add_bench();
 };
 
 // A CommandLine's parse, for callers that need no help text printed.
