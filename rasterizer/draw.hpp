@@ -15,6 +15,7 @@
 // frame's triangles in submission order: draw by draw, chunk by chunk, triangle by triangle.
 #pragma once
 
+#include <algorithm>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -80,8 +81,9 @@ struct BinnedDrawOf : BinnedDraw {
 };
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
+// Returns false when an index is past the last vertex (those triangles are skipped).
 template <typename Layout, std::size_t N, std::size_t V>
-void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
+bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
                    const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
                    CullMode cull, const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
                    std::vector<PipelineStats>& per_worker) {
@@ -90,6 +92,8 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
     const std::size_t triangles = mesh.triangle_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(triangles / (8 * pool.size()), 256, 4096);
     chunks.resize((triangles + chunk_size - 1) / chunk_size);
+    std::vector<std::uint8_t> bad_index(chunks.size(), 0);  // per chunk: one writer each
+    const std::size_t vertices = shaded.size();
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
@@ -104,6 +108,10 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                     const std::uint32_t ia = detail::index_at(ib, 3 * tri),
                                         ibb = detail::index_at(ib, 3 * tri + 1),
                                         id = detail::index_at(ib, 3 * tri + 2);
+                    if (ia >= vertices || ibb >= vertices || id >= vertices) {
+                        bad_index[c] = 1;
+                        continue;
+                    }
                     const auto &a = shaded[ia], &b = shaded[ibb], &d = shaded[id];
                     const std::uint32_t ca = codes[ia], cb = codes[ibb], cc = codes[id];
                     if (ca & cb & cc) {
@@ -136,6 +144,7 @@ void setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
             mesh.indices);
         per_worker[worker] += st;
     });
+    return std::find(bad_index.begin(), bad_index.end(), 1) == bad_index.end();
 }
 }  // namespace detail
 
@@ -157,7 +166,9 @@ class Frame {
     template <VertexProgram P>
     void draw(const P& program, const typename P::Globals& globals, const Mesh& mesh,
               const DrawState& state) {
-        if (std::string e = validate(mesh); !e.empty()) throw std::invalid_argument(e);
+        // The streams here; the indices in setup's parallel pass, which reads them anyway (a serial
+        // scan of every index would be a few percent of a large frame, on one thread).
+        if (std::string e = validate_streams(mesh); !e.empty()) throw std::invalid_argument(e);
         check_inputs<typename P::In>(mesh);
         const Viewport vp{target_.width(),
                           target_.height(),
@@ -216,9 +227,14 @@ class Frame {
             d.codes[i] = std::uint8_t(outcode(v.data(), guard));
             d.windows[i] = to_window(v.data(), vp);
         });
-        per_worker_[0].vertices_shaded += d.shaded.size();
-        detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, d.windows, guard, mesh, cull,
-                                                             vp, pool_, d.chunks, per_worker_);
+        std::vector<PipelineStats> stats(pool_.size());
+        stats[0].vertices_shaded += d.shaded.size();
+        if (!detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, d.windows, guard, mesh,
+                                                                  cull, vp, pool_, d.chunks, stats)) {
+            --used_;  // an index past the last vertex: the draw is dropped, its counts too
+            throw std::invalid_argument(validate(mesh));
+        }
+        for (std::size_t w = 0; w < stats.size(); ++w) per_worker_[w] += stats[w];
     }
 
     // The slot for the next draw: the previous frame's draw in that position when it has the same

@@ -2,7 +2,7 @@
 
 namespace softvs {
 
-std::string validate(const Mesh& mesh) {
+std::string validate_streams(const Mesh& mesh) {
     const std::size_t n = mesh.vertex_count();
     auto stream = [&](std::size_t size, const char* name) -> std::string {
         if (size != 0 && size != n)
@@ -15,6 +15,12 @@ std::string validate(const Mesh& mesh) {
         if (!e.empty()) return e;
     if (mesh.index_count() % 3 != 0)
         return "index count " + std::to_string(mesh.index_count()) + " is not a multiple of 3";
+    return {};
+}
+
+std::string validate(const Mesh& mesh) {
+    if (std::string e = validate_streams(mesh); !e.empty()) return e;
+    const std::size_t n = mesh.vertex_count();
     return std::visit(
         [&](const auto& ib) -> std::string {
             if constexpr (!std::is_same_v<std::decay_t<decltype(ib)>, std::monostate>)

@@ -41,5 +41,7 @@ struct Mesh {
 // Checks what a draw relies on: stream sizes agree, the index count is a multiple of 3, and every
 // index names a vertex. Returns an empty string when the mesh is sound, else what is wrong.
 std::string validate(const Mesh& mesh);
+// The same without the index range (constant time): the stream sizes and the index count.
+std::string validate_streams(const Mesh& mesh);
 
 }  // namespace softvs

@@ -8,6 +8,7 @@
 #include "scenes/procedural.hpp"
 #include "scenes/render.hpp"
 #include "test_util.hpp"
+#include "vertex_programs/lambert_wit.hpp"
 #include "vertex_programs/registry.hpp"
 
 namespace softvs::test {
@@ -244,6 +245,33 @@ TEST(Validation, BadMeshesAreRejectedBeforeDrawing) {
                  std::invalid_argument);
     EXPECT_NO_THROW(
         programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, DrawState{}, t, pool));
+}
+
+// Indices are checked in setup's parallel pass: a draw found bad there is dropped whole, counts and
+// all, and the frame's other draws are as if it had never been made.
+TEST(Validation, ADrawWithABadIndexLeavesTheFrameAsItWas) {
+    const programs::LambertWit program;
+    const auto globals = make_globals<programs::LambertWit::Globals>(ObjectState{});
+    const Mesh good = scenes::make_cube(0.8);
+    Mesh bad = good;
+    std::get<std::vector<std::uint32_t>>(bad.indices).back() = std::uint32_t(bad.vertex_count());
+    DrawState state;
+    state.cull = CullMode::none;
+    ThreadPool pool(2);
+    RenderTarget with_bad(32, 32, ColorFormat::rgba8), without(32, 32, ColorFormat::rgba8);
+    Frame a(with_bad, pool), b(without, pool);
+    a.clear({0, 0, 0, 1}), b.clear({0, 0, 0, 1});
+    a.draw(program, globals, good, state);
+    EXPECT_THROW(a.draw(program, globals, bad, state), std::invalid_argument);
+    a.draw(program, globals, good, state);
+    b.draw(program, globals, good, state);
+    b.draw(program, globals, good, state);
+    const PipelineStats sa = a.finish(), sb = b.finish();
+    EXPECT_EQ(sa.triangles_in, sb.triangles_in);
+    EXPECT_EQ(sa.vertices_shaded, sb.vertices_shaded);
+    EXPECT_EQ(sa.fragments_written, sb.fragments_written);
+    EXPECT_GT(sb.fragments_written, 0u);
+    EXPECT_EQ(with_bad.color_u8(), without.color_u8());
 }
 
 // Outputs a product that is subnormal in float: 1e-20 * 1e-20 = 1e-40 (below FLT_MIN = 1.2e-38).
