@@ -96,7 +96,7 @@ void BandTarget::resolve_run(const DeferredTriangle& t, int row, int x0, int x1)
 
 void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::optional<ClearValues>& clear) {
     width_ = target.width(), y0_ = y0, y1_ = y1, format_ = target.format();
-    deferred_.clear();
+    deferred_.clear(), written_ = 0;
     const std::size_t first = std::size_t(y0) * std::size_t(width_),
                       n = std::size_t(y1 - y0) * std::size_t(width_);
     depth_.resize(n);  // the capacity stays: the same band size again allocates nothing

@@ -38,11 +38,11 @@ struct DeferredTriangle {
 // Deferred shading. Under the default state a fragment's colour depends on its triangle and pixel
 // only, and the last fragment to pass the depth test is the one the pixel keeps; so for a large
 // triangle drawn by the span kernel, stage 5 does the depth test and write and records the triangle's
-// id per pixel, and resolve() computes each kept pixel's colour once, with the same operations the
-// fragment would have used (so the same bytes). Overdrawn fragments are depth-tested and written but
-// their colours, which no pixel keeps, are never computed. A draw that writes colour itself (small
-// triangles, which are set up per pixel anyway, clear the id of each pixel they write; any other
-// pixel state or program resolves first) keeps the order exact.
+// id per pixel (once the band is drawn over, see overdrawn()), and resolve() computes each kept pixel's
+// colour once, with the same operations the fragment would have used (so the same bytes). Overdrawn fragments
+// are depth-tested and written but their colours, which no pixel keeps, are never computed. A draw that
+// writes colour itself (small triangles, which are set up per pixel anyway, clear the id of each pixel they
+// write; any other pixel state or program resolves first) keeps the order exact.
 class BandTarget {
   public:
     static constexpr std::uint32_t kNoTriangle = ~std::uint32_t(0);
@@ -67,6 +67,11 @@ class BandTarget {
     // and resets only what was marked, so a band costs in proportion to what it deferred.
     std::uint32_t defer(const DeferredTriangle& t);
     bool deferring() const { return !deferred_.empty(); }
+    // Deferral pays only where pixels are drawn over: a band defers once the fragments written to it
+    // in this frame outnumber half its pixels (before that, deferring would only add a pass). Monotone
+    // within a frame, so a band that defers keeps deferring; either way the bytes are the same.
+    void count_written(std::uint64_t n) { written_ += n; }
+    bool overdrawn() const { return 2 * written_ > std::uint64_t(y1_ - y0_) * std::uint64_t(width_); }
     std::uint32_t* id_row(int y) { return ids_.data() + std::size_t(y - y0_) * std::size_t(width_); }
     void mark(int y, int x0, int x1) {
         Range& r = marked_[std::size_t(y - y0_)];
@@ -80,6 +85,7 @@ class BandTarget {
     struct Range {
         int lo = std::numeric_limits<int>::max(), hi = 0;
     };
+    std::uint64_t written_ = 0;  // fragments written to the band in this frame
     std::vector<DeferredTriangle> deferred_;
     std::vector<std::uint32_t> ids_;  // kNoTriangle outside the marked ranges
     std::vector<Range> marked_;       // per row

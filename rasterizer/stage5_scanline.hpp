@@ -366,11 +366,16 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             const bool exact =
                 signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
             const span::GouraudTriangle gouraud = gouraud_triangle<Out>(t);
+            bool defer = false;
+            if constexpr (DeferringTarget<Target>) defer = target.overdrawn();
             if constexpr (DeferringTarget<Target>) {
-                defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid, row_begin,
-                            row_end, target, tested, written);
-                colors_deferred = true;
-            } else {
+                if (defer) {
+                    defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid,
+                                row_begin, row_end, target, tested, written);
+                    colors_deferred = true;
+                }
+            }
+            if (!defer) {
                 const span::Kernels& kernels = span::kernels();
                 walk_spans(edges, grid, row_begin, row_end, width,
                            [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
@@ -393,6 +398,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         }
     }
     if (!colors_deferred) stats.colors_computed += written;
+    if constexpr (DeferringTarget<Target>) target.count_written(written);
     stats.fragments_tested += tested;
     stats.fragments_written += written;
 }
