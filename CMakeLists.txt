@@ -32,6 +32,7 @@ endif()
 # ---- dependencies (Debian 12 packages; see README) ------------------------------------------------
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # its CMake config is broken on Debian 12
+find_package(PNG REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -115,6 +116,21 @@ add_library(softvs_programs
   ${PROJECT_BINARY_DIR}/shipped_programs/link.cpp)
 target_link_libraries(softvs_programs PUBLIC softvs_rasterizer)
 
+# OpenImageIO's module: PNG, the commonest output, is libpng's (tools/png_io.cpp); every other image
+# goes through OpenImageIO in this module, which softvs dlopens on first need (tools/oiio_loader.hpp),
+# so that neither softvs nor its libraries map OpenImageIO's ~260 shared libraries at start-up. The
+# build tree has the installed layout: bin/softvs finds ../lib/softvs/libsoftvs_oiio.so in both.
+include(GNUInstallDirs)
+set(SOFTVS_OIIO_MODULE_DIR ${CMAKE_INSTALL_LIBDIR}/softvs)
+file(RELATIVE_PATH SOFTVS_OIIO_MODULE_DIR_FROM_BIN /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${SOFTVS_OIIO_MODULE_DIR})
+cmake_path(ABSOLUTE_PATH SOFTVS_OIIO_MODULE_DIR_FROM_BIN BASE_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+           NORMALIZE OUTPUT_VARIABLE SOFTVS_OIIO_MODULE_BUILD_DIR)
+add_library(softvs_oiio MODULE tools/oiio_module/images.cpp tools/oiio_module/canvas.cpp)
+target_include_directories(softvs_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(softvs_oiio PRIVATE PkgConfig::OIIO softvs_flags)
+set_target_properties(softvs_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                             LIBRARY_OUTPUT_DIRECTORY ${SOFTVS_OIIO_MODULE_BUILD_DIR})
+
 add_library(softvs_scenes
   scenes/limits.cpp
   scenes/input_file.cpp
@@ -129,19 +145,33 @@ add_library(softvs_scenes
   scenes/knobs.cpp
   tools/interrupt.cpp
   tools/output_files.cpp
-  tools/image_io.cpp
+  tools/image_io.cpp tools/png_io.cpp tools/oiio_loader.cpp
   tools/tradeoff_study.cpp tools/tradeoff_plot.cpp)
-target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::OIIO)
+target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
+                                    PRIVATE PNG::PNG)
+target_compile_definitions(softvs_scenes PRIVATE
+                           SOFTVS_OIIO_MODULE_DIR_FROM_BIN="${SOFTVS_OIIO_MODULE_DIR_FROM_BIN}")
+if(NOT SOFTVS_FUZZ)
+  add_dependencies(softvs_scenes softvs_oiio)  # whatever links softvs finds its module built
+endif()
+# A project that adds softvs with add_subdirectory finds the module in this build through its
+# programs' RUNPATH (an installed package gives its prefix's: cmake/softvs_install.cmake).
+if(NOT PROJECT_IS_TOP_LEVEL)
+  target_link_options(softvs_scenes INTERFACE "$<BUILD_INTERFACE:LINKER:-rpath,${SOFTVS_OIIO_MODULE_BUILD_DIR}>")
+endif()
 
 # The public API (include/softvs/): what another project's code and tests link.
 add_library(softvs_library library/softvs.cpp)
 target_include_directories(softvs_library PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(softvs_library PUBLIC softvs_scenes)
+# softvs::oiio (include/softvs/oiio.hpp): images as OpenImageIO ImageBufs, the one library that links
+# OpenImageIO, for projects that want its image operations.
+add_library(softvs_oiio_api library/oiio.cpp)
+target_link_libraries(softvs_oiio_api PUBLIC softvs_library PkgConfig::OIIO)
 
 # The testing kit (include/softvs/testing.hpp): GoogleTest assertions for images.
 find_package(GTest REQUIRED)
-find_package(PNG REQUIRED)
 add_library(softvs_testing library/testing.cpp)
 target_link_libraries(softvs_testing PUBLIC softvs_library GTest::gtest PRIVATE PNG::PNG)
 
@@ -171,10 +201,11 @@ if(SOFTVS_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-# ---- the package: softvs::softvs, softvs::testing, softvs::cli for find_package and pkg-config ------
+# ---- the package: softvs::softvs, ::testing, ::cli, ::oiio for find_package and pkg-config -------
 # The same names work in this build tree, for a project that adds softvs with add_subdirectory.
 add_library(softvs::softvs ALIAS softvs_library)
 add_library(softvs::testing ALIAS softvs_testing)
+add_library(softvs::oiio ALIAS softvs_oiio_api)
 add_library(softvs::cli ALIAS softvs_cli)
 include(${PROJECT_SOURCE_DIR}/cmake/softvs_add_cli.cmake)
 

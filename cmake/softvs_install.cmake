@@ -5,9 +5,10 @@
 #                                        source-tree paths ("scenes/render.hpp"): an include directory
 #                                        of its own, so those paths resolve unchanged
 #   lib/libsoftvs_*.a                    the static libraries
-#   lib/cmake/softvs/                    softvsConfig.cmake, its version file, the exported targets and
-#                                        softvs_add_cli()
-#   lib/pkgconfig/softvs.pc              the same for pkg-config
+#   lib/softvs/libsoftvs_oiio.so         the OpenImageIO module, dlopen'ed by softvs on first need
+#   lib/cmake/softvs/                    softvsConfig.cmake, its version file, the exported targets
+#                                        (softvs::oiio's in a file of their own) and softvs_add_cli()
+#   lib/pkgconfig/softvs.pc, softvs-oiio.pc   the same for pkg-config
 #   bin/softvs                           the command line
 #   share/softvs/scenes/                 the shipped scenes, their README and JSON Schema
 include(GNUInstallDirs)
@@ -36,11 +37,20 @@ function(softvs_install_targets)
   set_target_properties(softvs_programs PROPERTIES EXPORT_NAME programs)
   set_target_properties(softvs_rasterizer PROPERTIES EXPORT_NAME rasterizer)
   set_target_properties(softvs_flags PROPERTIES EXPORT_NAME flags)
+  set_target_properties(softvs_oiio_api PROPERTIES EXPORT_NAME oiio)
+  # A program linking the installed softvs finds the module in the prefix through its RUNPATH
+  # (tools/oiio_loader.hpp); $<INSTALL_PREFIX> is where the package is found, wherever it is moved.
+  target_link_options(softvs_scenes INTERFACE
+                      "$<INSTALL_INTERFACE:LINKER:-rpath,$<INSTALL_PREFIX>/${SOFTVS_OIIO_MODULE_DIR}>")
   install(TARGETS softvs_library softvs_testing softvs_cli softvs_scenes softvs_programs softvs_rasterizer
                   softvs_flags
           EXPORT softvsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT softvsTargets NAMESPACE softvs:: DESTINATION ${SOFTVS_CMAKE_DIR})
+  # softvs::oiio needs OpenImageIO to be found: its own file, loaded only when it is (softvsConfig).
+  install(TARGETS softvs_oiio_api EXPORT softvsOiioTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT softvsOiioTargets NAMESPACE softvs:: DESTINATION ${SOFTVS_CMAKE_DIR})
   install(TARGETS softvs RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS softvs_oiio LIBRARY DESTINATION ${SOFTVS_OIIO_MODULE_DIR})
 endfunction()
 
 function(softvs_install_config)
@@ -73,8 +83,10 @@ function(softvs_install_pkg_config)
   set(pc_dir ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
   file(RELATIVE_PATH SOFTVS_PC_PREFIX /prefix/${pc_dir} /prefix)
   string(REGEX REPLACE "/$" "" SOFTVS_PC_PREFIX "${SOFTVS_PC_PREFIX}")
-  configure_file(${PROJECT_SOURCE_DIR}/cmake/softvs.pc.in ${PROJECT_BINARY_DIR}/package/softvs.pc @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/package/softvs.pc DESTINATION ${pc_dir})
+  foreach(pc softvs softvs-oiio)
+    configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/package/${pc}.pc @ONLY)
+    install(FILES ${PROJECT_BINARY_DIR}/package/${pc}.pc DESTINATION ${pc_dir})
+  endforeach()
 endfunction()
 
 function(softvs_install_scenes)

@@ -28,7 +28,7 @@ softvs_test(cli_test)
 softvs_test(knobs_test)
 softvs_test(reliability_test)
 softvs_test(library_test)
-target_link_libraries(library_test PRIVATE softvs_library)
+target_link_libraries(library_test PRIVATE softvs_library softvs_oiio_api)  # image_buf: softvs/oiio.hpp
 softvs_test(span_kernel_test)
 # The kernel-against-scalar tests once more under each instruction set's kernels.
 foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
@@ -39,6 +39,13 @@ foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
 endforeach()
 softvs_test(testing_test)
 target_link_libraries(testing_test PRIVATE softvs_testing)
+softvs_test(image_io_test)
+target_link_libraries(image_io_test PRIVATE PNG::PNG)
+add_dependencies(image_io_test softvs)
+# softvs, the libraries and the testing kit start without OpenImageIO (tools/oiio_loader.hpp).
+add_test(NAME LeanStartup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_lean_startup.sh
+         $<TARGET_FILE:softvs> $<TARGET_FILE:golden_test> $<TARGET_FILE:testing_test>)
+set_tests_properties(LeanStartup PROPERTIES LABELS "image_io_test")
 # The numerical extremes: ctest -L extremes runs them all.
 softvs_test(extremes_test LABEL extremes)
 add_dependencies(cli_test softvs)

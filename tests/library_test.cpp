@@ -6,6 +6,7 @@
 #include <random>
 #include <string>
 
+#include <softvs/oiio.hpp>
 #include <softvs/softvs.hpp>
 
 #include "test_util.hpp"

@@ -2,17 +2,13 @@
 
 #include <algorithm>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imageio.h>
+#include "tools/oiio_loader.hpp"
+#include "tools/png_io.hpp"
 
 namespace softvs {
 namespace {
 
 namespace fs = std::filesystem;
-using OIIO::ImageOutput;
-using OIIO::ImageSpec;
-using OIIO::TypeDesc;
 
 std::string lower_extension(const fs::path& file) {
     std::string ext = file.extension().string();
@@ -21,22 +17,20 @@ std::string lower_extension(const fs::path& file) {
     return ext;
 }
 
-// Encodes with `write` into memory (OpenImageIO's IOVecOutput): no codec touches the file system, so
-// none can fail half-way through a file (or end the process, as libjpeg does on a full disk).
-template <typename Write>
-std::string encode(const fs::path& name, const ImageSpec& base, Write write) {
-    auto out = ImageOutput::create(name.string());
-    if (!out) throw ImageError(name.string() + ": OpenImageIO cannot write this format: " + OIIO::geterror());
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    ImageSpec spec = base;
-    spec.attribute("DateTime", "");  // no time stamp (OpenEXR's capDate): the same image, the same bytes
-    void* proxy = &memory;
-    spec.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
-    bool ok = out->open(name.string(), spec) && write(*out);
-    ok = out->close() && ok;
-    if (!ok) throw ImageError(name.string() + ": encoding failed: " + out->geterror());
-    return std::string(bytes.begin(), bytes.end());
+// The colour buffer as 8-bit RGBA: its own buffer, or `q` filled from the float one.
+std::span<const std::uint8_t> rgba8(const RenderTarget& target, std::vector<std::uint8_t>& q) {
+    if (target.format() == ColorFormat::rgba8) return target.color_u8();
+    q.resize(target.color_f32().size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = to_unorm8(target.color_f32()[i]);
+    return q;
+}
+
+// The colour buffer as floats: its own buffer, or `f` filled from the 8-bit one (v / 255).
+std::span<const float> rgba32f(const RenderTarget& target, std::vector<float>& f) {
+    if (target.format() == ColorFormat::rgba32f) return target.color_f32();
+    f.resize(target.color_u8().size());
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = target.color_u8()[i] / 255.0f;
+    return f;
 }
 
 }  // namespace
@@ -52,35 +46,39 @@ ColorFormat color_format_for(const fs::path& file) {
 
 std::string encode_color(const fs::path& file, const RenderTarget& target) {
     const std::string ext = lower_extension(file);
-    const bool jpeg = ext == ".jpg" || ext == ".jpeg";  // JPEG has no alpha channel
-    const int channels = jpeg ? 3 : 4;
     const bool as_float = color_format_for(file) == ColorFormat::rgba32f;
-    ImageSpec spec(target.width(), target.height(), channels, as_float ? TypeDesc::FLOAT : TypeDesc::UINT8);
-    spec.attribute("Software", "softvs");
-    if (as_float) spec.attribute("compression", "zip");
-    return encode(file, spec, [&](ImageOutput& out) {
-        const OIIO::stride_t pixel_stride = (target.format() == ColorFormat::rgba32f ? 4 : 1) * 4;
-        if (target.format() == ColorFormat::rgba32f) {
-            if (as_float) return out.write_image(TypeDesc::FLOAT, target.color_f32().data(), pixel_stride);
-            std::vector<std::uint8_t> q(target.color_f32().size());
-            for (std::size_t i = 0; i < q.size(); ++i) q[i] = to_unorm8(target.color_f32()[i]);
-            return out.write_image(TypeDesc::UINT8, q.data(), 4);
-        }
-        if (!as_float) return out.write_image(TypeDesc::UINT8, target.color_u8().data(), pixel_stride);
-        std::vector<float> f(target.color_u8().size());
-        for (std::size_t i = 0; i < f.size(); ++i) f[i] = target.color_u8()[i] / 255.0f;
-        return out.write_image(TypeDesc::FLOAT, f.data(), 16);
-    });
+    std::vector<std::uint8_t> q;
+    std::vector<float> f;
+    if (ext == ".png") return png::encode_rgba8(file, rgba8(target, q), target.width(), target.height());
+    const char* with_zip[] = {"Software", "softvs", "compression", "zip", nullptr};
+    const char* plain[] = {"Software", "softvs", nullptr};
+    const softvs_oiio_pixels px{
+        .width = target.width(),
+        .height = target.height(),
+        .channels = ext == ".jpg" || ext == ".jpeg" ? 3 : 4,  // JPEG has no alpha: 3 of each pixel's 4
+        .is_float = as_float ? 1 : 0,
+        .data = as_float ? static_cast<const void*>(rgba32f(target, f).data()) : rgba8(target, q).data(),
+        .pixel_stride = as_float ? 16 : 4,
+        .channel_names = nullptr,
+        .attributes = as_float ? with_zip : plain,
+    };
+    return oiio::encode(file, px);
 }
 
 std::string encode_depth(const fs::path& file, const RenderTarget& target) {
     if (lower_extension(file) != ".exr")
         throw ImageError(file.string() + ": depth is written as EXR; use a .exr name");
-    ImageSpec spec(target.width(), target.height(), 1, TypeDesc::FLOAT);
-    spec.channelnames = {"Z"};
-    spec.attribute("compression", "zip");
-    return encode(file, spec,
-                  [&](ImageOutput& out) { return out.write_image(TypeDesc::FLOAT, target.depth().data()); });
+    const char* names[] = {"Z"};
+    const char* attributes[] = {"compression", "zip", nullptr};
+    const softvs_oiio_pixels px{.width = target.width(),
+                                .height = target.height(),
+                                .channels = 1,
+                                .is_float = 1,
+                                .data = target.depth().data(),
+                                .pixel_stride = 4,
+                                .channel_names = names,
+                                .attributes = attributes};
+    return oiio::encode(file, px);
 }
 
 void write_color(const fs::path& file, const RenderTarget& target) {
@@ -98,14 +96,8 @@ void write_depth(const fs::path& file, const RenderTarget& target) {
 bool is_depth_format(const fs::path& file) { return lower_extension(file) == ".exr"; }
 
 ImageFile read_image(const fs::path& file) {
-    auto in = OIIO::ImageInput::open(file.string());
-    if (!in) throw ImageError(file.string() + ": cannot read: " + OIIO::geterror());
-    const ImageSpec& spec = in->spec();
-    ImageFile img{spec.width, spec.height, spec.nchannels, {}};
-    img.pixels.resize(std::size_t(img.width) * img.height * img.channels);
-    if (!in->read_image(0, 0, 0, img.channels, TypeDesc::FLOAT, img.pixels.data()))
-        throw ImageError(file.string() + ": cannot read: " + in->geterror());
-    return img;
+    if (std::optional<ImageFile> plain = png::read_plain(file)) return std::move(*plain);
+    return oiio::read(file);
 }
 
 }  // namespace softvs

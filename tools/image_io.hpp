@@ -1,4 +1,5 @@
-// image_io.hpp — images in and out through OpenImageIO.
+// image_io.hpp — images in and out: PNG with libpng (png_io.hpp), every other format through
+// OpenImageIO in softvs's module (oiio_loader.hpp), which only a run that needs it loads.
 //
 // Images are encoded in memory, then written through an OutputSet (output_files.hpp): never a
 // half-written or clobbered file, never an input overwritten.
@@ -23,7 +24,8 @@ struct ImageError : std::runtime_error {
 ColorFormat color_format_for(const std::filesystem::path& file);
 
 // The colour buffer in the format `file`'s extension names (PNG, TIFF, JPEG: 8-bit; EXR: 32-bit
-// float, unclamped), as the bytes of that file.
+// float, unclamped), as the bytes of that file. Throws ImageError (also when a format other than PNG
+// needs the OpenImageIO module and it cannot be loaded).
 std::string encode_color(const std::filesystem::path& file, const RenderTarget& target);
 // The depth buffer as a one-channel float EXR file's bytes.
 std::string encode_depth(const std::filesystem::path& file, const RenderTarget& target);
@@ -38,6 +40,7 @@ struct ImageFile {  // a decoded image file
     int width = 0, height = 0, channels = 0;
     std::vector<float> pixels;  // row-major, top row first, `channels` floats per pixel
 };
+// Any format OpenImageIO reads, as its read_image gives it (a plain 8-bit PNG without loading it).
 ImageFile read_image(const std::filesystem::path& file);
 
 }  // namespace softvs

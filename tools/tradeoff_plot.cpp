@@ -1,4 +1,5 @@
-// The trade-off plot: the study's figures drawn into a RenderTarget through OpenImageIO. The layout
+// The trade-off plot: the study's figures drawn into a RenderTarget with OpenImageIO (through
+// softvs's module, oiio_loader.hpp: the text's size is measured there too). The layout
 // (scales, points, label boxes) is computed first, apart from the drawing, so that it can be tested.
 #include <algorithm>
 #include <cmath>
@@ -6,16 +7,15 @@
 #include <optional>
 #include <sstream>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "tools/image_io.hpp"
+#include "tools/oiio_loader.hpp"
 #include "tradeoff.hpp"
 
 namespace softvs::tradeoff {
 namespace {
 
 const std::string kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
+const std::string kPurpose = "the trade-off plot";
 constexpr int kWidth = 1100, kLeft = 90, kRight = 260;  // margins: tick labels left, the key right
 constexpr int kPanelHeight = 400, kErrorTop = 70, kChangeTop = 570;
 constexpr int kLabelSize = 13, kKeyPitch = 20, kMarker = 4;  // marker: a (2 kMarker + 1) px square
@@ -32,10 +32,10 @@ struct TextExtent {
     int w = 0, h = 0, dx = 0, dy = 0;
 };
 TextExtent measure(const std::string& text, int size) {
-    const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(text, size, kFont);
-    if (!r.defined())  // no font: an estimate, enough for a layout (drawing will fail and say why)
+    const auto r = oiio::text_size(text, size, kFont, kPurpose);  // {xbegin, xend, ybegin, yend}
+    if (!r)  // no font: an estimate, enough for a layout (drawing will fail and say why)
         return {int(std::ceil(0.65 * size * double(text.size()))), size, 0, int(0.8 * size)};
-    return {r.width(), r.height(), -r.xbegin, -r.ybegin};
+    return {(*r)[1] - (*r)[0], (*r)[3] - (*r)[2], -(*r)[0], -(*r)[2]};
 }
 
 Box marker_box(int x, int y) { return {x - kMarker, y - kMarker, x + kMarker + 1, y + kMarker + 1}; }
@@ -160,23 +160,16 @@ std::vector<Box> key_boxes(const Study& s) {
     return key;
 }
 
-// Draws onto a float RGB ImageBuf; throws ImageError if the font is missing.
+// Draws onto a white float RGB image; throws ImageError if the font is missing.
 class Canvas {
   public:
-    explicit Canvas(int w, int h) : img_(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT)) {
-        const float white[3] = {1, 1, 1};
-        OIIO::ImageBufAlgo::fill(img_, white);
-    }
-    void line(int x0, int y0, int x1, int y1, const float* c) {
-        OIIO::ImageBufAlgo::render_line(img_, x0, y0, x1, y1, OIIO::cspan<float>(c, 3));
-    }
-    void box(const Box& b, const float* c, bool fill) {
-        OIIO::ImageBufAlgo::render_box(img_, b.x0, b.y0, b.x1 - 1, b.y1 - 1, OIIO::cspan<float>(c, 3), fill);
-    }
+    explicit Canvas(int w, int h) : img_(w, h, kWhiteRgb, kPurpose) {}
+    void line(int x0, int y0, int x1, int y1, const float* c) { img_.line(x0, y0, x1, y1, c); }
+    void box(const Box& b, const float* c, bool fill) { img_.box(b.x0, b.y0, b.x1 - 1, b.y1 - 1, c, fill); }
     void text(int x, int y, const std::string& t, const float* c, int size = 14) {
-        if (!OIIO::ImageBufAlgo::render_text(img_, x, y, t, size, kFont, OIIO::cspan<float>(c, 3)))
-            throw ImageError("the trade-off plot: cannot draw its labels with " + kFont + ": " +
-                             img_.geterror() + " (install fonts-dejavu-core)");
+        if (const std::string error = img_.text(x, y, t, size, kFont, c); !error.empty())
+            throw ImageError(kPurpose + ": cannot draw its labels with " + kFont + ": " + error +
+                             " (install fonts-dejavu-core)");
     }
     // Text whose ink fills the box (a label or key box of the layout).
     void text_in(const Box& b, const std::string& t, const float* c, int size, int pad = 0) {
@@ -184,10 +177,9 @@ class Canvas {
         text(b.x0 + pad + e.dx, b.y0 + pad + e.dy, t, c, size);
     }
     RenderTarget target() const {
-        const int w = img_.spec().width, h = img_.spec().height;
+        const int w = img_.width(), h = img_.height();
         RenderTarget out(w, h, ColorFormat::rgba8);
-        std::vector<float> rgb(std::size_t(w) * h * 3);
-        img_.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
+        const std::vector<float> rgb = img_.pixels();
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 std::uint8_t* p = out.color_u8_row(y) + 4 * x;
@@ -198,7 +190,8 @@ class Canvas {
     }
 
   private:
-    OIIO::ImageBuf img_;
+    static constexpr float kWhiteRgb[3] = {1, 1, 1};
+    oiio::Canvas img_;
 };
 
 const float kWhite[3] = {1, 1, 1}, kBlack[3] = {0, 0, 0}, kGrey[3] = {0.8f, 0.8f, 0.8f},

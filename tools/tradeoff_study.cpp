@@ -8,11 +8,9 @@
 #include <optional>
 #include <sstream>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "scenes/knobs.hpp"
 #include "scenes/procedural.hpp"
+#include "tools/oiio_loader.hpp"
 
 namespace softvs::tradeoff {
 namespace {
@@ -46,13 +44,6 @@ std::pair<RenderTarget, double> render_timed(const scenes::Scene& scene, scenes:
             for (int ch = 0; ch < 4; ++ch) f.color_f32_row(y)[4 * x + ch] = p[ch];
         }
     return {std::move(f), ms};
-}
-
-OIIO::ImageBuf as_imagebuf(const RenderTarget& t) {
-    OIIO::ImageSpec spec(t.width(), t.height(), 4, OIIO::TypeDesc::FLOAT);
-    OIIO::ImageBuf b(spec);
-    b.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, t.color_f32().data());
-    return b;
 }
 
 std::string fixed(double v, int digits) {
@@ -124,11 +115,9 @@ Config reference(Shading shading, int width, int height) {
 }
 
 Errors compare(const RenderTarget& a, const RenderTarget& b, float threshold) {
-    const OIIO::ImageBuf A = as_imagebuf(a), B = as_imagebuf(b);
-    OIIO::ROI rgb = A.roi();
-    rgb.chbegin = 0, rgb.chend = 3;
-    const auto r = OIIO::ImageBufAlgo::compare(A, B, threshold, threshold, rgb);
-    return {r.maxerror, r.rms_error, r.PSNR, long(r.nfail)};
+    const softvs_oiio_errors r =
+        oiio::compare(a.color_f32().data(), b.color_f32().data(), a.width(), a.height(), threshold);
+    return {r.max_error, r.rms_error, r.psnr, long(r.pixels_over)};
 }
 
 Study run(const scenes::Scene& scene, const scenes::RenderOptions& base_in,

@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(lighting_tests LANGUAGES CXX)
 
-find_package(softvs 0.2 CONFIG REQUIRED)
+find_package(softvs 0.2 CONFIG REQUIRED COMPONENTS oiio)  # oiio: softvs::oiio, OpenImageIO
 find_package(GTest REQUIRED)
 include(GoogleTest)
 enable_testing()
@@ -14,7 +14,7 @@ enable_testing()
 softvs_add_cli(lighting-softvs register_blinn_phong.cpp)
 
 add_executable(lighting_test lighting_test.cpp register_blinn_phong.cpp)
-target_link_libraries(lighting_test PRIVATE softvs::testing GTest::gtest_main)
+target_link_libraries(lighting_test PRIVATE softvs::testing softvs::oiio GTest::gtest_main)
 target_compile_definitions(lighting_test PRIVATE
   LIGHTING_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
   LIGHTING_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"

@@ -1,6 +1,7 @@
-// Tests of blinn_phong.hpp, written against the installed softvs only (softvs::testing): where its
-// highlight is, that its images do not depend on the thread count, a golden image, a mirrored twin,
-// and the same scene file through a softvs command line with the program in it (softvs_add_cli).
+// Tests of blinn_phong.hpp, written against the installed softvs only (softvs::testing, and
+// softvs::oiio to read images back with OpenImageIO): where its highlight is, that its images do not
+// depend on the thread count, a golden image, a mirrored twin, a float EXR saved and read back, and
+// the same scene file through a softvs command line with the program in it (softvs_add_cli).
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -15,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include <OpenImageIO/imagebufalgo.h>
+#include <softvs/oiio.hpp>
 #include <softvs/testing.hpp>
 
 namespace lighting {
@@ -133,6 +136,22 @@ TEST(BlinnPhong, TheMirroredTwinIsLitLikeItsTwin) {
     const Region left{0, 0, image.width() / 2, image.height()};
     const Region right{image.width() / 2, 0, image.width() / 2, image.height()};
     EXPECT_REGIONS_NEAR(image, left, right, Flip::horizontal, 2.0 / 255);
+}
+
+// An EXR goes through softvs's OpenImageIO module, which this program finds in the installed prefix
+// (the package gives it a RUNPATH there); OpenImageIO reads back the floats softvs::image_buf holds.
+TEST(BlinnPhong, SavesAFloatExrThroughTheModule) {
+    RenderOptions options;
+    options.format = softvs::ColorFormat::rgba32f;
+    const Image image = softvs::render(load("blinn_phong_sphere.json"), options);
+    const fs::path file = kOutput / "blinn_phong_sphere.exr";
+    fs::remove(file);
+    softvs::save(image, file);
+    OIIO::ImageBuf read(file.string());
+    ASSERT_TRUE(read.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << read.geterror();
+    const OIIO::ImageBuf expected = softvs::image_buf(image);
+    const OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(read, expected, 0.0f, 0.0f);
+    EXPECT_EQ(r.nfail, 0u) << "largest difference " << r.maxerror;
 }
 
 // ---- the command line with the program in it -------------------------------------------------------

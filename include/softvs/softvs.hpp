@@ -17,8 +17,6 @@
 #include <span>
 #include <utility>
 
-#include <OpenImageIO/imagebuf.h>
-
 #include "scenes/render.hpp"
 #include "vertex_programs/registry.hpp"
 
@@ -74,12 +72,12 @@ Image render(const Scene& scene, const RenderOptions& options = {}) {
     return render(scene, o);
 }
 
-// Writes the image (.png, .tif, .jpg: 8-bit; .exr: float) through OpenImageIO: the file appears
-// whole or not at all, and an existing one is replaced only by a complete image.
+// Writes the image (.png, .tif, .jpg: 8-bit; .exr: float): the file appears whole or not at all,
+// and an existing one is replaced only by a complete image. PNG is written with libpng; the other
+// formats load softvs's OpenImageIO module on first use. Throws std::runtime_error: an output that
+// may not be written, a failed write, a module that cannot be loaded (its path and the reason).
 void save(const Image& image, const std::filesystem::path& file);
 
-// A copy of the image as an OpenImageIO ImageBuf (float RGBA, or UINT8 RGBA), for OpenImageIO's
-// comparisons, statistics and text.
-OIIO::ImageBuf image_buf(const Image& image);
+// The image as an OpenImageIO ImageBuf: softvs/oiio.hpp (softvs::oiio).
 
 }  // namespace softvs

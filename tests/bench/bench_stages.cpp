@@ -18,7 +18,7 @@
 //                     depth LESS: interpolation + depth test + colour write per pixel. items = pixels
 //   BM_Clear          RenderTarget::clear_rows of a whole 1920x1080 RGBA8 target, one thread.
 //                     items = pixels, bytes = 8 per pixel (4 colour + 4 depth)
-//   BM_Write          write_color of a 640x480 RGBA8 frame to a PNG in /tmp; includes OpenImageIO's
+//   BM_Write          write_color of a 640x480 RGBA8 frame to a PNG in /tmp; includes libpng's
 //                     PNG (zlib) compression and the atomic rename.                 items = pixels
 //   BM_Interpolate<K> a 1920x1080 quad through the whole pipeline with K = 4, 8, 16, 32 varying
 //                     floats: the interpolator's cost per varying float.    items = pixels x K
