@@ -48,8 +48,8 @@ template <typename V, typename T>
 inline void store_where(T* p, i32v m, V v);
 
 // Lane-wise m ? a : b, for a comparison's mask m (all ones or all zeros per lane).
-inline f32v select(i32v m, f32v a, f32v b) { return f32v((m & i32v(a)) | (~m & i32v(b))); }
-inline i32v select(i32v m, i32v a, i32v b) { return (m & a) | (~m & b); }
+[[maybe_unused]] inline f32v select(i32v m, f32v a, f32v b) { return f32v((m & i32v(a)) | (~m & i32v(b))); }
+[[maybe_unused]] inline i32v select(i32v m, i32v a, i32v b) { return (m & a) | (~m & b); }
 
 template <typename V, typename T>
 inline V load(const T* p) {
