@@ -78,7 +78,8 @@ const Kernels& kernels();
 
 // The largest area2 for which the doubles are exact (see above).
 inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;
-// Spans shorter than this are cheaper in scalar code than in a kernel's per-span set-up.
+// Spans shorter than this go to the scalar code: a kernel call's set-up (broadcasting the triangle's
+// constants, the tail's copies) is not worth it for a pixel or two. A choice, not a measured optimum.
 inline constexpr int kMinKernelSpan = 4;
 
 }  // namespace softvs::span

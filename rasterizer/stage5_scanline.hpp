@@ -366,16 +366,12 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             const bool exact =
                 signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
             const span::GouraudTriangle gouraud = gouraud_triangle<Out>(t);
-            bool defer = false;
-            if constexpr (DeferringTarget<Target>) defer = target.overdrawn();
-            if constexpr (DeferringTarget<Target>) {
-                if (defer) {
+            if constexpr (DeferringTarget<Target>) colors_deferred = target.overdrawn();
+            if (colors_deferred) {
+                if constexpr (DeferringTarget<Target>)
                     defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid,
                                 row_begin, row_end, target, tested, written);
-                    colors_deferred = true;
-                }
-            }
-            if (!defer) {
+            } else {
                 const span::Kernels& kernels = span::kernels();
                 walk_spans(edges, grid, row_begin, row_end, width,
                            [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
