@@ -62,9 +62,6 @@ struct BinnedDrawOf : BinnedDraw {
     typename P::Globals globals{};  // ditto
     S pixel_state{};
     Viewport viewport{};
-    std::vector<ClipVertex<OutputLayout<Out>::floats>> shaded;  // the vertex stage's output
-    std::vector<std::uint8_t> codes;                            // and each vertex's clip outcode
-    std::vector<WindowVertex> windows;                          // and window position (setup)
     std::vector<BinnedChunk<OutputLayout<Out>::varying_floats>> chunks;
 
     void raster_band(int band, BandTarget& target, PipelineStats& stats) const override {
@@ -78,6 +75,19 @@ struct BinnedDrawOf : BinnedDraw {
                                std::min(y1, t.row_end), target, stats);
             }
     }
+};
+
+// The vertex stage's output for one draw: each vertex's clip-space outputs, outcode and window
+// position. Only that draw's setup reads it, right after, so a frame keeps one per output size for
+// all its draws: it stays in cache between the two passes instead of going out to memory per draw.
+struct VertexScratchBase {
+    virtual ~VertexScratchBase() = default;
+};
+template <std::size_t N>
+struct VertexScratch : VertexScratchBase {
+    std::vector<ClipVertex<N>> shaded;
+    std::vector<std::uint8_t> codes;
+    std::vector<WindowVertex> windows;
 };
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
@@ -221,15 +231,16 @@ class Frame {
         d.pixel_state = pixel_state;
         d.viewport = vp;
         const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
-        d.codes.resize(mesh.vertex_count()), d.windows.resize(mesh.vertex_count());
+        auto& v = scratch<OutputLayout<typename P::Out>::floats>();
+        v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
-        run_vertex_stage(program, globals, mesh, d.shaded, pool_, [&](std::size_t i, const auto& v) {
-            d.codes[i] = std::uint8_t(outcode(v.data(), guard));
-            d.windows[i] = to_window(v.data(), vp);
+        run_vertex_stage(program, globals, mesh, v.shaded, pool_, [&](std::size_t i, const auto& out) {
+            v.codes[i] = std::uint8_t(outcode(out.data(), guard));
+            v.windows[i] = to_window(out.data(), vp);
         });
         std::vector<PipelineStats> stats(pool_.size());
-        stats[0].vertices_shaded += d.shaded.size();
-        if (!detail::setup_and_bin<OutputLayout<typename P::Out>>(d.shaded, d.codes, d.windows, guard, mesh,
+        stats[0].vertices_shaded += v.shaded.size();
+        if (!detail::setup_and_bin<OutputLayout<typename P::Out>>(v.shaded, v.codes, v.windows, guard, mesh,
                                                                   cull, vp, pool_, d.chunks, stats)) {
             --used_;  // an index past the last vertex: the draw is dropped, its counts too
             throw std::invalid_argument(validate(mesh));
@@ -253,10 +264,19 @@ class Frame {
         return d;
     }
 
+    template <std::size_t N>
+    detail::VertexScratch<N>& scratch() {
+        for (auto& s : scratch_)
+            if (auto* v = dynamic_cast<detail::VertexScratch<N>*>(s.get())) return *v;
+        scratch_.push_back(std::make_unique<detail::VertexScratch<N>>());
+        return static_cast<detail::VertexScratch<N>&>(*scratch_.back());
+    }
+
     RenderTarget& target_;
     ThreadPool& pool_;
     std::vector<PipelineStats> per_worker_;
     std::vector<std::unique_ptr<detail::BinnedDraw>> draws_;  // draws_[0, used_) belong to this frame
+    std::vector<std::unique_ptr<detail::VertexScratchBase>> scratch_;  // one per output size
     std::size_t used_ = 0;
     std::vector<BandTarget> bands_;  // one per worker
     std::optional<ClearValues> clear_;

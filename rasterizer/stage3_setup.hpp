@@ -135,17 +135,6 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]);
         area2 = -area2;
     }
-    t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
-    for (std::size_t k = 0; k < N - 4; ++k) {
-        const float a0 = (*v[0])[4 + k];
-        t.a0[k] = a0, t.da1[k] = (*v[1])[4 + k] - a0, t.da2[k] = (*v[2])[4 + k] - a0;
-    }
-    // area2 is exact in double for fixed point: |area2| < 2^62.01 rounds once, as the int64 did
-    // when it was converted to double for 1/area2.
-    t.inv_area2 = float(1.0 / area2);
-    const double w_min = std::min({w[0], w[1], w[2]});
-    for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / w[i]);
-
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
     // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
     // or bottom vertex the span comes out empty by itself.
@@ -159,7 +148,27 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         t.row_begin = std::int32_t(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
         t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, grid.first_centre_at_or_after(y_max)));
         for (int i = 0; i < 3; ++i) t.X.fixed[i] = X[i], t.Y.fixed[i] = Y[i];
+        // Nor can a pixel whose centre is left or right of every vertex be covered (outside the
+        // closed triangle, some edge function is negative).
+        const auto x_min = std::min({X[0], X[1], X[2]}), x_max = std::max({X[0], X[1], X[2]});
+        if (std::max<std::int64_t>(0, grid.first_centre_at_or_after(x_min)) >=
+            std::min<std::int64_t>(vp.width, grid.first_centre_at_or_after(std::int64_t(x_max) + 1)))
+            t.row_end = t.row_begin;
     }
+    // A triangle that covers no pixel centre is drawn (and counted) as nothing: binning skips it,
+    // and its interpolation constants, four divisions, are never needed. A fifth of the triangles
+    // drawn in the million-triangle scene are such, and more in the small-triangle sphere.
+    if (t.row_begin >= t.row_end) return SetupResult::drawn;
+    t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
+    for (std::size_t k = 0; k < N - 4; ++k) {
+        const float a0 = (*v[0])[4 + k];
+        t.a0[k] = a0, t.da1[k] = (*v[1])[4 + k] - a0, t.da2[k] = (*v[2])[4 + k] - a0;
+    }
+    // area2 is exact in double for fixed point: |area2| < 2^62.01 rounds once, as the int64 did
+    // when it was converted to double for 1/area2.
+    t.inv_area2 = float(1.0 / area2);
+    const double w_min = std::min({w[0], w[1], w[2]});
+    for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / w[i]);
     return SetupResult::drawn;
 }
 

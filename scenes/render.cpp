@@ -94,6 +94,9 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
         q.samples > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f);
     if (sampled) e.targets += pixels * (16 + sizeof(float) + 4 * sizeof(double));  // float target + sum
     std::vector<const Mesh*> seen;
+    // The vertex stage's output lives only until the draw's setup: a frame reuses one buffer per
+    // size of shaded vertex (draw.hpp), as large as the largest draw of that size.
+    std::vector<std::pair<std::size_t, std::uint64_t>> shaded;  // bytes per vertex, bytes
     for (const Object& o : scene.objects) {
         const Mesh& m = *o.mesh;
         if (std::find(seen.begin(), seen.end(), &m) == seen.end())
@@ -101,10 +104,17 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
         const Program* p = program_for(o, options);
         if (!p) continue;  // render() refuses it
         const Program::DrawBytes& bytes = p->bytes_for(q.shading, !m.colors.empty());
-        e.shaded = saturating_add(e.shaded, saturating_mul(m.vertex_count(), bytes.shaded_vertex));
+        const std::uint64_t vertex_bytes = saturating_mul(m.vertex_count(), bytes.shaded_vertex);
+        auto same = std::find_if(shaded.begin(), shaded.end(),
+                                 [&](const auto& s) { return s.first == bytes.shaded_vertex; });
+        if (same == shaded.end())
+            shaded.emplace_back(bytes.shaded_vertex, vertex_bytes);
+        else
+            same->second = std::max(same->second, vertex_bytes);
         e.binned =
             saturating_add(e.binned, saturating_mul(m.triangle_count(), binned_bytes_per_triangle(bytes)));
     }
+    for (const auto& s : shaded) e.shaded = saturating_add(e.shaded, s.second);
     return e;
 }
 

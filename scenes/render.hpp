@@ -42,7 +42,7 @@ struct RenderOptions {
 struct MemoryEstimate {
     std::uint64_t targets = 0;  // colour and depth, per-sample targets and the resolve sum
     std::uint64_t meshes = 0;   // the scene's meshes (each shared mesh once)
-    std::uint64_t shaded = 0;   // the vertex stage's outputs, per draw
+    std::uint64_t shaded = 0;   // the vertex stage's outputs, of the largest draw (per output size)
     std::uint64_t binned = 0;   // set-up triangles and their band lists, per draw
     std::uint64_t total() const;
     std::string to_string() const;  // "2.1 GiB (targets 1.9 GiB, meshes ...)"

@@ -104,8 +104,9 @@ void add_variant(Frame& frame, const DrawInput& in) {
 // The bytes one vertex and one triangle of a draw of program variant V take.
 template <VertexProgram V>
 constexpr Program::DrawBytes draw_bytes() {
-    return {sizeof(ClipVertex<OutputLayout<typename V::Out>::floats>),
-            sizeof(SetupTriangle<OutputLayout<typename V::Out>::varying_floats>)};
+    return {
+        sizeof(ClipVertex<OutputLayout<typename V::Out>::floats>) + sizeof(WindowVertex) + 1,  // + outcode
+        sizeof(SetupTriangle<OutputLayout<typename V::Out>::varying_floats>)};
 }
 
 template <typename T>
