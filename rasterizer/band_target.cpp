@@ -21,6 +21,22 @@ void stream_copy(void* dst, const void* src, std::size_t bytes) {
     std::memcpy(d, s, bytes);
 }
 
+// Fills `bytes` at dst with copies of a pixel of `pixel_bytes` (4 or 16: a divisor of 16) using
+// non-temporal stores, as stream_copy. The caller fences.
+void stream_fill(void* dst, const void* pixel, std::size_t pixel_bytes, std::size_t bytes) {
+    auto* d = static_cast<std::uint8_t*>(dst);
+    alignas(16) std::uint8_t pattern[16];
+    for (std::size_t i = 0; i < 16; i += pixel_bytes) std::memcpy(pattern + i, pixel, pixel_bytes);
+    // Whole pixels up to a 16-byte boundary (pixels start at multiples of their size in the target).
+    while (bytes >= pixel_bytes && reinterpret_cast<std::uintptr_t>(d) % 16 != 0)
+        std::memcpy(d, pixel, pixel_bytes), d += pixel_bytes, bytes -= pixel_bytes;
+    if (reinterpret_cast<std::uintptr_t>(d) % 16 == 0) {
+        const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(pattern));
+        for (; bytes >= 16; d += 16, bytes -= 16) _mm_stream_si128(reinterpret_cast<__m128i*>(d), v);
+    }
+    for (; bytes >= pixel_bytes; d += pixel_bytes, bytes -= pixel_bytes) std::memcpy(d, pixel, pixel_bytes);
+}
+
 // COLOR0 at one pixel in scalar code, for runs too short for a kernel: the scalar fragment code's
 // operations in its order (stage5_scanline.hpp), which the kernels reproduce lane by lane.
 hlsl::float4 gouraud_color(const span::GouraudTriangle& g, float e0, float e1, float e2) {
@@ -32,15 +48,6 @@ hlsl::float4 gouraud_color(const span::GouraudTriangle& g, float e0, float e1, f
     return c;
 }
 
-// The first row pixel by pixel, then copies of it (a per-pixel loop over a band is slower than a
-// memcpy streaming at cache speed).
-template <typename T>
-void fill_pixels(std::vector<T>& data, std::size_t row_pixels, const T (&px)[4]) {
-    const std::size_t row = 4 * row_pixels;
-    for (std::size_t i = 0; i < row; i += 4) std::copy(px, px + 4, data.begin() + std::ptrdiff_t(i));
-    for (std::size_t at = row; at < data.size(); at += row)
-        std::memcpy(data.data() + at, data.data(), row * sizeof(T));
-}
 }  // namespace
 
 std::uint32_t BandTarget::defer(const DeferredTriangle& t) {
@@ -103,16 +110,19 @@ void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::op
     if (ids_.size() != n) ids_.assign(n, kNoTriangle);
     marked_.assign(std::size_t(y1 - y0), Range{});
     (format_ == ColorFormat::rgba8 ? color_u8_.resize(4 * n) : color_f32_.resize(4 * n));
-    if (clear) {
-        std::fill(depth_.begin(), depth_.end(), clear->depth);
+    clear_ = clear;
+    if (clear) {  // nothing is cleared yet: touch() does it where the draws go, end() elsewhere
         const hlsl::float4& c = clear->color;
-        if (format_ == ColorFormat::rgba8)
-            fill_pixels(color_u8_, std::size_t(width_),
-                        {to_unorm8(c.r), to_unorm8(c.g), to_unorm8(c.b), to_unorm8(c.a)});
-        else
-            fill_pixels(color_f32_, std::size_t(width_), {c.r, c.g, c.b, c.a});
+        const std::uint8_t u8[4] = {to_unorm8(c.r), to_unorm8(c.g), to_unorm8(c.b), to_unorm8(c.a)};
+        const void* pixel = format_ == ColorFormat::rgba8 ? static_cast<const void*>(u8) : &c[0];
+        const std::size_t size = format_ == ColorFormat::rgba8 ? 4 : 16;
+        clear_row_.resize(std::size_t(width_) * size);
+        for (std::size_t at = 0; at < clear_row_.size(); at += size)
+            std::memcpy(&clear_row_[at], pixel, size);
+        ready_.assign(std::size_t(y1 - y0), Range{});
         return;
     }
+    ready_.assign(std::size_t(y1 - y0), Range{0, width_});
     if (target.keeps_depth())
         std::copy_n(target.depth().begin() + std::ptrdiff_t(first), n, depth_.begin());
     else
@@ -123,13 +133,55 @@ void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::op
         std::copy_n(target.color_f32().begin() + std::ptrdiff_t(4 * first), 4 * n, color_f32_.begin());
 }
 
-void BandTarget::end(RenderTarget& target) const {
-    const std::size_t n = std::size_t(y1_ - y0_) * std::size_t(width_);
+// The range grows in blocks of 64 pixels: spans arrive a few pixels apart, and one call per span
+// would cost more than clearing the whole row at once.
+void BandTarget::widen(int y, int x0, int x1) {
+    constexpr int kBlock = 64;
+    x0 = x0 / kBlock * kBlock, x1 = std::min(width_, (x1 + kBlock - 1) / kBlock * kBlock);
+    Range& r = ready_[std::size_t(y - y0_)];
+    if (r.lo >= r.hi) {
+        clear_pixels(y, x0, x1), r = Range{x0, x1};
+        return;
+    }
+    if (x0 < r.lo) clear_pixels(y, x0, r.lo), r.lo = x0;
+    if (x1 > r.hi) clear_pixels(y, r.hi, x1), r.hi = x1;
+}
+
+void BandTarget::clear_pixels(int y, int x0, int x1) {
+    std::fill(depth_row(y) + x0, depth_row(y) + x1, clear_->depth);
     if (format_ == ColorFormat::rgba8)
-        stream_copy(target.color_u8_row(y0_), color_u8_.data(), 4 * n);
+        std::memcpy(color_u8_row(y) + 4 * x0, &clear_row_[4 * std::size_t(x0)], 4 * std::size_t(x1 - x0));
     else
-        stream_copy(target.color_f32_row(y0_), color_f32_.data(), 4 * n * sizeof(float));
-    if (target.keeps_depth()) stream_copy(target.depth_row(y0_), depth_.data(), n * sizeof(float));
+        std::memcpy(color_f32_row(y) + 4 * x0, &clear_row_[16 * std::size_t(x0)], 16 * std::size_t(x1 - x0));
+}
+
+// Each row: the touched range from the buffer, the rest of it the clear values (when cleared).
+void BandTarget::end(RenderTarget& target) const {
+    const bool f32 = format_ == ColorFormat::rgba32f;
+    const std::size_t pixel = f32 ? 16 : 4;
+    const void* clear_pixel = clear_row_.data();  // its first pixel (read only when cleared)
+    for (int y = y0_; y < y1_; ++y) {
+        const std::size_t row = std::size_t(y - y0_) * std::size_t(width_);
+        const Range r = ready_[std::size_t(y - y0_)];
+        const std::size_t lo = std::size_t(std::min(r.lo, width_)), hi = std::max(lo, std::size_t(r.hi));
+        auto* colour = f32 ? static_cast<void*>(target.color_f32_row(y)) : target.color_u8_row(y);
+        auto* depth = target.keeps_depth() ? target.depth_row(y) : nullptr;
+        const auto* band_colour =
+            f32 ? static_cast<const std::uint8_t*>(static_cast<const void*>(color_f32_.data() + 4 * row))
+                : color_u8_.data() + 4 * row;
+        if (lo > 0) {  // only a cleared band has pixels outside its ready range
+            stream_fill(colour, clear_pixel, pixel, lo * pixel);
+            if (depth) stream_fill(depth, &clear_->depth, 4, lo * 4);
+        }
+        stream_copy(static_cast<std::uint8_t*>(colour) + lo * pixel, band_colour + lo * pixel,
+                    (hi - lo) * pixel);
+        if (depth) stream_copy(depth + lo, depth_.data() + row + lo, (hi - lo) * 4);
+        if (hi < std::size_t(width_)) {
+            const std::size_t rest = std::size_t(width_) - hi;
+            stream_fill(static_cast<std::uint8_t*>(colour) + hi * pixel, clear_pixel, pixel, rest * pixel);
+            if (depth) stream_fill(depth + hi, &clear_->depth, 4, rest * 4);
+        }
+    }
     _mm_sfence();  // non-temporal stores are weakly ordered: visible before the band is reported done
 }
 

@@ -6,7 +6,10 @@
 // never reaches memory as a pass of its own), the colour is streamed to the target at the end of the
 // band without being read first (non-temporal stores), and the depth only if the target keeps it.
 // On a 1080p frame that is 8 MiB of memory traffic instead of 64 (clear: 16 written and read for
-// ownership, then read back and written again by the draws).
+// ownership, then read back and written again by the draws). And the clear is lazy: a row's pixels
+// are cleared in the buffer when something first draws there (touch), and end() streams the clear
+// colour straight to the rest of the row, so a sphere over a quarter of the frame clears and copies
+// about a quarter of it.
 #pragma once
 
 #include <algorithm>
@@ -52,6 +55,13 @@ class BandTarget {
     // Writes the rows back: colour always, depth if the target keeps it.
     void end(RenderTarget& target) const;
 
+    // Pixels [x0, x1) of row y are about to be read or written: a cleared band clears them now if
+    // nothing has touched them in this frame. Each row's touched pixels are one range, widened.
+    void touch(int y, int x0, int x1) {
+        const Range& r = ready_[std::size_t(y - y0_)];
+        if (x0 < r.lo || x1 > r.hi) widen(y, x0, x1);
+    }
+
     // The RenderTarget interface the scanline stage writes through (rows in the target's numbering).
     int width() const { return width_; }
     ColorFormat format() const { return format_; }
@@ -81,11 +91,16 @@ class BandTarget {
 
   private:
     void resolve_run(const DeferredTriangle& t, int row, int x0, int x1);
+    void widen(int y, int x0, int x1);
+    void clear_pixels(int y, int x0, int x1);
 
     struct Range {
         int lo = std::numeric_limits<int>::max(), hi = 0;
     };
-    std::uint64_t written_ = 0;  // fragments written to the band in this frame
+    std::optional<ClearValues> clear_;     // set: the band was cleared, lazily (ready_)
+    std::vector<std::uint8_t> clear_row_;  // a row of the clear colour as the target stores it
+    std::vector<Range> ready_;             // per row: the pixels cleared or loaded so far
+    std::uint64_t written_ = 0;            // fragments written to the band in this frame
     std::vector<DeferredTriangle> deferred_;
     std::vector<std::uint32_t> ids_;  // kNoTriangle outside the marked ranges
     std::vector<Range> marked_;       // per row

@@ -191,6 +191,13 @@ void cover_small(const FixedEdges& edges, const fixed::Grid& grid, int row_begin
     }
 }
 
+// Pixels [x0, x1) of `row` are about to be read or written: a band target clears them the first
+// time (band_target.hpp); a RenderTarget is always ready.
+template <typename Target>
+void touch(Target& target, int row, std::int64_t x0, std::int64_t x1) {
+    if constexpr (requires { target.touch(row, 0, 0); }) target.touch(row, int(x0), int(x1));
+}
+
 inline span::SpanStart span_start(const std::int64_t (&e)[3], const std::int64_t (&step)[3]) {
     return {{double(e[0]), double(e[1]), double(e[2])}, {double(step[0]), double(step[1]), double(step[2])}};
 }
@@ -226,6 +233,7 @@ void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, cons
                    const std::int64_t(&step)[3]) {
                    const int count = int(x_end - x_begin);
                    tested += std::uint64_t(count);
+                   target.touch(row, int(x_begin), int(x_end));
                    float* depth = target.depth_row(row);
                    std::uint32_t* ids = target.id_row(row);
                    target.mark(row, int(x_begin), int(x_end));
@@ -330,6 +338,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
                 else
                     x_end = std::min(x_end, bound);
             }
+            if (x_begin < x_end) touch(target, row, std::int64_t(x_begin), std::int64_t(x_end));
             float* depth = target.depth_row(row);
             for (auto x = std::int64_t(x_begin); x < std::int64_t(x_end); ++x) {
                 const float px = float(x) + 0.5f;
@@ -347,6 +356,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         const FixedEdges edges(t.X.fixed, t.Y.fixed);
         auto scalar_span = [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                                const std::int64_t(&step)[3]) {
+            touch(target, row, x_begin, x_end);
             float* depth = target.depth_row(row);
             for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
                 fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]));
@@ -355,6 +365,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             cover_small(edges, grid, row_begin, row_end, width,
                         [&](int row, std::int64_t x, const std::int64_t(&e)[3]) {
                             const std::uint64_t before = written;
+                            touch(target, row, x, x + 1);
                             fragment(row, x, target.depth_row(row), float(e[0]), float(e[1]), float(e[2]));
                             if constexpr (DeferringTarget<Target>)  // this pixel's colour is written: final
                                 if (written != before && target.deferring())
@@ -380,6 +391,7 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
                                if (!exact || count < span::kMinKernelSpan)
                                    return scalar_span(row, x_begin, x_end, e, step);
                                tested += std::uint64_t(count);
+                               touch(target, row, x_begin, x_end);
                                float* depth = target.depth_row(row) + x_begin;
                                if constexpr (S::format == ColorFormat::rgba8)
                                    written += kernels.rgba8(gouraud, span_start(e, step), count, depth,

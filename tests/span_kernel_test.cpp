@@ -199,11 +199,19 @@ Mesh random_mesh(std::mt19937& rng, int triangles) {
     return mesh;
 }
 
+struct FrameAndImmediate {
+    PipelineStats framed, immediate;
+};
+
+// Three draws of random meshes (triangles[d] each; the middle one additive) through Frame with a
+// clear, and straight into a cleared target: returns both stats after checking the bytes are equal.
 template <ColorFormat F>
-void expect_deferred_matches_immediate(unsigned threads) {
+FrameAndImmediate expect_frame_matches_immediate(unsigned threads, const int (&triangles)[3],
+                                                 float clear_depth = 1.0f) {
     constexpr int kW = 211, kH = 97;  // several bands, an odd width
     std::mt19937 rng(threads);
-    const Mesh meshes[3] = {random_mesh(rng, 120), random_mesh(rng, 40), random_mesh(rng, 120)};
+    const Mesh meshes[3] = {random_mesh(rng, triangles[0]), random_mesh(rng, triangles[1]),
+                            random_mesh(rng, triangles[2])};
     ObjectState state;
     state.proj = hlsl::perspective_fov_rh(1.0, double(kW) / kH, 0.5, 20);
     state.light_dir = glm::normalize(hlsl::double3(-1, -1, -1));
@@ -218,14 +226,14 @@ void expect_deferred_matches_immediate(unsigned threads) {
     RenderTarget framed(kW, kH, F);
     ThreadPool pool(threads);
     Frame frame(framed, pool);
-    frame.clear(background);
-    for (int d = 0; d < 3; ++d) frame.draw(program, globals, meshes[d], d == 1 ? additive : deferred);
-    const PipelineStats stats = frame.finish();
+    frame.clear(background, clear_depth);
+    for (int d = 0; d < 3; ++d)
+        if (triangles[d] > 0) frame.draw(program, globals, meshes[d], d == 1 ? additive : deferred);
+    FrameAndImmediate stats{frame.finish(), {}};
 
     RenderTarget immediate(kW, kH, F);
-    immediate.clear(background, 1.0f);
+    immediate.clear(background, clear_depth);
     const Viewport vp{kW, kH};
-    PipelineStats direct;
     for (int d = 0; d < 3; ++d) {
         std::vector<Vertex> shaded;
         run_vertex_stage(program, globals, meshes[d], shaded, pool);
@@ -236,21 +244,27 @@ void expect_deferred_matches_immediate(unsigned threads) {
                 continue;
             if (d == 1)
                 rasterize_rows(program, globals, AnyPixels{.blend = Blend::add, .format = F}, t, vp,
-                               t.row_begin, t.row_end, immediate, direct);
+                               t.row_begin, t.row_end, immediate, stats.immediate);
             else
                 rasterize_rows(program, globals, DefaultPixels<F>{}, t, vp, t.row_begin, t.row_end, immediate,
-                               direct);
+                               stats.immediate);
         }
     }
-    EXPECT_EQ(stats.fragments_tested, direct.fragments_tested);
-    EXPECT_EQ(stats.fragments_written, direct.fragments_written);
-    EXPECT_LT(stats.colors_computed, direct.colors_computed);     // overdrawn colours were not computed
-    EXPECT_GT(direct.fragments_written, std::uint64_t(kW) * kH);  // there is overdraw to skip
+    EXPECT_EQ(stats.framed.fragments_tested, stats.immediate.fragments_tested);
+    EXPECT_EQ(stats.framed.fragments_written, stats.immediate.fragments_written);
     EXPECT_TRUE(same_bits(framed.depth(), immediate.depth()));
     if constexpr (F == ColorFormat::rgba8)
         EXPECT_EQ(framed.color_u8(), immediate.color_u8());
     else
         EXPECT_TRUE(same_bits(framed.color_f32(), immediate.color_f32()));
+    return stats;
+}
+
+template <ColorFormat F>
+void expect_deferred_matches_immediate(unsigned threads) {
+    const FrameAndImmediate stats = expect_frame_matches_immediate<F>(threads, {120, 40, 120});
+    EXPECT_LT(stats.framed.colors_computed, stats.immediate.colors_computed);  // overdrawn colours skipped
+    EXPECT_GT(stats.immediate.fragments_written, 211u * 97u);                  // there is overdraw to skip
 }
 
 TEST(DeferredShading, GivesTheImmediateBytesRgba8) {
@@ -260,6 +274,23 @@ TEST(DeferredShading, GivesTheImmediateBytesRgba8) {
 TEST(DeferredShading, GivesTheImmediateBytesRgba32f) {
     expect_deferred_matches_immediate<ColorFormat::rgba32f>(1);
     expect_deferred_matches_immediate<ColorFormat::rgba32f>(3);
+}
+
+// The band's lazy clear (band_target.hpp): pixels are cleared where something first draws, and the
+// rest of each row is streamed out as the clear values. A frame with a few triangles (most rows
+// untouched or touched in part) and one with none give the bytes of a target cleared in full.
+TEST(LazyClear, GivesTheBytesOfAFullClear) {
+    const float depth = 0.9999f;  // not 1: untouched depth must be the clear value, not a default
+    for (unsigned threads : {1u, 3u}) {
+        const FrameAndImmediate few =
+            expect_frame_matches_immediate<ColorFormat::rgba8>(threads, {2, 1, 2}, depth);
+        EXPECT_GT(few.immediate.fragments_written, 0u);
+        expect_frame_matches_immediate<ColorFormat::rgba32f>(threads, {2, 1, 2}, depth);
+        const FrameAndImmediate none =
+            expect_frame_matches_immediate<ColorFormat::rgba8>(threads, {0, 0, 0}, depth);
+        EXPECT_EQ(none.immediate.fragments_tested, 0u);
+        expect_frame_matches_immediate<ColorFormat::rgba32f>(threads, {0, 0, 0}, depth);
+    }
 }
 
 }  // namespace
