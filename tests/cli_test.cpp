@@ -529,7 +529,7 @@ TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
         const std::string delay = std::to_string(0.15 + 0.3 * k);
         const std::string cmd = "sh -c '" + std::string(SOFTVS_BINARY) + " render " +
                                 scene("lpbench_sphere.json") + " -o " + out.string() +
-                                " --size 4096x4096 --threads 2 --frames 8 2>/dev/null & p=$!; sleep " +
+                                " --size 4096x4096 --threads 2 --frames 24 2>/dev/null & p=$!; sleep " +
                                 delay + "; kill -" + signal + " $p; wait $p'";
         const int status = std::system(cmd.c_str());
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

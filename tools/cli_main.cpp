@@ -79,7 +79,7 @@ int run_render(const cli::Command& c) {
     const scenes::RenderResult r = scenes::render_scene(scene, opt);
     outputs.write(colour, encode_color(a.output, r.target));
     if (!a.depth_out.empty()) outputs.write(depth, encode_depth(a.depth_out, r.target));
-    outputs.commit();  // both appear together, or neither
+    outputs.commit(OutputSet::After::exit);  // both appear together, or neither
     if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
     if (a.stats) {
         std::cout << "image               " << r.target.width() << "x" << r.target.height() << "\n"
@@ -262,7 +262,7 @@ int run_tradeoff(const cli::Command& c) {
                                       : name == "tradeoff.md" ? tradeoff::markdown(study)
                                                               : tradeoff::markdown(sweep));
         }
-        outputs->commit();
+        outputs->commit(OutputSet::After::exit);
     } catch (...) {
         outputs.reset();  // its temporaries first, then the directories (removed only if empty)
         std::error_code ignore;

@@ -20,11 +20,19 @@ struct Slot {
 };
 Slot g_slots[kSlots];
 std::atomic<bool> g_installed{false};
+enum Phase { kWorking, kCommitting, kCommitted };
+std::atomic<int> g_phase{kWorking};
+std::atomic<int> g_held{0};  // a signal that came while committing
 
 void on_signal(int sig) {
+    const int phase = g_phase.load();
+    if (phase == kCommitting) {
+        g_held.store(sig);
+        return;
+    }
     for (Slot& s : g_slots)
         if (s.armed.load()) ::unlink(s.path);
-    ::_exit(128 + sig);
+    ::_exit(phase == kCommitted ? 0 : 128 + sig);
 }
 
 }  // namespace
@@ -38,6 +46,13 @@ void install() {
     sigaddset(&sa.sa_mask, SIGTERM);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+}
+
+void begin_commit() { g_phase.store(kCommitting); }
+
+void end_commit(bool succeeded, bool last) {
+    g_phase.store(succeeded && last ? kCommitted : kWorking);
+    if (const int held = g_held.exchange(0); held != 0) on_signal(held);
 }
 
 Temporary::Temporary(const std::string& path) : slot_(-1) {

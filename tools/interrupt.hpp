@@ -13,6 +13,13 @@ namespace softvs::interrupt {
 // Installs the handlers (once; later calls do nothing).
 void install();
 
+// The outputs are being moved into place (output_files.hpp): a signal now is held, so that the
+// renames all happen or are all undone; end_commit then lets it take effect. When they succeeded and
+// were the run's `last` work, the run has succeeded: a held or later signal ends it with 0 (its
+// temporaries still removed), so that 130 and 143 always mean that no output was replaced.
+void begin_commit();
+void end_commit(bool succeeded, bool last);
+
 // A file the handler removes if the process is interrupted while it exists. Throws
 // std::length_error when the table is full or the path is too long for it.
 class Temporary {

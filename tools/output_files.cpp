@@ -138,10 +138,12 @@ void OutputSet::write(std::size_t i, std::string_view bytes) {
     o.written = true;
 }
 
-void OutputSet::commit() {
+void OutputSet::commit(After after) {
+    for (auto& o : outputs_)
+        if (!o->written) throw WriteError(o->shown.string() + ": nothing was written");
+    interrupt::begin_commit();  // a signal waits until the renames are all done or all undone
     // Keep each old file under a second name (a hard link) until every new one is in place.
     for (auto& o : outputs_) {
-        if (!o->written) throw WriteError(o->shown.string() + ": nothing was written");
         if (!o->existed) continue;
         o->backup = unique_name(o->dir, ".old");
         o->backup_guard.emplace(o->backup.string());
@@ -162,9 +164,11 @@ void OutputSet::commit() {
                 ::unlink(done.target.c_str());
             done.committed = false, done.temporary.clear();
         }
+        interrupt::end_commit(false, false);
         throw WriteError(o.shown.string() +
                          ": cannot move the finished file into place: " + errno_text(error));
     }
+    interrupt::end_commit(true, after == After::exit);
     for (auto& o : outputs_) {
         if (!o->backup.empty()) ::unlink(o->backup.c_str());
         o->backup.clear(), o->backup_guard.reset(), o->temporary_guard.reset();

@@ -38,8 +38,11 @@ class OutputSet {
     std::size_t add(const std::filesystem::path& file, const std::string& role = "output");
     // Writes output `i`'s bytes to its temporary file, synced to disk (throws WriteError).
     void write(std::size_t i, std::string_view bytes);
-    // Moves every written output into place (throws WriteError, having restored the old files).
-    void commit();
+    // Moves every written output into place (throws WriteError, having restored the old files). A
+    // signal meanwhile waits until the renames are all done or all undone (interrupt.hpp); with
+    // After::exit, the commit is the run's last work, and a signal after it ends the run with 0.
+    enum class After { more_work, exit };
+    void commit(After after = After::more_work);
 
     const std::filesystem::path& path(std::size_t i) const;
 
