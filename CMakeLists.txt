@@ -142,6 +142,7 @@ add_library(softvs_scenes
   scenes/scene.cpp
   scenes/supersampling.cpp
   scenes/render.cpp
+  scenes/explain.cpp
   scenes/knobs.cpp
   tools/interrupt.cpp
   tools/output_files.cpp

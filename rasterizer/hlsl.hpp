@@ -161,8 +161,15 @@ constexpr auto determinant(const M& m) {
 // type, and normalize() A's normalize. In, Globals and Out then hold A::real too: the pipeline fills
 // them from float vertex streams and from double CPU-side matrices, and rounds the outputs to float
 // for the interpolators.
+// What observe("name", value) does in a program (observe.hpp): here, nothing.
+struct NoObserver {
+    template <typename T>
+    void operator()(const char*, const T&) const {}
+};
+
 struct Float {  // the lesson's, and D3D9's: float everywhere, the exact normalize
     using real = float;
+    using Observer = NoObserver;
     template <glm::length_t N>
     static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
         return hlsl::normalize(v);
@@ -170,6 +177,7 @@ struct Float {  // the lesson's, and D3D9's: float everywhere, the exact normali
 };
 struct Double {  // the reference: the same program in double (HLSL's double, shader model 5)
     using real = double;
+    using Observer = NoObserver;
     template <glm::length_t N>
     static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
         return hlsl::normalize(v);
@@ -177,6 +185,7 @@ struct Double {  // the reference: the same program in double (HLSL's double, sh
 };
 struct FastRsqrt {  // float, with normalize by fast_rsqrt (+ one Newton step): the old speed trick
     using real = float;
+    using Observer = NoObserver;
     template <glm::length_t N>
     static glm::vec<N, real> normalize(const glm::vec<N, real>& v) {
         return normalize_fast(v);
@@ -187,6 +196,8 @@ struct FastRsqrt {  // float, with normalize by fast_rsqrt (+ one Newton step): 
 
 // Inside a program template <typename A> struct ...: the HLSL type names in A's arithmetic.
 // (A member function normalize() hides hlsl::normalize inside the program, so `normalize(v)` is A's.)
+// observe("name", value) names an intermediate value for `softvs explain` (observe.hpp); it does
+// nothing, and takes no space, in the arithmetics that render.
 #define SOFTVS_ARITHMETIC(A)                                         \
     using real = typename A::real;                                   \
     using float2 = glm::vec<2, real>;                                \
@@ -197,7 +208,8 @@ struct FastRsqrt {  // float, with normalize by fast_rsqrt (+ one Newton step): 
     template <glm::length_t N>                                       \
     static glm::vec<N, real> normalize(const glm::vec<N, real>& v) { \
         return A::template normalize<N>(v);                          \
-    }
+    }                                                                \
+    [[no_unique_address]] typename A::Observer observe{};
 
 namespace softvs::hlsl {
 

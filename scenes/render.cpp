@@ -153,30 +153,10 @@ void check_globals(const Scene& scene, const Draws& draws) {
 }
 }  // namespace
 
-RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
-    const int width = options.width > 0 ? options.width : scene.width;
-    const int height = options.height > 0 ? options.height : scene.height;
+std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& options, int width, int height) {
     const Quality& q = options.quality;
-    if (width < 1 || height < 1 || width > RenderTarget::kMaxSide || height > RenderTarget::kMaxSide ||
-        static_cast<long long>(width) * height > RenderTarget::kMaxPixels)
-        throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                                    " is outside 1.." + std::to_string(RenderTarget::kMaxSide) + " per side");
-    // The subpixel grid's range, before the targets exist.
-    fixed::Grid::with_bits(q.raster.subpixel_bits).check_viewport(width, height);
-    if (const MemoryEstimate e = estimate_memory(scene, options); e.total() > options.max_memory)
-        throw LimitError(scene.source + ": this render needs about " + e.to_string() +
-                         ", more than the limit of " + format_bytes(options.max_memory) +
-                         "; raise it with --max-memory");
-    // Resolve every program, the per-object state and the globals before touching the target.
-    struct Draw {
-        const Program* program;
-        ObjectState state;
-        GlobalSources globals;
-        DrawState raster;
-        std::shared_ptr<const Mesh> mesh;  // made for this image's aspect, for meshes that depend on it
-    };
     const Camera camera = choose_camera(scene, options.camera, double(width) / height);
-    std::vector<Draw> draws;
+    std::vector<SceneDraw> draws;
     for (const Object& object : scene.objects) {
         const Program* program = program_for(object, options);
         if (!program) {
@@ -197,6 +177,25 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
         draws.push_back({program, state, globals, raster, mesh_for(object, double(width) / height)});
     }
     check_globals(scene, draws);
+    return draws;
+}
+
+RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
+    const int width = options.width > 0 ? options.width : scene.width;
+    const int height = options.height > 0 ? options.height : scene.height;
+    const Quality& q = options.quality;
+    if (width < 1 || height < 1 || width > RenderTarget::kMaxSide || height > RenderTarget::kMaxSide ||
+        static_cast<long long>(width) * height > RenderTarget::kMaxPixels)
+        throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                    " is outside 1.." + std::to_string(RenderTarget::kMaxSide) + " per side");
+    // The subpixel grid's range, before the targets exist.
+    fixed::Grid::with_bits(q.raster.subpixel_bits).check_viewport(width, height);
+    if (const MemoryEstimate e = estimate_memory(scene, options); e.total() > options.max_memory)
+        throw LimitError(scene.source + ": this render needs about " + e.to_string() +
+                         ", more than the limit of " + format_bytes(options.max_memory) +
+                         "; raise it with --max-memory");
+    // Resolve every program, the per-object state and the globals before touching the target.
+    std::vector<SceneDraw> draws = scene_draws(scene, options, width, height);
     const auto samples = sample_offsets(q.samples, q.pattern);
     const float clear_depth = q.reversed_z ? 0.0f : 1.0f;
 
@@ -218,7 +217,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
         if (sample_target) sum.assign(drawn.color_f32().size(), 0.0);
         for (const auto& [dx, dy] : samples) {
             frame.clear(hlsl::float4(scene.background), clear_depth);
-            for (Draw& d : draws) {
+            for (SceneDraw& d : draws) {
                 d.raster.sample_dx = dx, d.raster.sample_dy = dy;
                 d.program->add_to(frame, {d.state, d.globals, *d.mesh, d.raster});
             }

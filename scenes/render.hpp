@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,20 @@ struct RenderResult {
     PipelineStats stats;           // of the last frame
     std::vector<double> frame_ms;  // each frame: clear + all draws, wall clock
 };
+
+// One object's draw as render_scene makes it: its program, its state and globals as the program
+// will see them, the knobs as a DrawState, and its mesh (made for the image's aspect when it
+// depends on it).
+struct SceneDraw {
+    const Program* program;
+    ObjectState state;
+    GlobalSources globals;
+    DrawState raster;
+    std::shared_ptr<const Mesh> mesh;
+};
+// Every object's draw, in order. Throws SceneError for an unknown program, GlobalsError for a user
+// global missing, misshapen or given to no program.
+std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& options, int width, int height);
 
 // Throws SceneError for an unknown program, LimitError when estimate_memory passes
 // options.max_memory, std::invalid_argument for a bad size or mesh, GlobalsError for a user global

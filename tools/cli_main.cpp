@@ -21,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/explain.hpp"
 #include "scenes/json_locate.hpp"
 #include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
@@ -279,6 +280,14 @@ int run_bench(const cli::Command& c) {
     return 0;
 }
 
+int run_explain(const cli::Command& c) {
+    const scenes::Scene scene = load(c);
+    const scenes::VertexExplanation e =
+        scenes::explain_vertex(scene, c.options, c.explain.object, c.explain.index);
+    std::cout << (c.explain.json ? scenes::to_json(e) : scenes::to_text(e));
+    return 0;
+}
+
 // Prints the error and returns the exit code that goes with it.
 int report(const std::exception& e, int code) {
     std::cerr << "softvs: " << e.what() << "\n";
@@ -315,6 +324,8 @@ int main(int argc, char** argv) {
                 return run_render(c);
             case cli::Subcommand::info:
                 return run_info(c);
+            case cli::Subcommand::explain:
+                return run_explain(c);
             case cli::Subcommand::tradeoff:
                 return run_tradeoff(c);
             case cli::Subcommand::bench:

@@ -139,6 +139,20 @@ void check_render_args(const RenderArgs& a, scenes::RenderOptions& opt) {
     opt.frames = a.frames;
 }
 
+// --vertex OBJECT:INDEX, split at the last colon (an object's name may hold one).
+void parse_vertex(ExplainArgs& a) {
+    const std::size_t colon = a.vertex.rfind(':');
+    const std::string index = colon == std::string::npos ? "" : a.vertex.substr(colon + 1);
+    const auto [end, ec] = std::from_chars(index.data(), index.data() + index.size(), a.index);
+    if (colon == std::string::npos || colon == 0 || index.empty() || ec != std::errc() ||
+        end != index.data() + index.size())
+        throw CLI::ValidationError("--vertex",
+                                   "expected OBJECT:INDEX (an object's name or index, a colon and "
+                                   "a vertex index), got \"" +
+                                       scenes::excerpt(a.vertex) + "\"");
+    a.object = a.vertex.substr(0, colon);
+}
+
 }  // namespace
 
 bool parse_size(const std::string& s, int& w, int& h) {
@@ -173,6 +187,16 @@ CommandLine::CommandLine()
     add_scene_options(info_, c_.scene);
     add_knob_options(info_, c_.render.knobs);
     add_limit_options(info_, limits_);
+
+    explain_ = app_.add_subcommand(
+        "explain", "follow one vertex through every stage, in the lesson's terms (docs/explain.md)");
+    add_scene_options(explain_, c_.scene);
+    explain_
+        ->add_option("--vertex", c_.explain.vertex, "OBJECT:INDEX: the object's name or index, the vertex")
+        ->required();
+    explain_->add_flag("--json", c_.explain.json, "print JSON (keys: docs/explain.md) instead of text");
+    add_knob_options(explain_, c_.render.knobs);
+    add_limit_options(explain_, limits_);
 
     TradeoffArgs& ta = c_.tradeoff;
     tradeoff_ = app_.add_subcommand("tradeoff",
@@ -238,6 +262,10 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     } else if (info_->parsed()) {
         c_.subcommand = Subcommand::info;
         c_.options.quality = to_quality(c_.render.knobs);
+    } else if (explain_->parsed()) {
+        c_.subcommand = Subcommand::explain;
+        c_.options.quality = to_quality(c_.render.knobs);
+        parse_vertex(c_.explain);
     } else if (bench_->parsed()) {
         c_.subcommand = Subcommand::bench;
         check_size(bench_size_, c_.bench.width, c_.bench.height);

@@ -49,19 +49,27 @@ struct TradeoffArgs {
     std::vector<std::pair<int, int>> segments;  // --tessellation, parsed
 };
 
+struct ExplainArgs {
+    std::string vertex;  // OBJECT:INDEX, as given
+    bool json = false;
+    std::string object;     // parsed: a name or an index
+    std::size_t index = 0;  // parsed: the vertex
+};
+
 // The limits as given on the command line ("4G", "512M", a plain number of bytes).
 struct LimitArgs {
     std::optional<std::string> max_memory, max_file_size;  // absent: the default
     std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
 };
 
-enum class Subcommand { render, info, tradeoff, bench, programs };
+enum class Subcommand { render, info, explain, tradeoff, bench, programs };
 
 struct Command {
     Subcommand subcommand = Subcommand::programs;
     SceneArgs scene;
     RenderArgs render;
     TradeoffArgs tradeoff;
+    ExplainArgs explain;
     bench::Args bench;              // its --size already converted into width and height
     scenes::RenderOptions options;  // size, program, camera, threads, format and knobs, checked
     scenes::Limits limits;
@@ -80,7 +88,7 @@ class CommandLine {
     Command c_;
     LimitArgs limits_;
     std::string bench_size_;
-    CLI::App *render_, *info_, *tradeoff_, *bench_, *programs_;
+    CLI::App *render_, *info_, *explain_, *tradeoff_, *bench_, *programs_;
     void add_bench();
 };
 

@@ -33,7 +33,9 @@ struct AmbientEmissiveOf {
     Out operator()(const In& in, const Globals& g) const {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
-        out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient);
+        float4 color = g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient;
+        observe("colour before saturate", color);
+        out.COLOR0 = saturate(color);
         return out;
     }
 };

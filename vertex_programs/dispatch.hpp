@@ -17,6 +17,7 @@
 
 #include "per_pixel.hpp"
 #include "rasterizer/draw.hpp"
+#include "rasterizer/observe.hpp"
 #include "vertex_color.hpp"
 
 namespace softvs {
@@ -27,6 +28,15 @@ struct DrawInput {
     const GlobalSources& globals;
     const Mesh& mesh;
     const DrawState& state;
+};
+
+// One vertex through a program as a draw runs it (the same variant, arithmetic and globals), for
+// `softvs explain`: its inputs, the globals it was given, the values the program observed on the way
+// (observe.hpp; none for a plain struct), its outputs by name, and the floats the vertex stage stores
+// for it (clip position, then the varyings).
+struct VertexTrace {
+    std::vector<NamedValue> inputs, globals, observed, outputs;
+    std::vector<float> shaded;
 };
 
 // A vertex program, type-erased: what it declares, and a function that adds a draw of it to a frame.
@@ -51,6 +61,8 @@ struct Program {
     void (*add_to)(Frame&, const DrawInput&) = nullptr;
     // Binds the globals without drawing: throws what add_to would for them.
     void (*check_globals)(const ObjectState&, const GlobalSources&) = nullptr;
+    // Vertex `index` of the draw, traced (per-vertex shading only: std::invalid_argument otherwise).
+    VertexTrace (*trace_vertex)(const DrawInput&, std::size_t index) = nullptr;
     const void* type = nullptr;  // identifies the C++ type it was made from
 
     // One draw on its own, rasterized at once.
@@ -101,6 +113,67 @@ void add_variant(Frame& frame, const DrawInput& in) {
     }
 }
 
+// The outputs of a program's Out, by member name, from the floats the vertex stage stores.
+template <typename Out>
+std::vector<NamedValue> named_outputs(const std::vector<float>& floats) {
+    std::vector<NamedValue> out;
+    std::size_t at = 0;
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        auto one = [&]<std::size_t K>() {
+            using T = softvs::detail::member_traits<reflect::member_type<Out, K>>;
+            NamedValue v{std::string(reflect::member_name<Out, K>),
+                         "float" + (T::floats > 1 ? std::to_string(T::floats) : std::string()),
+                         T::floats > 1 ? std::vector<std::size_t>{T::floats} : std::vector<std::size_t>{},
+                         {}};
+            for (std::size_t k = 0; k < T::floats; ++k) v.numbers.push_back(floats[at + k]);
+            at += T::floats;
+            out.push_back(std::move(v));
+        };
+        (one.template operator()<I>(), ...);
+    }
+    (std::make_index_sequence<reflect::member_count<Out>>());
+    return out;
+}
+
+// Traces vertex `index` with program variant V, whose observer (if it has one) writes to `log`;
+// inputs_of names V's inputs.
+template <VertexProgram V, typename InputsOf>
+VertexTrace trace_with(const V& program, const DrawInput& in, std::size_t index, std::vector<NamedValue>& log,
+                       InputsOf&& inputs_of) {
+    if (index >= in.mesh.vertex_count())
+        throw std::invalid_argument("vertex " + std::to_string(index) + " is past the mesh's last (" +
+                                    std::to_string(in.mesh.vertex_count()) + " vertices)");
+    check_inputs<typename V::In>(in.mesh);
+    const auto globals = make_globals<typename V::Globals>(in.object, in.globals);
+    const auto input = fetch_vertex<typename V::In>(in.mesh, index);
+    const auto floats = OutputLayout<typename V::Out>::to_floats(program(input, globals));
+    VertexTrace t{inputs_of(input), named_members(globals), log, {}, {floats.begin(), floats.end()}};
+    t.outputs = named_outputs<typename V::Out>(t.shaded);
+    return t;
+}
+
+// P traced as add_variant draws it: itself, or with the mesh's colours (WithVertexColor).
+template <VertexProgram P>
+VertexTrace trace_variant(const DrawInput& in, std::size_t index) {
+    if (in.state.shading == Shading::per_pixel)
+        throw std::invalid_argument(
+            "explain traces per-vertex shading; the per-pixel knob runs the program "
+            "at every pixel");
+    std::vector<NamedValue> log;
+    P program{};
+    if constexpr (requires { program.observe.log; }) program.observe.log = &log;
+    constexpr bool reads_color = requires(typename P::In i) { i.COLOR0; };
+    if (!reads_color && !in.mesh.colors.empty()) {
+        const programs::WithVertexColor<P> wrapped{program};
+        return trace_with(wrapped, in, index, log, [](const auto& input) {
+            std::vector<NamedValue> v = named_members(static_cast<const typename P::In&>(input));
+            v.push_back(named_value("COLOR0", input.COLOR0));
+            return v;
+        });
+    }
+    return trace_with(program, in, index, log, [](const auto& input) { return named_members(input); });
+}
+
 // The bytes one vertex and one triangle of a draw of program variant V take.
 template <VertexProgram V>
 constexpr Program::DrawBytes draw_bytes() {
@@ -147,6 +220,9 @@ Program make_program() {
                                         "the others");
         detail::add_variant<P>(frame, in);
     };
+    p.trace_vertex = [](const DrawInput& in, std::size_t index) {
+        return detail::trace_variant<P>(in, index);
+    };
     return p;
 }
 
@@ -166,6 +242,18 @@ Program make_program() {
             case Arithmetic::fast_rsqrt:
                 return detail::add_variant<POf<hlsl::FastRsqrt>>(frame, in);
         }
+    };
+    // In Observed<A>: A's scalar and operations, with the program's observe() calls recorded.
+    p.trace_vertex = [](const DrawInput& in, std::size_t index) {
+        switch (in.state.arithmetic) {
+            case Arithmetic::float32:
+                return detail::trace_variant<POf<hlsl::Observed<hlsl::Float>>>(in, index);
+            case Arithmetic::float64:
+                return detail::trace_variant<POf<hlsl::Observed<hlsl::Double>>>(in, index);
+            case Arithmetic::fast_rsqrt:
+                return detail::trace_variant<POf<hlsl::Observed<hlsl::FastRsqrt>>>(in, index);
+        }
+        return VertexTrace{};
     };
     return p;
 }

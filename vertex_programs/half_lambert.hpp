@@ -40,12 +40,19 @@ struct HalfLambertOf {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
         float3 N = normalize(mul(in.NORMAL, float3x3(g.g_WIT)));
+        observe("N", N);
         real d = dot(N, -g.g_LightDir);  // the cosine, unclamped
+        observe("N.L", d);
         d = d * 0.5f;
+        observe("d * 0.5", d);
         d = d + 0.5f;
+        observe("d + 0.5", d);
         d = d * d;
-        out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient +
-                              g.g_LightDiffuse * g.g_MatDiffuse * d);
+        observe("d * d", d);
+        float4 color =
+            g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient + g.g_LightDiffuse * g.g_MatDiffuse * d;
+        observe("colour before saturate", color);
+        out.COLOR0 = saturate(color);
         return out;
     }
 };

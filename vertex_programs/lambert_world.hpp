@@ -38,9 +38,15 @@ struct LambertWorldOf {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
         float3 N = normalize(mul(in.NORMAL, float3x3(g.g_World)));
-        real diffuse = max(0, dot(N, -g.g_LightDir));
-        out.COLOR0 = saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient +
-                              g.g_LightDiffuse * g.g_MatDiffuse * diffuse);
+        observe("N", N);
+        real NdotL = dot(N, -g.g_LightDir);
+        observe("N.L", NdotL);
+        real diffuse = max(0, NdotL);
+        observe("max(0, N.L)", diffuse);
+        float4 color =
+            g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient + g.g_LightDiffuse * g.g_MatDiffuse * diffuse;
+        observe("colour before saturate", color);
+        out.COLOR0 = saturate(color);
         return out;
     }
 };

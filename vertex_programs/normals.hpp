@@ -35,6 +35,7 @@ struct NormalsOf {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
         float3 N = normalize(mul(in.NORMAL, float3x3(g.g_WIT)));
+        observe("N", N);
         out.COLOR0 = saturate(float4(N * 0.5f + 0.5f, 1.0f));
         return out;
     }

@@ -30,8 +30,9 @@ struct WithVertexColor {
     using Globals = typename P::Globals;
     using Out = typename P::Out;
 
+    P program;  // (its observer, when explain watches it)
     Out operator()(const In& in, const Globals& g) const {
-        return P{}(in, with_material_color(g, in.COLOR0));
+        return program(in, with_material_color(g, in.COLOR0));
     }
 };
 
