@@ -26,6 +26,7 @@
 
 #include "band_target.hpp"
 #include "draw_state.hpp"
+#include "pixel_trace.hpp"
 #include "program.hpp"
 #include "stage1_vertex.hpp"
 #include "stage2_clip.hpp"
@@ -68,8 +69,10 @@ struct BinnedDrawOf : BinnedDraw {
         const int y0 = band * kBandRows, y1 = std::min(viewport.height, y0 + kBandRows);
         // A draw that writes colour itself comes after the deferred colours of earlier draws.
         if constexpr (!span_kernel_runs<P, S>()) stats.colors_computed += target.resolve();
+        if constexpr (observes_pixels<S>()) pixel_state.trace->draw = pixel_state.draw;
         for (const auto& chunk : chunks)
             for (std::uint32_t i : chunk.bands[std::size_t(band)]) {
+                if constexpr (observes_pixels<S>()) pixel_state.trace->triangle = chunk.sources[i];
                 const auto& t = chunk.triangles[i];
                 rasterize_rows(program, globals, pixel_state, t, viewport, std::max(y0, t.row_begin),
                                std::min(y1, t.row_end), target, stats);
@@ -96,7 +99,7 @@ template <typename Layout, std::size_t N, std::size_t V>
 bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
                    const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
                    CullMode cull, const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
-                   std::vector<PipelineStats>& per_worker) {
+                   std::vector<PipelineStats>& per_worker, bool keep_sources) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
@@ -131,7 +134,8 @@ bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                     auto count = [&](SetupResult result) {
                         switch (result) {
                             case SetupResult::drawn:
-                                ++st.triangles_drawn, chunk.add(t);
+                                ++st.triangles_drawn;
+                                if (chunk.add(t) && keep_sources) chunk.sources.push_back(std::uint32_t(tri));
                                 break;
                             case SetupResult::culled:
                                 ++st.triangles_culled;
@@ -187,7 +191,15 @@ class Frame {
                           fixed::Grid::with_bits(state.raster.subpixel_bits),
                           state.raster.float_edges};
         vp.grid.check_viewport(vp.width, vp.height);
-        span::kernels();  // chosen here, on the caller's thread: a bad SOFTVS_SPAN_ISA throws here
+        span::kernels();    // chosen here, on the caller's thread: a bad SOFTVS_SPAN_ISA throws here
+        if (state.trace) {  // explain --pixel: AnyPixels' behaviour, observed (pixel_trace.hpp)
+            ObservedPixels observed;
+            static_cast<AnyPixels&>(observed) = AnyPixels{state.depth_test, state.depth_write, state.blend,
+                                                          state.raster.affine, target_.format()};
+            observed.trace = state.trace, observed.draw = used_;
+            add<P>(program, globals, observed, mesh, state.cull, vp);
+            return;
+        }
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
                 add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp);
@@ -241,7 +253,8 @@ class Frame {
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::setup_and_bin<OutputLayout<typename P::Out>>(v.shaded, v.codes, v.windows, guard, mesh,
-                                                                  cull, vp, pool_, d.chunks, stats)) {
+                                                                  cull, vp, pool_, d.chunks, stats,
+                                                                  observes_pixels<S>())) {
             --used_;  // an index past the last vertex: the draw is dropped, its counts too
             throw std::invalid_argument(validate(mesh));
         }

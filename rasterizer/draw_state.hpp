@@ -11,6 +11,8 @@
 
 namespace softvs {
 
+struct PixelTrace;  // pixel_trace.hpp
+
 // Which on-screen winding is discarded, as D3D9's D3DRS_CULLMODE names it: D3DCULL_CCW (the D3D9
 // default, for left-handed content with clockwise front faces) culls counter-clockwise triangles.
 enum class CullMode { none, clockwise, counter_clockwise };
@@ -61,6 +63,7 @@ struct DrawState {
     Shading shading = Shading::per_vertex;
     Arithmetic arithmetic = Arithmetic::float32;
     double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
+    PixelTrace* trace = nullptr;          // set: `softvs explain --pixel` records one pixel (pixel_trace.hpp)
     constexpr bool operator==(const DrawState&) const = default;
 };
 

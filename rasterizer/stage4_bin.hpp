@@ -27,21 +27,24 @@ template <std::size_t V>
 struct alignas(64) BinnedChunk {
     std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
     std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
+    std::vector<std::uint32_t> sources;             // each one's index-buffer triangle, when traced
 
     // Empties the chunk for reuse, keeping its memory: a frame drawn again allocates nothing (and
     // takes no page faults, which two threads would serialise on in the kernel).
     void reset(int band_count) {
-        triangles.clear();
+        triangles.clear(), sources.clear();
         bands.resize(std::size_t(band_count));
         for (auto& b : bands) b.clear();
     }
 
-    void add(const SetupTriangle<V>& t) {
-        if (t.row_begin >= t.row_end) return;  // covers no pixel row of the viewport
+    // Returns whether it was kept (it covers a pixel row of the viewport).
+    bool add(const SetupTriangle<V>& t) {
+        if (t.row_begin >= t.row_end) return false;
         const auto index = std::uint32_t(triangles.size());
         triangles.push_back(t);
         for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b)
             bands[b].push_back(index);
+        return true;
     }
 };
 

@@ -26,6 +26,7 @@
 
 #include "band_target.hpp"
 #include "fixed_point.hpp"
+#include "pixel_trace.hpp"
 #include "span_kernel.hpp"
 #include "stage3_setup.hpp"
 #include "stage6_output_merger.hpp"
@@ -202,6 +203,25 @@ inline span::SpanStart span_start(const std::int64_t (&e)[3], const std::int64_t
     return {{double(e[0]), double(e[1]), double(e[2])}, {double(step[0]), double(step[1]), double(step[2])}};
 }
 
+// explain --pixel (pixel_trace.hpp): the coverage test of triangle t at the traced pixel's centre,
+// by the walk's rule (see cover_small), when the pixel's row is among the rows being drawn.
+template <std::size_t V>
+void observe_coverage(PixelTrace& trace, const FixedEdges& edges, const fixed::Grid& grid,
+                      const SetupTriangle<V>& t, int row_begin, int row_end, int width) {
+    if (trace.y < row_begin || trace.y >= row_end) return;
+    PixelEvent e;
+    e.draw = trace.draw, e.triangle = trace.triangle;
+    e.area2 = signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed);
+    e.covered = trace.x >= 0 && trace.x < width;
+    for (int i = 0; i < 3; ++i) {
+        e.edge[i] = edges.at(i, grid, trace.x, trace.y);
+        e.right_edge[i] = edges.ey[i] > 0;
+        e.inside[i] = e.edge[i] + (e.right_edge[i] ? 0 : 1) > 0;
+        e.covered = e.covered && e.inside[i];
+    }
+    trace.events.push_back(std::move(e));
+}
+
 // A target that defers colour (BandTarget, band_target.hpp), rather than one written directly.
 template <typename Target>
 concept DeferringTarget = requires(Target& t, const DeferredTriangle& d) {
@@ -271,7 +291,16 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
         const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
         const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
-        if (!depth_passes(state, z, depth[x])) return;
+        const bool passes = depth_passes(state, z, depth[x]);
+        [[maybe_unused]] PixelEvent* seen = nullptr;  // explain --pixel: this fragment is the traced one
+        if constexpr (observes_pixels<S>())
+            if (row == state.trace->y && x == state.trace->x && !state.trace->events.empty()) {
+                seen = &state.trace->events.back();
+                seen->fragment = true, seen->z = z, seen->stored_depth = depth[x],
+                seen->depth_passed = passes;
+                seen->screen[0] = e0 * t.inv_area2, seen->screen[1] = s1, seen->screen[2] = s2;
+            }
+        if (!passes) return;
         if (state.depth_write) depth[x] = z;
         ++written;
 
@@ -300,7 +329,13 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         }
         o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
         const Out frag = Layout::from_floats(o);  // a pixel shader would see it (w: unused)
-        write_color(state, target, row, x, fragment_color(program, frag, globals));
+        const hlsl::float4 color = fragment_color(program, frag, globals);
+        if constexpr (observes_pixels<S>())
+            if (seen) {
+                seen->perspective[0] = p0 * inv_p, seen->perspective[1] = q1, seen->perspective[2] = q2;
+                seen->varyings.assign(o.begin() + 4, o.end()), seen->color = color;
+            }
+        write_color(state, target, row, x, color);
     };
 
     if constexpr (kFloatEdges) {
@@ -354,6 +389,8 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         static constexpr fixed::Grid kDefaultGrid{};
         const fixed::Grid& grid = S::default_grid ? kDefaultGrid : vp.grid;
         const FixedEdges edges(t.X.fixed, t.Y.fixed);
+        if constexpr (observes_pixels<S>())
+            observe_coverage(*state.trace, edges, grid, t, row_begin, row_end, width);
         auto scalar_span = [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                                const std::int64_t(&step)[3]) {
             touch(target, row, x_begin, x_end);

@@ -42,7 +42,7 @@ struct AnyPixels {
 
 inline bool is_default_pixel_state(const DrawState& s) {
     return s.depth_test == DepthTest::less && s.depth_write && s.blend == Blend::replace &&
-           s.raster == kDefaultRaster;
+           s.raster == kDefaultRaster && !s.trace;
 }
 
 // The depth test of a fragment at depth z against the stored depth; NaN fails LESS and GREATER.

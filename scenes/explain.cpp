@@ -283,4 +283,135 @@ std::string to_json(const VertexExplanation& e) {
     return j.dump(1) + "\n";
 }
 
+PixelExplanation explain_pixel(const Scene& scene, const RenderOptions& options, int x, int y) {
+    const int width = options.width > 0 ? options.width : scene.width;
+    const int height = options.height > 0 ? options.height : scene.height;
+    const Quality& q = options.quality;
+    if (x < 0 || y < 0 || x >= width || y >= height)
+        throw std::invalid_argument("pixel " + std::to_string(x) + "," + std::to_string(y) +
+                                    " is outside the " + std::to_string(width) + "x" +
+                                    std::to_string(height) + " image");
+    if (q.samples > 1 || q.raster.float_edges)
+        throw std::invalid_argument(
+            "explain --pixel traces one fixed-point sample per pixel: not with "
+            "supersampling or float edges");
+    std::vector<SceneDraw> draws = scene_draws(scene, options, width, height);
+    PixelExplanation e;
+    e.scene = scene.source, e.x = x, e.y = y, e.width = width, e.height = height;
+    e.subpixel_bits = q.raster.subpixel_bits;
+    e.clear = hlsl::float4(scene.background), e.clear_depth = q.reversed_z ? 0.0f : 1.0f;
+    PixelTrace trace;
+    trace.x = x, trace.y = y;
+    RenderTarget target(width, height, ColorFormat::rgba8, false);
+    ThreadPool pool(1, options.denormals);
+    Frame frame(target, pool);
+    frame.clear(e.clear, e.clear_depth);
+    for (std::size_t k = 0; k < draws.size(); ++k) {
+        SceneDraw& d = draws[k];
+        d.raster.trace = &trace;
+        d.program->add_to(frame, {d.state, d.globals, *d.mesh, d.raster});
+        e.objects.push_back(scene.objects[k].name);
+        std::string names;
+        for (std::size_t i = 1; i < d.program->outputs.size(); ++i)
+            names += (i > 1 ? "; " : "") + d.program->outputs[i];
+        e.varyings.push_back(names);
+    }
+    frame.finish();
+    e.events = std::move(trace.events);
+    e.color = target.pixel(x, y);
+    std::copy_n(target.color_u8_row(y) + 4 * x, 4, e.rgba8);
+    return e;
+}
+
+namespace {
+std::string edge_text(const PixelEvent& ev, int i) {
+    return "E" + std::to_string(i) + " = " + std::to_string(ev.edge[i]) + " (" +
+           (ev.right_edge[i] ? "right edge: inside when > 0" : "left or horizontal edge: inside when >= 0") +
+           ", " + (ev.inside[i] ? "inside" : "outside") + ")";
+}
+std::string floats(const float* v, std::size_t n) {
+    std::vector<double> d(v, v + n);
+    return numbers(d, false);
+}
+}  // namespace
+
+std::string to_text(const PixelExplanation& e) {
+    std::ostringstream s;
+    s << e.scene << ": pixel " << e.x << "," << e.y << " of " << e.width << "x" << e.height
+      << " (its centre at " << e.x << ".5, " << e.y << ".5); edge functions in 1/" << (1 << e.subpixel_bits)
+      << " px units squared\n";
+    s << "cleared to colour " << floats(&e.clear[0], 4) << ", depth " << number(e.clear_depth, false) << "\n";
+    if (e.events.empty()) s << "\nNo triangle's rows include this pixel's row.\n";
+    const PixelEvent* keeper = nullptr;  // the last fragment that passed the depth test
+    for (std::size_t n = 0; n < e.events.size(); ++n) {
+        const PixelEvent& ev = e.events[n];
+        s << "\n"
+          << n + 1 << ". object " << ev.draw << " \"" << e.objects[ev.draw] << "\", triangle " << ev.triangle
+          << " (twice its area: " << ev.area2 << ")\n";
+        for (int i = 0; i < 3; ++i) s << "   " << edge_text(ev, i) << "\n";
+        if (!ev.covered) {
+            s << "   not covered\n";
+            continue;
+        }
+        s << "   covered\n"
+          << "   screen-space barycentrics   " << floats(ev.screen, 3) << "\n"
+          << "   depth z = z0 + l1 dz1 + l2 dz2  " << number(ev.z, false) << " against "
+          << number(ev.stored_depth, false) << ": " << (ev.depth_passed ? "passes" : "fails");
+        if (!ev.depth_passed && keeper)
+            s << " (it loses to object " << keeper->draw << ", triangle " << keeper->triangle << ")";
+        else if (!ev.depth_passed)
+            s << " (it loses to the clear depth)";
+        s << "\n";
+        if (!ev.depth_passed) continue;
+        keeper = &ev;
+        s << "   perspective barycentrics    " << floats(ev.perspective, 3) << "\n"
+          << "   varyings (" << e.varyings[ev.draw] << ")  " << floats(ev.varyings.data(), ev.varyings.size())
+          << "\n"
+          << "   colour                      " << floats(&ev.color[0], 4) << "\n";
+    }
+    s << "\nThe image's pixel: " << floats(&e.color[0], 4) << " = (" << int(e.rgba8[0]) << ", "
+      << int(e.rgba8[1]) << ", " << int(e.rgba8[2]) << ", " << int(e.rgba8[3]) << ") in 8 bits";
+    s << (keeper ? ", from object " + std::to_string(keeper->draw) + " triangle " +
+                       std::to_string(keeper->triangle)
+                 : ", the clear colour")
+      << "\n";
+    return s.str();
+}
+
+std::string to_json(const PixelExplanation& e) {
+    nlohmann::json j;
+    j["scene"] = e.scene;
+    j["pixel"] = {e.x, e.y};
+    j["image"] = {e.width, e.height};
+    j["subpixel_bits"] = e.subpixel_bits;
+    j["clear"] = {{"color", {e.clear.r, e.clear.g, e.clear.b, e.clear.a}}, {"depth", e.clear_depth}};
+    nlohmann::json events = nlohmann::json::array();
+    for (const PixelEvent& ev : e.events) {
+        nlohmann::json x = {{"object", {{"index", ev.draw}, {"name", e.objects[ev.draw]}}},
+                            {"triangle", ev.triangle},
+                            {"area2", ev.area2},
+                            {"edges", nlohmann::json::array()},
+                            {"covered", ev.covered}};
+        for (int i = 0; i < 3; ++i)
+            x["edges"].push_back(
+                {{"value", ev.edge[i]}, {"right", ev.right_edge[i]}, {"inside", ev.inside[i]}});
+        if (ev.fragment) {
+            x["screen_barycentrics"] = {ev.screen[0], ev.screen[1], ev.screen[2]};
+            x["z"] = ev.z;
+            x["stored_depth"] = ev.stored_depth;
+            x["depth_passed"] = ev.depth_passed;
+            if (ev.depth_passed) {
+                x["perspective_barycentrics"] = {ev.perspective[0], ev.perspective[1], ev.perspective[2]};
+                x["varyings"] = ev.varyings;
+                x["color"] = {ev.color.r, ev.color.g, ev.color.b, ev.color.a};
+            }
+        }
+        events.push_back(x);
+    }
+    j["triangles"] = events;
+    j["color"] = {e.color.r, e.color.g, e.color.b, e.color.a};
+    j["rgba8"] = {e.rgba8[0], e.rgba8[1], e.rgba8[2], e.rgba8[3]};
+    return j.dump(1) + "\n";
+}
+
 }  // namespace softvs::scenes

@@ -1,4 +1,5 @@
-// explain.hpp — one vertex of a scene through every stage, in the lesson's terms (`softvs explain`).
+// explain.hpp — one vertex or one pixel of a scene through every stage, in the lesson's terms
+// (`softvs explain`).
 //
 // Everything here comes from the code that renders: the object's draw as render_scene makes it
 // (scene_draws), the program run once on that vertex as the vertex stage runs it, with its own
@@ -11,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "rasterizer/pixel_trace.hpp"
 #include "render.hpp"
 
 namespace softvs::scenes {
@@ -49,5 +51,26 @@ VertexExplanation explain_vertex(const Scene& scene, const RenderOptions& option
 
 std::string to_text(const VertexExplanation& e);
 std::string to_json(const VertexExplanation& e);  // keys: docs/explain.md
+
+// One pixel: every triangle whose coverage test ran at its centre, in submission order (the frame
+// drawn once more, on one thread, with the pixel state that records it: rasterizer/pixel_trace.hpp),
+// and the colour the image has there.
+struct PixelExplanation {
+    std::string scene;
+    int x = 0, y = 0, width = 0, height = 0, subpixel_bits = 8;
+    std::vector<std::string> objects;   // by draw
+    std::vector<std::string> varyings;  // the names of each draw's varyings, by draw (", "-joined)
+    std::vector<PixelEvent> events;
+    hlsl::float4 clear{0.0f};  // the background
+    float clear_depth = 1;
+    hlsl::float4 color{0.0f};  // the image's pixel, as stored (8-bit values / 255)
+    std::uint8_t rgba8[4] = {};
+};
+
+// Throws std::invalid_argument for a pixel outside the image, supersampling or float edges (one
+// fixed-point sample per pixel is traced), as render_scene for the rest.
+PixelExplanation explain_pixel(const Scene& scene, const RenderOptions& options, int x, int y);
+std::string to_text(const PixelExplanation& e);
+std::string to_json(const PixelExplanation& e);
 
 }  // namespace softvs::scenes

@@ -180,6 +180,73 @@ TEST(Explain, SnapsWhereSetupSnaps) {
     EXPECT_EQ(e.outcode, 0u);
 }
 
+// One pixel: the trace ends in the colour the image has there (rendered as usual: 8 bits, two
+// threads, kernels and deferred shading); the coverage explain reports is the one the rasterizer
+// acted on; triangles come in submission order; the one kept is the last that passed.
+void expect_pixel_trace_is_the_image(const scenes::Scene& scene, int width, int height,
+                                     const std::vector<std::pair<int, int>>& pixels) {
+    scenes::RenderOptions opt;
+    opt.width = width, opt.height = height, opt.threads = 2;
+    const RenderTarget image = scenes::render_scene(scene, opt).target;
+    for (const auto& [x, y] : pixels) {
+        const scenes::PixelExplanation e = scenes::explain_pixel(scene, opt, x, y);
+        const std::uint8_t* px =
+            image.color_u8().data() + 4 * (std::size_t(y) * std::size_t(width) + std::size_t(x));
+        for (int c = 0; c < 4; ++c) EXPECT_EQ(e.rgba8[c], px[c]) << x << "," << y << " channel " << c;
+        const PixelEvent* kept = nullptr;
+        for (std::size_t n = 0; n < e.events.size(); ++n) {
+            const PixelEvent& ev = e.events[n];
+            EXPECT_EQ(ev.covered, ev.fragment) << x << "," << y << " event " << n;
+            if (n > 0) {
+                const PixelEvent& before = e.events[n - 1];
+                EXPECT_TRUE(before.draw < ev.draw ||
+                            (before.draw == ev.draw && before.triangle <= ev.triangle));
+            }
+            if (ev.fragment && ev.depth_passed) kept = &ev;
+        }
+        if (kept)
+            for (int c = 0; c < 4; ++c) EXPECT_EQ(to_unorm8(kept->color[c]), e.rgba8[c]) << x << "," << y;
+        else
+            for (int c = 0; c < 4; ++c) EXPECT_EQ(e.rgba8[c], to_unorm8(float(scene.background[c])));
+    }
+}
+
+TEST(ExplainPixel, EndsInTheImagesColour) {
+    expect_pixel_trace_is_the_image(lesson_scene(), 320, 240,
+                                    {{160, 120}, {0, 0}, {100, 90}, {210, 150}, {139, 77}});
+    const scenes::Scene quads = scenes::load_scene(source_dir() / "scenes/lpbench_quads16.json");
+    expect_pixel_trace_is_the_image(quads, 64, 36, {{32, 18}, {0, 0}, {3, 2}, {60, 33}});
+    const scenes::Scene three = scenes::load_scene(source_dir() / "scenes/lesson_three_programs.json");
+    expect_pixel_trace_is_the_image(
+        three, three.width, three.height,
+        {{three.width / 6, three.height / 2}, {three.width / 2, three.height / 2}});
+}
+
+// Sixteen quads: drawn back to front every covered layer passes the depth test; front to back
+// (the same quads, the index buffer's quads reversed) only the first does.
+TEST(ExplainPixel, ShowsWhoWinsTheDepthTest) {
+    scenes::Scene quads = scenes::load_scene(source_dir() / "scenes/lpbench_quads16.json");
+    scenes::RenderOptions opt;
+    opt.width = 64, opt.height = 36;
+    auto count = [&](const scenes::Scene& s) {
+        int covered = 0, passed = 0;
+        for (const PixelEvent& ev : scenes::explain_pixel(s, opt, 32, 18).events)
+            covered += ev.covered, passed += ev.covered && ev.depth_passed;
+        return std::pair{covered, passed};
+    };
+    EXPECT_EQ(count(quads), std::pair(16, 16));
+    Mesh m = *scenes::mesh_for(quads.objects[0], 64.0 / 36);
+    auto& idx = std::get<std::vector<std::uint32_t>>(m.indices);
+    std::vector<std::uint32_t> reversed;
+    for (std::size_t q = idx.size() / 6; q-- > 0;)
+        reversed.insert(reversed.end(), idx.begin() + std::ptrdiff_t(6 * q),
+                        idx.begin() + std::ptrdiff_t(6 * q + 6));
+    idx = reversed;
+    quads.objects[0].mesh = std::make_shared<const Mesh>(std::move(m));
+    quads.objects[0].for_aspect.reset();
+    EXPECT_EQ(count(quads), std::pair(16, 1));
+}
+
 CliRun softvs(const std::string& args) {
     static int counter = 0;
     const fs::path base =
@@ -207,6 +274,22 @@ TEST(ExplainCli, PrintsTextAndJson) {
     EXPECT_EQ(j["after_vertex_stage"]["fixed"].size(), 2u);
 }
 
+TEST(ExplainCli, PrintsAPixelAsTextAndJson) {
+    const std::string quads = scene("lpbench_quads16.json") + " --size 64x36 --pixel 32,18";
+    const CliRun text = softvs("explain " + quads);
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    for (const char* s : {"covered", "not covered", "passes", "right edge", "The image's pixel"})
+        EXPECT_NE(text.out.find(s), std::string::npos) << s;
+    const CliRun json = softvs("explain " + quads + " --json");
+    ASSERT_EQ(json.exit_code, 0) << json.err;
+    const nlohmann::json j = nlohmann::json::parse(json.out);
+    for (const char* key :
+         {"scene", "pixel", "image", "subpixel_bits", "clear", "triangles", "color", "rgba8"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["triangles"].size(), 32u);
+    EXPECT_EQ(j["triangles"][0]["edges"].size(), 3u);
+}
+
 TEST(ExplainCli, RefusesWhatItCannotExplain) {
     const std::string sphere = scene("lesson_nonuniform_sphere.json");
     struct Case {
@@ -216,7 +299,10 @@ TEST(ExplainCli, RefusesWhatItCannotExplain) {
          {Case{"--vertex 100", "OBJECT:INDEX"}, Case{"--vertex 0:x", "OBJECT:INDEX"},
           Case{"--vertex 3:0", "no object \"3\""}, Case{"--vertex teapot:0", "no object \"teapot\""},
           Case{"--vertex 0:99999999", "there is no vertex 99999999"},
-          Case{"--vertex 0:1 --shading pixel", "per-vertex shading"}}) {
+          Case{"--vertex 0:1 --shading pixel", "per-vertex shading"},
+          Case{"--pixel 320,5", "outside the 320x240 image"}, Case{"--pixel 3", "X,Y"},
+          Case{"--pixel 1,2 --samples 4", "one fixed-point sample"}, Case{"", "--vertex OBJECT:INDEX or"},
+          Case{"--pixel 1,2 --vertex 0:1", "excludes"}}) {
         const CliRun r = softvs("explain " + sphere + " " + c.args);
         EXPECT_EQ(r.exit_code, 2) << c.args;
         EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;

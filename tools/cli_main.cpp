@@ -282,9 +282,14 @@ int run_bench(const cli::Command& c) {
 
 int run_explain(const cli::Command& c) {
     const scenes::Scene scene = load(c);
-    const scenes::VertexExplanation e =
-        scenes::explain_vertex(scene, c.options, c.explain.object, c.explain.index);
-    std::cout << (c.explain.json ? scenes::to_json(e) : scenes::to_text(e));
+    if (!c.explain.vertex.empty()) {
+        const scenes::VertexExplanation e =
+            scenes::explain_vertex(scene, c.options, c.explain.object, c.explain.index);
+        std::cout << (c.explain.json ? scenes::to_json(e) : scenes::to_text(e));
+    } else {
+        const scenes::PixelExplanation e = scenes::explain_pixel(scene, c.options, c.explain.x, c.explain.y);
+        std::cout << (c.explain.json ? scenes::to_json(e) : scenes::to_text(e));
+    }
     return 0;
 }
 

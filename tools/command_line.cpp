@@ -153,6 +153,18 @@ void parse_vertex(ExplainArgs& a) {
     a.object = a.vertex.substr(0, colon);
 }
 
+// --pixel X,Y: two decimal integers.
+void parse_pixel(ExplainArgs& a) {
+    const std::size_t comma = a.pixel.find(',');
+    auto integer = [](const std::string& s, int& v) {
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+    };
+    if (comma == std::string::npos || !integer(a.pixel.substr(0, comma), a.x) ||
+        !integer(a.pixel.substr(comma + 1), a.y))
+        throw CLI::ValidationError("--pixel",
+                                   "expected X,Y (two integers), got \"" + scenes::excerpt(a.pixel) + "\"");
+}
 }  // namespace
 
 bool parse_size(const std::string& s, int& w, int& h) {
@@ -191,9 +203,10 @@ CommandLine::CommandLine()
     explain_ = app_.add_subcommand(
         "explain", "follow one vertex through every stage, in the lesson's terms (docs/explain.md)");
     add_scene_options(explain_, c_.scene);
-    explain_
-        ->add_option("--vertex", c_.explain.vertex, "OBJECT:INDEX: the object's name or index, the vertex")
-        ->required();
+    auto* vertex = explain_->add_option("--vertex", c_.explain.vertex,
+                                        "OBJECT:INDEX: the object's name or index, the vertex");
+    auto* pixel = explain_->add_option("--pixel", c_.explain.pixel, "X,Y: the pixel (0,0 is the top left)");
+    vertex->excludes(pixel);
     explain_->add_flag("--json", c_.explain.json, "print JSON (keys: docs/explain.md) instead of text");
     add_knob_options(explain_, c_.render.knobs);
     add_limit_options(explain_, limits_);
@@ -265,7 +278,12 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     } else if (explain_->parsed()) {
         c_.subcommand = Subcommand::explain;
         c_.options.quality = to_quality(c_.render.knobs);
-        parse_vertex(c_.explain);
+        if (!c_.explain.vertex.empty())
+            parse_vertex(c_.explain);
+        else if (!c_.explain.pixel.empty())
+            parse_pixel(c_.explain);
+        else
+            throw CLI::ValidationError("explain", "say what to follow: --vertex OBJECT:INDEX or --pixel X,Y");
     } else if (bench_->parsed()) {
         c_.subcommand = Subcommand::bench;
         check_size(bench_size_, c_.bench.width, c_.bench.height);

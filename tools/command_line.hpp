@@ -51,7 +51,9 @@ struct TradeoffArgs {
 
 struct ExplainArgs {
     std::string vertex;  // OBJECT:INDEX, as given
+    std::string pixel;   // X,Y, as given
     bool json = false;
+    int x = 0, y = 0;       // parsed --pixel
     std::string object;     // parsed: a name or an index
     std::size_t index = 0;  // parsed: the vertex
 };
