@@ -95,11 +95,13 @@ struct VertexScratch : VertexScratchBase {
 
 // Stages 2-4 for one draw, in parallel over chunks of consecutive triangles.
 // Returns false when an index is past the last vertex (those triangles are skipped).
-template <typename Layout, std::size_t N, std::size_t V>
+// kKeepSources: each kept triangle's index-buffer triangle too, for explain --pixel's state only
+// (a template argument, so the other states' setup does not even test it).
+template <typename Layout, bool kKeepSources, std::size_t N, std::size_t V>
 bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
                    const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
                    CullMode cull, const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
-                   std::vector<PipelineStats>& per_worker, bool keep_sources) {
+                   std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
@@ -135,7 +137,7 @@ bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                         switch (result) {
                             case SetupResult::drawn:
                                 ++st.triangles_drawn;
-                                if (chunk.add(t) && keep_sources) chunk.sources.push_back(std::uint32_t(tri));
+                                if (chunk.add(t) && kKeepSources) chunk.sources.push_back(std::uint32_t(tri));
                                 break;
                             case SetupResult::culled:
                                 ++st.triangles_culled;
@@ -252,9 +254,8 @@ class Frame {
         });
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
-        if (!detail::setup_and_bin<OutputLayout<typename P::Out>>(v.shaded, v.codes, v.windows, guard, mesh,
-                                                                  cull, vp, pool_, d.chunks, stats,
-                                                                  observes_pixels<S>())) {
+        if (!detail::setup_and_bin<OutputLayout<typename P::Out>, observes_pixels<S>()>(
+                v.shaded, v.codes, v.windows, guard, mesh, cull, vp, pool_, d.chunks, stats)) {
             --used_;  // an index past the last vertex: the draw is dropped, its counts too
             throw std::invalid_argument(validate(mesh));
         }
