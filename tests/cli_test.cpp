@@ -17,12 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Runs `softvs ARGS` through the shell, capturing stdout and stderr.
-CliRun softvs(const std::string& args) {
-    static int counter = 0;
-    const fs::path base =
-        output_dir() / ("cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    return run_captured(std::string(SOFTVS_BINARY) + " " + args, base.string());
-}
+CliRun softvs(const std::string& args) { return run_softvs(args, "cli"); }
 
 std::string scene(const char* name) { return (source_dir() / "scenes" / name).string(); }
 fs::path out_file(const std::string& name) {

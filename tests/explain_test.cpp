@@ -247,12 +247,7 @@ TEST(ExplainPixel, ShowsWhoWinsTheDepthTest) {
     EXPECT_EQ(count(quads), std::pair(16, 1));
 }
 
-CliRun softvs(const std::string& args) {
-    static int counter = 0;
-    const fs::path base =
-        output_dir() / ("explain_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    return run_captured(std::string(SOFTVS_BINARY) + " " + args, base.string());
-}
+CliRun softvs(const std::string& args) { return run_softvs(args, "explain"); }
 std::string scene(const char* name) { return (source_dir() / "scenes" / name).string(); }
 
 // The JSON has the documented keys (docs/explain.md) and the text's numbers.

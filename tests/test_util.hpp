@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -204,5 +205,16 @@ inline std::string test_name(std::string_view text) {
 inline std::filesystem::path source_dir() { return SOFTVS_SOURCE_DIR; }
 inline std::filesystem::path shared_dir() { return SOFTVS_SHARED_DIR; }
 inline std::filesystem::path output_dir() { return SOFTVS_TEST_OUTPUT_DIR; }
+
+#ifdef SOFTVS_BINARY
+// Runs `softvs ARGS` (the built binary) through the shell, capturing stdout and stderr in files
+// named after `tag`, the process and a counter.
+inline CliRun run_softvs(const std::string& args, const std::string& tag) {
+    static int counter = 0;
+    const std::filesystem::path base =
+        output_dir() / (tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    return run_captured(std::string(SOFTVS_BINARY) + " " + args, base.string());
+}
+#endif
 
 }  // namespace softvs::test
