@@ -92,6 +92,7 @@ VertexExplanation explain_vertex(const Scene& scene, const RenderOptions& option
                    : d.raster.arithmetic == Arithmetic::fast_rsqrt ? "fast_rsqrt"
                                                                    : "float";
     e.world = d.state.world;
+    e.world_from = scene.objects[k].world_from;
     e.world_inverse = glm::inverse(d.state.world);
     e.wit = normal_matrix(d.state.world, d.state.normal_method);
     e.wvp = hlsl::mul(hlsl::mul(d.state.world, d.state.view), d.state.proj);
@@ -183,6 +184,11 @@ std::string to_text(const VertexExplanation& e) {
     print(s, e.trace.inputs);
     s << "\nOn the CPU, in double (HLSL rows; translation in the last row):\n";
     const std::size_t at = kNameColumn + kTypeColumn;
+    if (!e.world_from.empty()) {
+        s << "  World = the product of, in order (a row vector meets the first one first):\n";
+        for (const auto& [name, m] : e.world_from)
+            s << "    " << name << "\n" << std::string(at, ' ') << rows(m, at) << "\n";
+    }
     s << "  " << padded("World", at - 2) << rows(e.world, at) << "\n"
       << "  " << padded("World^-1", at - 2) << rows(e.world_inverse, at) << "\n"
       << "  " << padded("g_WIT = (World^-1)^T", at - 2) << rows(e.wit, at) << "\n"
@@ -251,7 +257,10 @@ std::string to_json(const VertexExplanation& e) {
     j["program"] = e.program;
     j["arithmetic"] = e.arithmetic;
     j["inputs"] = values_json(e.trace.inputs);
-    j["cpu"] = {{"world", matrix_json(e.world)},
+    nlohmann::json parts = nlohmann::json::array();
+    for (const auto& [name, m] : e.world_from) parts.push_back({{"name", name}, {"matrix", matrix_json(m)}});
+    j["cpu"] = {{"world_from", parts},
+                {"world", matrix_json(e.world)},
                 {"world_inverse", matrix_json(e.world_inverse)},
                 {"g_WIT", matrix_json(e.wit)},
                 {"g_WVP", matrix_json(e.wvp)}};

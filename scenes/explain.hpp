@@ -23,6 +23,7 @@ struct VertexExplanation {
     // The CPU side: the object's world matrix, its inverse, and g_WIT as the program gets it (the
     // transpose of that inverse, or what the normal-matrix knob makes it); each in double, HLSL rows.
     hlsl::double4x4 world{1.0}, world_inverse{1.0}, wit{1.0}, wvp{1.0};
+    std::vector<std::pair<std::string, hlsl::double4x4>> world_from;  // Object::world_from
     VertexTrace trace;  // inputs, globals, the program's observed values, outputs
     // The lesson: the object-space normal by World and by g_WIT, each normalised (double), the angle
     // between them, and a tangent of the surface at the vertex (an edge of a triangle that uses it,

@@ -129,8 +129,15 @@ std::shared_ptr<const Mesh> read_mesh(const Node& n, Loader& loader, double aspe
     return shared(key.str(), grid_mesh_bytes(k, k), [&] { return make_plane(edge, k); });
 }
 
-// World = scale, then rotate, then translate (HLSL order S * R * T; glm T * R * S), or a matrix.
-double4x4 read_transform(const Node& n) {
+// The shortest text that reads back as v.
+std::string format_number(double v) {
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+
+// World = scale, then rotate, then translate (HLSL order S * R * T; glm T * R * S), or a matrix;
+// `parts` gets the three factors, named as they were given (none for a matrix).
+double4x4 read_transform(const Node& n, std::vector<std::pair<std::string, double4x4>>& parts) {
     n.allow_only({"scale", "rotate", "translate", "matrix"});
     if (n.has("matrix")) {
         if (n.has("scale") || n.has("rotate") || n.has("translate"))
@@ -146,19 +153,28 @@ double4x4 read_transform(const Node& n) {
         return hlsl::detail::from_rows(rows[0], rows[1], rows[2], rows[3]);
     }
     double4x4 world(1.0);
+    auto three = [](const double3& v) {
+        return "(" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + ")";
+    };
+    auto apply = [&](std::string name, const double4x4& m) {
+        world = hlsl::mul(world, m);
+        parts.emplace_back(std::move(name), m);
+    };
     if (auto s = n.get("scale")) {
         const double3 v = s->vec3();
-        world = hlsl::mul(world, hlsl::scaling(v.x, v.y, v.z));
+        apply("scale " + three(v), hlsl::scaling(v.x, v.y, v.z));
     }
     if (auto r = n.get("rotate")) {
         r->allow_only({"axis", "degrees"});
         const double3 axis = r->at("axis").vec3();
         if (!(glm::dot(axis, axis) > 0)) r->at("axis").fail("the rotation axis has zero length");
-        world = hlsl::mul(world, hlsl::rotation_axis(axis, r->at("degrees").number() * kDegrees));
+        const double degrees = r->at("degrees").number();
+        apply("rotate " + format_number(degrees) + " degrees about " + three(axis),
+              hlsl::rotation_axis(axis, degrees * kDegrees));
     }
     if (auto t = n.get("translate")) {
         const double3 v = t->vec3();
-        world = hlsl::mul(world, hlsl::translation(v.x, v.y, v.z));
+        apply("translate " + three(v), hlsl::translation(v.x, v.y, v.z));
     }
     return world;
 }
@@ -336,7 +352,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";
         if (!programs::find(program))
             o.at("program").fail("unknown program \"" + excerpt(program) + "\"; known: " + programs::names());
-        const double4x4 transform = o.has("transform") ? read_transform(o.at("transform")) : double4x4(1.0);
+        std::vector<std::pair<std::string, double4x4>> parts;
+        const double4x4 transform =
+            o.has("transform") ? read_transform(o.at("transform"), parts) : double4x4(1.0);
         std::optional<Material> material;
         if (auto m = o.get("material")) material = read_material(*m);
         const std::string name = o.has("name") ? o.at("name").string() : "object " + std::to_string(i);
@@ -349,6 +367,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             obj.name = name;
             obj.mesh = read_mesh(o.at("mesh"), loader, double(s.width) / s.height, obj.for_aspect);
             obj.world = transform;
+            obj.world_from = parts;
             if (material) obj.material = *material;
             obj.program = program;
             obj.globals = globals;

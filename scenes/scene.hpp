@@ -40,6 +40,9 @@ struct Object {
     std::string name;  // for messages and `softvs info`: where it came from
     std::shared_ptr<const Mesh> mesh;
     hlsl::double4x4 world{1.0};
+    // The scene file's "scale", "rotate" and "translate", in that order, whose product (HLSL order,
+    // row vectors) is `world`; each with how it was given. Empty for a matrix or a glTF node's world.
+    std::vector<std::pair<std::string, hlsl::double4x4>> world_from;
     Material material;
     std::string program;
     bool double_sided = false;  // glTF doubleSided: never culled

@@ -167,6 +167,22 @@ TEST(Explain, GwitKeepsTheNormalPerpendicularToTheSurface) {
         EXPECT_LT(scenes::explain_vertex(round, {}, "0", v).angle_degrees, 1e-6);
 }
 
+// World as the scene file gave it: scale, then rotate (no translate here), whose product in that
+// order is the World the program's matrices were made from, to the bit.
+TEST(Explain, ShowsWorldAsItsFactors) {
+    const scenes::VertexExplanation e = scenes::explain_vertex(lesson_scene(), {}, "0", 0);
+    ASSERT_EQ(e.world_from.size(), 2u);
+    EXPECT_EQ(e.world_from[0].first, "scale (2, 0.5, 1)");
+    EXPECT_EQ(e.world_from[1].first, "rotate 35 degrees about (0.3, 0.2, 1)");
+    const hlsl::double4x4 product =
+        hlsl::mul(hlsl::mul(hlsl::double4x4(1.0), e.world_from[0].second), e.world_from[1].second);
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) EXPECT_EQ(product[r][c], e.world[r][c]) << r << "," << c;
+    scenes::Scene matrix = lesson_scene();
+    matrix.objects[0].world_from.clear();  // as for a "matrix" transform or a glTF node
+    EXPECT_TRUE(scenes::explain_vertex(matrix, {}, "0", 0).world_from.empty());
+}
+
 // The snapped position is the one setup uses: 1/2^bits px, from the window position of clip / w.
 TEST(Explain, SnapsWhereSetupSnaps) {
     scenes::RenderOptions opt;
@@ -267,6 +283,7 @@ TEST(ExplainCli, PrintsTextAndJson) {
     EXPECT_EQ(j["object"]["index"], 0);
     EXPECT_EQ(j["observed"][1]["name"], "N.L");
     EXPECT_EQ(j["after_vertex_stage"]["fixed"].size(), 2u);
+    EXPECT_EQ(j["cpu"]["world_from"][0]["name"], "scale (2, 0.5, 1)");
 }
 
 TEST(ExplainCli, PrintsAPixelAsTextAndJson) {
