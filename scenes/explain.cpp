@@ -395,6 +395,7 @@ std::string to_json(const PixelExplanation& e) {
     j["subpixel_bits"] = e.subpixel_bits;
     j["clear"] = {{"color", {e.clear.r, e.clear.g, e.clear.b, e.clear.a}}, {"depth", e.clear_depth}};
     nlohmann::json events = nlohmann::json::array();
+    const PixelEvent* keeper = nullptr;  // the last fragment that passed the depth test
     for (const PixelEvent& ev : e.events) {
         nlohmann::json x = {{"object", {{"index", ev.draw}, {"name", e.objects[ev.draw]}}},
                             {"triangle", ev.triangle},
@@ -413,6 +414,11 @@ std::string to_json(const PixelExplanation& e) {
                 x["perspective_barycentrics"] = {ev.perspective[0], ev.perspective[1], ev.perspective[2]};
                 x["varyings"] = ev.varyings;
                 x["color"] = {ev.color.r, ev.color.g, ev.color.b, ev.color.a};
+                keeper = &ev;
+            } else {  // null: it lost to the clear depth
+                x["lost_to"] = keeper
+                                   ? nlohmann::json{{"object", keeper->draw}, {"triangle", keeper->triangle}}
+                                   : nlohmann::json(nullptr);
             }
         }
         events.push_back(x);

@@ -261,6 +261,15 @@ TEST(ExplainPixel, ShowsWhoWinsTheDepthTest) {
     quads.objects[0].mesh = std::make_shared<const Mesh>(std::move(m));
     quads.objects[0].for_aspect.reset();
     EXPECT_EQ(count(quads), std::pair(16, 1));
+    // Each layer behind loses to the first one drawn, the front layer: its JSON says which.
+    const nlohmann::json j =
+        nlohmann::json::parse(scenes::to_json(scenes::explain_pixel(quads, opt, 32, 18)));
+    std::vector<nlohmann::json> covered;
+    for (const auto& t : j["triangles"])
+        if (t["covered"]) covered.push_back(t);
+    ASSERT_EQ(covered.size(), 16u);
+    for (std::size_t k = 1; k < covered.size(); ++k)
+        EXPECT_EQ(covered[k]["lost_to"]["triangle"], covered[0]["triangle"]);
 }
 
 CliRun softvs(const std::string& args) { return run_softvs(args, "explain"); }
