@@ -22,7 +22,7 @@ inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows;
 
 // Aligned to a cache line: two threads setting up neighbouring chunks push to their own vectors,
 // and with the vectors' ends on one line every push would move that line between the cores (this
-// alone took setup of workload (b) from 1.08x to about 1.5x faster on two threads than on one).
+// alone took setup of workload (b) from about 1.1x to about 1.5x faster on two threads than on one).
 template <std::size_t V>
 struct alignas(64) BinnedChunk {
     std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)

@@ -32,15 +32,9 @@ std::optional<hlsl::double3> edge_from(const Mesh& mesh, std::size_t v) {
     return std::visit(
         [&](const auto& ib) -> std::optional<hlsl::double3> {
             for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
-                for (int k = 0; k < 3; ++k) {
-                    auto at = [&](std::size_t i) -> std::size_t {
-                        if constexpr (std::is_same_v<std::decay_t<decltype(ib)>, std::monostate>)
-                            return i;
-                        else
-                            return ib[i];
-                    };
-                    if (at(3 * t + std::size_t(k)) != v) continue;
-                    const std::size_t other = at(3 * t + std::size_t((k + 1) % 3));
+                for (std::size_t k = 0; k < 3; ++k) {
+                    if (softvs::detail::index_at(ib, 3 * t + k) != v) continue;
+                    const std::size_t other = softvs::detail::index_at(ib, 3 * t + (k + 1) % 3);
                     return hlsl::double3(mesh.positions[other]) - hlsl::double3(mesh.positions[v]);
                 }
             return std::nullopt;
@@ -327,6 +321,10 @@ PixelExplanation explain_pixel(const Scene& scene, const RenderOptions& options,
     }
     frame.finish();
     e.events = std::move(trace.events);
+    for (std::size_t n = 0; n < e.events.size(); ++n) {
+        e.held_by.push_back(e.kept);
+        if (e.events[n].fragment && e.events[n].depth_passed) e.kept = int(n);
+    }
     e.color = target.pixel(x, y);
     std::copy_n(target.color_u8_row(y) + 4 * x, 4, e.rgba8);
     return e;
@@ -351,7 +349,11 @@ std::string to_text(const PixelExplanation& e) {
       << " px units squared\n";
     s << "cleared to colour " << floats(&e.clear[0], 4) << ", depth " << number(e.clear_depth, false) << "\n";
     if (e.events.empty()) s << "\nNo triangle's rows include this pixel's row.\n";
-    const PixelEvent* keeper = nullptr;  // the last fragment that passed the depth test
+    auto source = [&](int n) {
+        return n < 0 ? std::string("the clear")
+                     : "object " + std::to_string(e.events[std::size_t(n)].draw) + ", triangle " +
+                           std::to_string(e.events[std::size_t(n)].triangle);
+    };
     for (std::size_t n = 0; n < e.events.size(); ++n) {
         const PixelEvent& ev = e.events[n];
         s << "\n"
@@ -366,13 +368,11 @@ std::string to_text(const PixelExplanation& e) {
           << "   screen-space barycentrics   " << floats(ev.screen, 3) << "\n"
           << "   depth z = z0 + l1 dz1 + l2 dz2  " << number(ev.z, false) << " against "
           << number(ev.stored_depth, false) << ": " << (ev.depth_passed ? "passes" : "fails");
-        if (!ev.depth_passed && keeper)
-            s << " (it loses to object " << keeper->draw << ", triangle " << keeper->triangle << ")";
-        else if (!ev.depth_passed)
-            s << " (it loses to the clear depth)";
+        if (!ev.depth_passed) {
+            s << " (it loses to " << source(e.held_by[n]) << (e.held_by[n] < 0 ? " depth" : "") << ")\n";
+            continue;
+        }
         s << "\n";
-        if (!ev.depth_passed) continue;
-        keeper = &ev;
         s << "   perspective barycentrics    " << floats(ev.perspective, 3) << "\n"
           << "   varyings (" << e.varyings[ev.draw] << ")  " << floats(ev.varyings.data(), ev.varyings.size())
           << "\n"
@@ -380,10 +380,7 @@ std::string to_text(const PixelExplanation& e) {
     }
     s << "\nThe image's pixel: " << floats(&e.color[0], 4) << " = (" << int(e.rgba8[0]) << ", "
       << int(e.rgba8[1]) << ", " << int(e.rgba8[2]) << ", " << int(e.rgba8[3]) << ") in 8 bits";
-    s << (keeper ? ", from object " + std::to_string(keeper->draw) + " triangle " +
-                       std::to_string(keeper->triangle)
-                 : ", the clear colour")
-      << "\n";
+    s << ", from " << source(e.kept) << (e.kept < 0 ? " colour" : "") << "\n";
     return s.str();
 }
 
@@ -395,8 +392,8 @@ std::string to_json(const PixelExplanation& e) {
     j["subpixel_bits"] = e.subpixel_bits;
     j["clear"] = {{"color", {e.clear.r, e.clear.g, e.clear.b, e.clear.a}}, {"depth", e.clear_depth}};
     nlohmann::json events = nlohmann::json::array();
-    const PixelEvent* keeper = nullptr;  // the last fragment that passed the depth test
-    for (const PixelEvent& ev : e.events) {
+    for (std::size_t n = 0; n < e.events.size(); ++n) {
+        const PixelEvent& ev = e.events[n];
         nlohmann::json x = {{"object", {{"index", ev.draw}, {"name", e.objects[ev.draw]}}},
                             {"triangle", ev.triangle},
                             {"area2", ev.area2},
@@ -414,11 +411,11 @@ std::string to_json(const PixelExplanation& e) {
                 x["perspective_barycentrics"] = {ev.perspective[0], ev.perspective[1], ev.perspective[2]};
                 x["varyings"] = ev.varyings;
                 x["color"] = {ev.color.r, ev.color.g, ev.color.b, ev.color.a};
-                keeper = &ev;
-            } else {  // null: it lost to the clear depth
-                x["lost_to"] = keeper
-                                   ? nlohmann::json{{"object", keeper->draw}, {"triangle", keeper->triangle}}
-                                   : nlohmann::json(nullptr);
+            } else if (const int h = e.held_by[n]; h >= 0) {
+                const PixelEvent& holder = e.events[std::size_t(h)];
+                x["lost_to"] = {{"object", holder.draw}, {"triangle", holder.triangle}};
+            } else {
+                x["lost_to"] = nullptr;  // the clear depth
             }
         }
         events.push_back(x);

@@ -62,6 +62,10 @@ struct PixelExplanation {
     std::vector<std::string> objects;   // by draw
     std::vector<std::string> varyings;  // the names of each draw's varyings, by draw (", "-joined)
     std::vector<PixelEvent> events;
+    // Of the events: for each, the one whose fragment held the pixel when it was tested, and the one
+    // the image's pixel came from (-1: the clear).
+    std::vector<int> held_by;
+    int kept = -1;
     hlsl::float4 clear{0.0f};  // the background
     float clear_depth = 1;
     hlsl::float4 color{0.0f};  // the image's pixel, as stored (8-bit values / 255)

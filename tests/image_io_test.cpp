@@ -160,24 +160,19 @@ TEST(PngReader, ReadsBackWhatSoftvsWrote) {
 }
 
 TEST(PngReader, BadFilesAreErrorsNamingThem) {
+    auto expect_error = [](const fs::path& file, const std::string& message) {
+        try {
+            read_image(file);
+            ADD_FAILURE() << "no error";
+        } catch (const ImageError& e) {
+            EXPECT_NE(std::string(e.what()).find(file.string() + message), std::string::npos) << e.what();
+        }
+    };
     const fs::path missing = output_dir() / "no_such_image.png";
     fs::remove(missing);
-    try {
-        read_image(missing);
-        ADD_FAILURE() << "no error";
-    } catch (const ImageError& e) {
-        EXPECT_NE(std::string(e.what()).find(missing.string() + ": cannot read"), std::string::npos)
-            << e.what();
-    }
+    expect_error(missing, ": cannot read");
     std::string bytes = encode_color("cut.png", pattern(64, 64, false));
-    const fs::path cut = write_file("cut.png", bytes.substr(0, bytes.size() / 2));
-    try {
-        read_image(cut);
-        ADD_FAILURE() << "no error";
-    } catch (const ImageError& e) {
-        EXPECT_NE(std::string(e.what()).find(cut.string() + ": cannot read: "), std::string::npos)
-            << e.what();
-    }
+    expect_error(write_file("cut.png", bytes.substr(0, bytes.size() / 2)), ": cannot read: ");
 }
 
 TEST(OiioModule, IsLookedForBesideTheExecutableFirst) {
