@@ -25,11 +25,13 @@
 #include "scenes/json_locate.hpp"
 #include "scenes/knobs.hpp"
 #include "scenes/render.hpp"
+#include "scenes/views.hpp"
 #include "tools/bench_command.hpp"
 #include "tools/cli_main.hpp"
 #include "tools/command_line.hpp"
 #include "tools/image_io.hpp"
 #include "tools/tradeoff.hpp"
+#include "tools/view_legend.hpp"
 #include "vertex_programs/registry.hpp"
 
 namespace {
@@ -76,8 +78,18 @@ int run_render(const cli::Command& c) {
                   << ", camera \"" << cam.name << "\" at (" << cam.eye.x << ", " << cam.eye.y << ", "
                   << cam.eye.z << ")\n";
     }
+    if (!a.view.empty()) {
+        scenes::ViewImage v = scenes::render_view(scene, opt, *scenes::parse_view(a.view));
+        if (a.wireframe_overlay) scenes::overlay_wireframe(scene, opt, v.image);
+        outputs.write(colour,
+                      encode_color(a.output, v.scale ? cli::with_legend(v.image, *v.scale) : v.image));
+        outputs.commit(OutputSet::After::exit);
+        if (sa.verbose) std::cerr << "softvs: wrote " << a.output << "\n";
+        return 0;
+    }
     opt.keep_depth = !a.depth_out.empty();
-    const scenes::RenderResult r = scenes::render_scene(scene, opt);
+    scenes::RenderResult r = scenes::render_scene(scene, opt);
+    if (a.wireframe_overlay) scenes::overlay_wireframe(scene, opt, r.target);
     outputs.write(colour, encode_color(a.output, r.target));
     if (!a.depth_out.empty()) outputs.write(depth, encode_depth(a.depth_out, r.target));
     outputs.commit(OutputSet::After::exit);  // both appear together, or neither

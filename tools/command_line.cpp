@@ -6,6 +6,7 @@
 
 #include "scenes/json_locate.hpp"
 #include "scenes/knobs.hpp"
+#include "scenes/views.hpp"
 #include "tools/image_io.hpp"
 #include "vertex_programs/registry.hpp"
 
@@ -137,6 +138,17 @@ void check_render_args(const RenderArgs& a, scenes::RenderOptions& opt) {
     opt.quality = to_quality(a.knobs);
     opt.threads = a.threads;
     opt.frames = a.frames;
+    if (a.view.empty()) return;
+    // A view is drawn by passes of its own: it has no depth output, frame times or render statistics.
+    if (!a.depth_out.empty())
+        throw CLI::ValidationError("--view", "a view writes one image: drop --depth-out");
+    if (a.frames != 1) throw CLI::ValidationError("--view", "a view is drawn once: drop --frames");
+    if (a.stats) throw CLI::ValidationError("--view", "--stats reports a render, not a view: drop it");
+    if (opt.quality.samples > 1)
+        throw CLI::ValidationError("--view", "a view draws one sample per pixel: leave --samples at 1");
+    if (opt.quality.shading == Shading::per_pixel)
+        throw CLI::ValidationError("--view",
+                                   "a view shows the per-vertex pipeline: leave --shading at vertex");
 }
 
 // --vertex OBJECT:INDEX, split at the last colon (an object's name may hold one).
@@ -192,6 +204,14 @@ CommandLine::CommandLine()
                      "render N times (1 warm-up + N-1 timed), report the median frame time")
         ->check(CLI::Range(1, 100000));
     render_->add_flag("--stats", ra.stats, "print pipeline statistics (and frame times) to stdout");
+    std::string views;
+    for (const std::string& v : scenes::view_names()) views += (views.empty() ? "" : "|") + v;
+    render_
+        ->add_option("--view", ra.view,
+                     "draw a debug view instead of the image: " + views + " (see docs/views.md)")
+        ->check(CLI::IsMember(scenes::view_names()));
+    render_->add_flag("--wireframe-overlay", ra.wireframe_overlay,
+                      "paint the edges of the triangles that own pixels over the image (or the view)");
     add_knob_options(render_, ra.knobs);
     add_limit_options(render_, limits_);
 

@@ -36,6 +36,8 @@ struct KnobArgs {
 
 struct RenderArgs {
     std::string output, depth_out;
+    std::string view;  // a debug view's name (scenes/views.hpp), or "" for the image
+    bool wireframe_overlay = false;
     unsigned threads = 0;
     int frames = 1;
     bool stats = false;
