@@ -251,7 +251,7 @@ TEST(OiioModule, ABrokenModuleIsAClearError) {
     const CliRun z =
         softvs_with_module("libz.so.1", "render " + sphere() + " --size 64x48 -o " + out.string());
     EXPECT_EQ(z.exit_code, 1);
-    EXPECT_NE(z.err.find("libz.so.1: undefined symbol: softvs_oiio_module_v1"), std::string::npos) << z.err;
+    EXPECT_NE(z.err.find("libz.so.1: undefined symbol: softvs_oiio_module_v2"), std::string::npos) << z.err;
     EXPECT_FALSE(fs::exists(out));
 }
 

@@ -1,6 +1,7 @@
 // Debug views (scenes/views.hpp), each on a scene built to check it: its pixels against what the
 // scene's geometry says analytically (overdraw counts, depth, edges, clipping, culling), or against a
-// program that colours the same quantity (normals, N.L); and the command line's --view.
+// program that colours the same quantity (normals, N.L); the command line's --view; and the contact
+// sheet of `softvs compare` (tools/compare_sheet.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "rasterizer/draw.hpp"
 #include "scenes/views.hpp"
 #include "test_util.hpp"
+#include "tools/compare_sheet.hpp"
 #include "tools/image_io.hpp"
 
 // A user's program colouring N.L as the ndotl view does: grey for N.L >= 0, blue below.
@@ -407,6 +409,61 @@ TEST(ViewCommand, WritesTheViewWithItsLegendAndRefusesWhatItCannotShow) {
         const CliRun bad = run_softvs("render " + scene + " " + args + " -o " + out, "view");
         EXPECT_EQ(bad.exit_code, 2) << args;
         EXPECT_NE(bad.err.find("--view"), std::string::npos) << args << ": " << bad.err;
+    }
+}
+
+TEST(CompareCommand, PastesEachRenderAndItsDifferenceUnderTheirLabels) {
+    const std::string out = (output_dir() / "compare_sheet.png").string();
+    const std::string scene = (source_dir() / "scenes/lesson_nonuniform_sphere.json").string();
+    const CliRun run = run_softvs(
+        "compare " + scene + " --programs lambert_world,lambert_wit --size 64x36 --gain 8 -o " + out,
+        "compare");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const ImageFile sheet = read_image(out);
+    const int w = 64, h = 36, columns = compare::sheet_columns(2);
+    EXPECT_EQ(columns, 3);  // two panels and one difference
+    EXPECT_EQ(sheet.width, compare::kGap + columns * (w + compare::kGap));
+    EXPECT_EQ(sheet.height, compare::kGap + h + compare::kLabelHeight + compare::kGap);
+    auto byte = [&](int x, int y, int c) {
+        return int(std::lround(sheet.pixels[(std::size_t(y) * sheet.width + x) * sheet.channels + c] * 255));
+    };
+    const scenes::Scene s = scenes::load_scene(scene);
+    RenderTarget renders[2] = {RenderTarget(1, 1, ColorFormat::rgba8),
+                               RenderTarget(1, 1, ColorFormat::rgba8)};
+    for (int k = 0; k < 2; ++k) {
+        scenes::RenderOptions o;
+        o.width = w, o.height = h, o.threads = 2, o.program = k == 0 ? "lambert_world" : "lambert_wit";
+        o.format = ColorFormat::rgba32f;
+        renders[k] = scenes::render_scene(s, o).target;
+    }
+    int mismatched = 0, differing = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const float a = renders[0].pixel(x, y)[c], b = renders[1].pixel(x, y)[c];
+                for (int k = 0; k < 2; ++k) {  // the panels: each render as its 8-bit image has it
+                    const auto [x0, y0] = compare::cell_origin(k, columns, w, h);
+                    mismatched += byte(x0 + x, y0 + y, c) != to_unorm8(k == 0 ? a : b);
+                }
+                const auto [x2, y2] = compare::cell_origin(2, columns, w, h);  // |b - a| * 8
+                mismatched += byte(x2 + x, y2 + y, c) != to_unorm8(std::abs(b - a) * 8.0f);
+                differing += a != b;
+            }
+    EXPECT_EQ(mismatched, 0);
+    EXPECT_GT(differing, 100);  // lambert_world is wrong on this sphere
+    // Each label has ink under its cell.
+    for (int k = 0; k < 3; ++k) {
+        const auto [x0, y0] = compare::cell_origin(k, columns, w, h);
+        int ink = 0;
+        for (int y = y0 + h; y < y0 + h + compare::kLabelHeight; ++y)
+            for (int x = x0; x < x0 + w; ++x) ink += byte(x, y, 0) > 128;
+        EXPECT_GT(ink, 10) << "cell " << k;
+    }
+    for (const std::string& args : {std::string("--programs nosuch"), std::string("--knobs samples=3"),
+                                    std::string("--knobs bogus=1"), std::string("--knobs subpixel-bits")}) {
+        const CliRun bad = run_softvs("compare " + scene + " " + args + " -o " + out, "compare");
+        EXPECT_EQ(bad.exit_code, 2) << args;
+        EXPECT_NE(bad.err.find(args.substr(0, args.find(' '))), std::string::npos) << args << ": " << bad.err;
     }
 }
 

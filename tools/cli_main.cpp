@@ -214,6 +214,22 @@ std::vector<std::filesystem::path> missing_directories(const std::filesystem::pa
     return missing;
 }
 
+// The contact sheet of `softvs compare` (tools/compare_sheet.hpp).
+int run_compare(const cli::Command& c) {
+    const cli::CompareArgs& a = c.compare;
+    scenes::RenderOptions opt = c.options;
+    opt.max_memory = c.limits.max_memory;
+    const scenes::Scene scene = load(c);
+    OutputSet outputs(scene.inputs);
+    const std::size_t sheet = outputs.add(a.output, "-o");
+    const std::vector<compare::Panel> panels = compare::render_panels(scene, opt, a.programs, a.settings);
+    outputs.write(sheet,
+                  encode_color(a.output, compare::contact_sheet(panels, a.gain, color_format_for(a.output))));
+    outputs.commit(OutputSet::After::exit);
+    if (c.scene.verbose) std::cerr << "softvs: wrote " << a.output << " (" << panels.size() << " panels)\n";
+    return 0;
+}
+
 int run_tradeoff(const cli::Command& c) {
     const cli::SceneArgs& sa = c.scene;
     const cli::TradeoffArgs& a = c.tradeoff;
@@ -343,6 +359,8 @@ int main(int argc, char** argv) {
                 return run_info(c);
             case cli::Subcommand::explain:
                 return run_explain(c);
+            case cli::Subcommand::compare:
+                return run_compare(c);
             case cli::Subcommand::tradeoff:
                 return run_tradeoff(c);
             case cli::Subcommand::bench:

@@ -231,6 +231,27 @@ CommandLine::CommandLine()
     add_knob_options(explain_, c_.render.knobs);
     add_limit_options(explain_, limits_);
 
+    CompareArgs& ca = c_.compare;
+    compare_ = app_.add_subcommand(
+        "compare",
+        "a contact sheet: the scene under several programs or knob settings, with the differences");
+    add_scene_options(compare_, c_.scene);
+    compare_->add_option("--programs", ca.programs, "programs, comma separated (default: the scene's)")
+        ->delimiter(',');
+    compare_
+        ->add_option(
+            "--knobs", ca.knobs,
+            "knob settings, comma separated, each name=value joined by + (subpixel-bits=4+edges=float)")
+        ->delimiter(',');
+    compare_->add_option("-o,--output", ca.output, "the sheet: .png, .exr, .tif, .jpg")->required();
+    compare_->add_option("--gain", ca.gain, "the difference images' scale: |a - b| times this")
+        ->check(CLI::Range(0.0f, 1e6f))
+        ->capture_default_str();
+    compare_->add_option("--threads", ca.threads, "worker threads, caller included (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+    add_knob_options(compare_, c_.render.knobs);
+    add_limit_options(compare_, limits_);
+
     TradeoffArgs& ta = c_.tradeoff;
     tradeoff_ = app_.add_subcommand("tradeoff",
                                     "time each knob configuration and measure its error against a reference");
@@ -304,6 +325,26 @@ Command CommandLine::parse(int argc, const char* const* argv) {
             parse_pixel(c_.explain);
         else
             throw CLI::ValidationError("explain", "say what to follow: --vertex OBJECT:INDEX or --pixel X,Y");
+    } else if (compare_->parsed()) {
+        c_.subcommand = Subcommand::compare;
+        c_.options.quality = to_quality(c_.render.knobs);
+        c_.options.threads = c_.compare.threads;
+        for (const std::string& p : c_.compare.programs)
+            if (!programs::find(p))
+                throw CLI::ValidationError("--programs", "unknown program \"" + scenes::excerpt(p) +
+                                                             "\"; known: " + programs::names());
+        if (c_.compare.programs.size() * std::max<std::size_t>(1, c_.compare.knobs.size()) > 16)
+            throw CLI::ValidationError("--programs", "at most 16 panels (programs times knob settings)");
+        for (const std::string& k : c_.compare.knobs) try {
+                c_.compare.settings.push_back(compare::parse_setting(k));
+            } catch (const std::invalid_argument& e) {
+                throw CLI::ValidationError("--knobs", e.what());
+            }
+        try {
+            (void)color_format_for(c_.compare.output);
+        } catch (const ImageError& e) {
+            throw CLI::ValidationError("--output", e.what());
+        }
     } else if (bench_->parsed()) {
         c_.subcommand = Subcommand::bench;
         check_size(bench_size_, c_.bench.width, c_.bench.height);

@@ -17,6 +17,7 @@
 #include "scenes/limits.hpp"
 #include "scenes/render.hpp"
 #include "tools/bench_command.hpp"
+#include "tools/compare_sheet.hpp"
 
 namespace softvs::cli {
 
@@ -51,6 +52,14 @@ struct TradeoffArgs {
     std::vector<std::pair<int, int>> segments;  // --tessellation, parsed
 };
 
+struct CompareArgs {
+    std::vector<std::string> programs, knobs;  // as given, comma separated
+    std::vector<compare::Setting> settings;    // --knobs, parsed
+    std::string output;
+    float gain = 8;
+    unsigned threads = 0;
+};
+
 struct ExplainArgs {
     std::string vertex;  // OBJECT:INDEX, as given
     std::string pixel;   // X,Y, as given
@@ -66,7 +75,7 @@ struct LimitArgs {
     std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
 };
 
-enum class Subcommand { render, info, explain, tradeoff, bench, programs };
+enum class Subcommand { render, info, explain, compare, tradeoff, bench, programs };
 
 struct Command {
     Subcommand subcommand = Subcommand::programs;
@@ -74,6 +83,7 @@ struct Command {
     RenderArgs render;
     TradeoffArgs tradeoff;
     ExplainArgs explain;
+    CompareArgs compare;
     bench::Args bench;              // its --size already converted into width and height
     scenes::RenderOptions options;  // size, program, camera, threads, format and knobs, checked
     scenes::Limits limits;
@@ -92,7 +102,7 @@ class CommandLine {
     Command c_;
     LimitArgs limits_;
     std::string bench_size_;
-    CLI::App *render_, *info_, *explain_, *tradeoff_, *bench_, *programs_;
+    CLI::App *render_, *info_, *explain_, *compare_, *tradeoff_, *bench_, *programs_;
     void add_bench();
 };
 

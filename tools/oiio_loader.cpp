@@ -150,6 +150,15 @@ softvs_oiio_errors compare(const float* a, const float* b, int width, int height
     return r;
 }
 
+std::vector<float> difference(const float* a, const float* b, int width, int height, float gain) {
+    const softvs_oiio_module& m = module("a difference image");
+    Sink<std::string> sink;
+    std::vector<float> rgb(std::size_t(width) * std::size_t(height) * 3);
+    if (!m.difference(a, b, width, height, gain, rgb.data(), &sink.c))
+        throw ImageError("a difference image: " + sink.error);
+    return rgb;
+}
+
 Canvas::Canvas(int width, int height, const float* rgb, const std::string& purpose)
     : m_(module(purpose)), canvas_(m_.canvas_create(width, height, rgb)), width_(width), height_(height) {
     if (!canvas_) throw std::bad_alloc();
@@ -170,6 +179,10 @@ std::string Canvas::text(int x, int y, const std::string& text, int size, const 
     Sink<std::string> sink;
     if (m_.canvas_text(canvas_, x, y, text.c_str(), size, font.c_str(), rgb, &sink.c)) return "";
     return sink.error.empty() ? "unknown error" : sink.error;
+}
+
+void Canvas::paste(int x, int y, int width, int height, const float* rgb) {
+    m_.canvas_paste(canvas_, x, y, width, height, rgb);
 }
 
 std::vector<float> Canvas::pixels() const {

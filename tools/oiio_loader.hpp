@@ -34,6 +34,8 @@ std::string encode(const std::filesystem::path& file, const softvs_oiio_pixels& 
 ImageFile read(const std::filesystem::path& file);
 // ImageBufAlgo::compare on RGB of two float RGBA images of the same size.
 softvs_oiio_errors compare(const float* a, const float* b, int width, int height, float threshold);
+// ImageBufAlgo::absdiff times `gain` on RGB of two float RGBA images of the same size: RGB floats.
+std::vector<float> difference(const float* a, const float* b, int width, int height, float gain);
 
 // A float RGB image drawn with ImageBufAlgo (abi.hpp: canvas_*); `purpose` says what needs the
 // module. Boxes are inclusive, as ImageBufAlgo::render_box's.
@@ -50,6 +52,8 @@ class Canvas {
     // nothing (a missing font).
     [[nodiscard]] std::string text(int x, int y, const std::string& text, int size, const std::string& font,
                                    const float* rgb);
+    // A width x height float RGB image (rows top first) with its top-left corner at (x, y).
+    void paste(int x, int y, int width, int height, const float* rgb);
     std::vector<float> pixels() const;  // width * height * 3, top row first
     int width() const { return width_; }
     int height() const { return height_; }

@@ -15,7 +15,7 @@ extern "C" {
 
 // The one symbol the module exports: a function returning its table. A new ABI gets a new name, so
 // a stale module fails to load with a message naming the symbol instead of misbehaving.
-#define SOFTVS_OIIO_ENTRY "softvs_oiio_module_v1"
+#define SOFTVS_OIIO_ENTRY "softvs_oiio_module_v2"
 
 struct softvs_oiio_sink {
     void* context;
@@ -68,6 +68,11 @@ struct softvs_oiio_module {
     // The text's ink box relative to its origin: box = {xbegin, xend, ybegin, yend}; 0 when the font
     // cannot be loaded.
     int (*text_size)(const char* text, int size, const char* font, int* box);
+    // A width x height float RGB image pasted with its top-left corner at (x, y) (clipped to the canvas).
+    void (*canvas_paste)(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb);
+    // |a - b| * gain on RGB of two float RGBA images of the same size, into `rgb` (width * height * 3).
+    int (*difference)(const float* a, const float* b, int width, int height, float gain, float* rgb,
+                      softvs_oiio_sink* sink);
 };
 
 typedef const softvs_oiio_module* (*softvs_oiio_entry)(void);

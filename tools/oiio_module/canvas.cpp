@@ -63,6 +63,16 @@ void canvas_pixels(const softvs_oiio_canvas* canvas, float* rgb) noexcept {
     }
 }
 
+void canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height,
+                  const float* rgb) noexcept {
+    try {
+        OIIO::ImageBuf tile(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
+        tile.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb);
+        OIIO::ImageBufAlgo::paste(canvas->image, x, y, 0, 0, tile);
+    } catch (...) {
+    }
+}
+
 int text_size(const char* text, int size, const char* font, int* box) noexcept {
     try {
         const OIIO::ROI r = OIIO::ImageBufAlgo::text_size(text, size, font);

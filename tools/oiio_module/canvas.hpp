@@ -1,4 +1,5 @@
-// canvas.hpp — the module's drawing functions (abi.hpp), for the trade-off plot.
+// canvas.hpp — the module's drawing functions (abi.hpp), for the trade-off plot, view legends and
+// contact sheets.
 #pragma once
 
 #include "tools/oiio_module/abi.hpp"
@@ -14,5 +15,6 @@ int canvas_text(softvs_oiio_canvas* canvas, int x, int y, const char* text, int 
                 const float* rgb, softvs_oiio_sink* sink) noexcept;
 void canvas_pixels(const softvs_oiio_canvas* canvas, float* rgb) noexcept;
 int text_size(const char* text, int size, const char* font, int* box) noexcept;
+void canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb) noexcept;
 
 }  // namespace softvs::oiio_module

@@ -73,12 +73,30 @@ int compare(const float* a, const float* b, int width, int height, float thresho
     });
 }
 
-constexpr softvs_oiio_module kModule = {encode,      read,       compare,     canvas_create, canvas_destroy,
-                                        canvas_line, canvas_box, canvas_text, canvas_pixels, text_size};
+int difference(const float* a, const float* b, int width, int height, float gain, float* rgb,
+               softvs_oiio_sink* sink) noexcept {
+    return guarded(sink, [&] {
+        const OIIO::ImageBuf A = float_rgba(a, width, height), B = float_rgba(b, width, height);
+        OIIO::ROI channels = A.roi();
+        channels.chbegin = 0, channels.chend = 3;
+        OIIO::ImageBuf d = OIIO::ImageBufAlgo::absdiff(A, B, channels);
+        if (d.has_error()) return fail(sink, d.geterror());
+        d = OIIO::ImageBufAlgo::mul(d, gain);
+        if (d.has_error()) return fail(sink, d.geterror());
+        channels = d.roi();  // the result may keep A's four channels: read back three
+        channels.chbegin = 0, channels.chend = 3;
+        d.get_pixels(channels, TypeDesc::FLOAT, rgb);
+        return 1;
+    });
+}
+
+constexpr softvs_oiio_module kModule = {encode,         read,        compare,      canvas_create,
+                                        canvas_destroy, canvas_line, canvas_box,   canvas_text,
+                                        canvas_pixels,  text_size,   canvas_paste, difference};
 
 }  // namespace
 }  // namespace softvs::oiio_module
 
-extern "C" __attribute__((visibility("default"))) const softvs_oiio_module* softvs_oiio_module_v1() {
+extern "C" __attribute__((visibility("default"))) const softvs_oiio_module* softvs_oiio_module_v2() {
     return &softvs::oiio_module::kModule;
 }
