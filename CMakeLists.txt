@@ -148,7 +148,8 @@ add_library(softvs_scenes
   tools/interrupt.cpp
   tools/output_files.cpp
   tools/image_io.cpp tools/png_io.cpp tools/oiio_loader.cpp
-  tools/tradeoff_study.cpp tools/tradeoff_plot.cpp tools/view_legend.cpp tools/compare_sheet.cpp)
+  tools/tradeoff_study.cpp tools/tradeoff_plot.cpp tools/view_legend.cpp tools/compare_sheet.cpp
+  tools/lesson_gallery.cpp)
 target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
                                     PRIVATE PNG::PNG)
 target_compile_definitions(softvs_scenes PRIVATE

@@ -34,8 +34,9 @@ struct ClipPassThrough {
     }
 };
 
-constexpr std::array<std::string_view, 9> kNames = {
-    "normals", "ndotl", "gwit-error", "depth", "overdraw", "triangles", "wireframe", "clipped", "culled"};
+constexpr std::array<std::string_view, 10> kNames = {"normals",  "ndotl",     "gwit-error", "depth",
+                                                     "overdraw", "triangles", "wireframe",  "clipped",
+                                                     "culled",   "value:NAME"};
 
 const float3 kEdge{1.0f, 0.85f, 0.1f}, kKept{0.6f, 0.6f, 0.6f}, kCulled{0.9f, 0.15f, 0.1f},
     kClipped{1.0f, 0.55f, 0.1f}, kCovered{0.15f, 0.15f, 0.15f};
@@ -195,7 +196,16 @@ struct Size {
     int width, height;
 };
 
-ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
+// A value's colour: a scalar as ndotl's, a vector's first three components as RGB.
+float3 value_color(const std::vector<double>& v) {
+    if (v.size() == 1) return ndotl_color(v[0]);
+    float3 c(0.0f);
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, v.size()); ++k) c[int(k)] = float(v[k]);
+    return c;
+}
+
+ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, View view, Size size,
+                            const std::string& value) {
     const std::vector<SceneDraw> draws = scene_draws(scene, options, size.width, size.height);
     std::vector<Pass> passes;
     std::optional<ViewScale> scale;
@@ -209,7 +219,7 @@ ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, Vi
             for (const float3& n : draws[o].mesh->normals) angles[o].push_back(gwit_angle(draws[o].state, n));
             for (double a : angles[o]) high = std::max(high, a);
         }
-        scale = ViewScale{"angle between n x World and n x g_WIT, degrees", 0, high, heat};
+        scale = ViewScale{"angle, n x World to n x g_WIT (degrees)", 0, high, heat};
         for (std::size_t o = 0; o < draws.size(); ++o) {
             const TracedVertices v = trace_vertices(draws[o], scene.objects[o], nullptr);
             passes.push_back({view_mesh(*draws[o].mesh, v.clip,
@@ -220,16 +230,16 @@ ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, Vi
                               pass_state(draws[o])});
         }
     } else {
-        const char* name = view == View::normals ? "N" : "N.L";
-        if (view == View::ndotl)
-            scale = ViewScale{"N.L as the program computes it", -1, 1,
+        const std::string name = view == View::normals ? "N" : view == View::ndotl ? "N.L" : value;
+        if (view != View::normals)
+            scale = ViewScale{name + ", as the program computes it", -1, 1,
                               [](double t) { return ndotl_color(2 * t - 1); }};
         for (std::size_t o = 0; o < draws.size(); ++o) {
-            const TracedVertices v = trace_vertices(draws[o], scene.objects[o], name);
+            const TracedVertices v = trace_vertices(draws[o], scene.objects[o], name.c_str());
             passes.push_back({view_mesh(*draws[o].mesh, v.clip,
                                         [&](std::size_t, const Corners& tri, std::size_t k) {
                                             const std::vector<double>& x = v.observed[tri[k]];
-                                            if (view == View::ndotl) return opaque(ndotl_color(x.at(0)));
+                                            if (view != View::normals) return opaque(value_color(x));
                                             return opaque(float3(0.5) +
                                                           0.5f * float3(x.at(0), x.at(1), x.at(2)));
                                         }),
@@ -260,8 +270,8 @@ ViewImage depth_view(const Scene& scene, const RenderOptions& options, Size size
         return depth_grey(far != near ? (z - near) / (far - near) : 0.0);
     });
     if (lo > hi) lo = hi = clear;  // nothing drawn
-    return {std::move(image), ViewScale{"depth buffer z/w (black: the clear depth)", reversed ? hi : lo,
-                                        reversed ? lo : hi, depth_grey}};
+    return {std::move(image),
+            ViewScale{"depth z/w (clear depth: black)", reversed ? hi : lo, reversed ? lo : hi, depth_grey}};
 }
 
 ViewImage raster_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
@@ -332,7 +342,7 @@ ViewImage raster_view(const Scene& scene, const RenderOptions& options, View vie
     return {
         map_pixels(size.width, size.height, options.format,
                    [&](int x, int y) { return heat(most > 0 ? double(drawn.pixel(x, y).r) / most : 0.0); }),
-        ViewScale{"fragments per pixel (depth test off)", 0, most, heat}};
+        ViewScale{"fragments per pixel, depth test off", 0, most, heat}};
 }
 
 Size view_size(const Scene& scene, const RenderOptions& options) {
@@ -349,9 +359,14 @@ Size view_size(const Scene& scene, const RenderOptions& options) {
 std::string_view to_string(View view) { return kNames[std::size_t(view)]; }
 
 std::optional<View> parse_view(std::string_view name) {
-    for (std::size_t i = 0; i < kNames.size(); ++i)
+    if (name.starts_with("value:") && name.size() > 6) return View::value;
+    for (std::size_t i = 0; i + 1 < kNames.size(); ++i)
         if (kNames[i] == name) return View(i);
     return std::nullopt;
+}
+
+std::string value_name(std::string_view view) {
+    return view.starts_with("value:") ? std::string(view.substr(6)) : std::string();
 }
 
 std::vector<std::string> view_names() { return {kNames.begin(), kNames.end()}; }
@@ -363,13 +378,16 @@ hlsl::float3 heat(double t) {
     return {1.0f, 1.0f, float(t - 2)};
 }
 
-ViewImage render_view(const Scene& scene, const RenderOptions& options, View view) {
+ViewImage render_view(const Scene& scene, const RenderOptions& options, View view, const std::string& value) {
     const Size size = view_size(scene, options);
     switch (view) {
         case View::normals:
         case View::ndotl:
         case View::gwit_error:
-            return vertex_value_view(scene, options, view, size);
+        case View::value:
+            if (view == View::value && value.empty())
+                throw std::invalid_argument("the value view needs the name of a value the program observes");
+            return vertex_value_view(scene, options, view, size, value);
         case View::depth:
             return depth_view(scene, options, size);
         default:

@@ -15,6 +15,7 @@
 //   wireframe   the edges between the triangles that own pixels (hidden edges are not drawn)
 //   clipped     the triangles the clipper cuts (orange), the others grey
 //   culled      what culling removes (red) where it would be seen, what it keeps grey
+//   value:NAME  any value the program observes as NAME: a scalar as ndotl, a vector as a colour
 #pragma once
 
 #include <optional>
@@ -26,11 +27,13 @@
 
 namespace softvs::scenes {
 
-enum class View { normals, ndotl, gwit_error, depth, overdraw, triangles, wireframe, clipped, culled };
+enum class View { normals, ndotl, gwit_error, depth, overdraw, triangles, wireframe, clipped, culled, value };
 
 std::string_view to_string(View view);
+// A view's name, or "value:NAME" (View::value; value_name gives NAME).
 std::optional<View> parse_view(std::string_view name);
-std::vector<std::string> view_names();
+std::string value_name(std::string_view view);
+std::vector<std::string> view_names();  // the nine named views, then "value:NAME"
 
 // The heat map of overdraw and gwit-error: black, red, yellow, white for t = 0, 1/3, 2/3, 1.
 hlsl::float3 heat(double t);
@@ -50,9 +53,10 @@ struct ViewImage {
 
 // The view of the scene as options would render it. Views draw one sample per pixel with
 // per-vertex shading: throws std::invalid_argument for options.quality.samples > 1 or per-pixel
-// shading; SceneError for a program that observes no "N" (normals) or "N.L" (ndotl), naming it;
-// and what render_scene throws.
-ViewImage render_view(const Scene& scene, const RenderOptions& options, View view);
+// shading; SceneError for a program that observes no "N" (normals), "N.L" (ndotl) or `value`
+// (View::value), naming it; and what render_scene throws.
+ViewImage render_view(const Scene& scene, const RenderOptions& options, View view,
+                      const std::string& value = "");
 
 // Paints the wireframe view's edge pixels over `image`, an image of the same scene and options.
 void overlay_wireframe(const Scene& scene, const RenderOptions& options, RenderTarget& image);

@@ -16,6 +16,7 @@
 #include "test_util.hpp"  // readable failure messages for glm vectors
 #include "vertex_programs/ambient_emissive.hpp"
 #include "vertex_programs/half_lambert.hpp"
+#include "vertex_programs/half_lambert_clamped.hpp"
 #include "vertex_programs/lambert_wit.hpp"
 #include "vertex_programs/lambert_world.hpp"
 #include "vertex_programs/normals.hpp"
@@ -32,6 +33,7 @@ static_assert(VertexProgram<AmbientEmissive>);
 static_assert(VertexProgram<LambertWorld>);
 static_assert(VertexProgram<LambertWit>);
 static_assert(VertexProgram<HalfLambert>);
+static_assert(VertexProgram<HalfLambertClamped>);
 static_assert(VertexProgram<Normals>);
 
 // What a Globals/In struct declares, as requires-expressions (in a concept, so a missing member is
@@ -120,6 +122,17 @@ TEST(HalfLambert, DoesNotClampBeforeRemapping) {
     EXPECT_EQ(c.g, 0.0625f);
     EXPECT_EQ(c.b, 0.0625f);
     EXPECT_EQ(run<LambertWit>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0f);  // while Lambert clamps to 0
+}
+
+// Why: the clamped reading flattens the dark side to (0 * 0.5 + 0.5)^2 = 0.25, where Valve's goes to 0.
+TEST(HalfLambertClamped, DarkSideIsAQuarterLitSideAsHalfLambert) {
+    ObjectState s = factor_state();
+    EXPECT_EQ(run<HalfLambertClamped>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.25f);  // N.L = -1
+    EXPECT_EQ(run<HalfLambertClamped>(s, kOrigin, {1, 0, 0}).COLOR0.r, 0.25f);  // N.L = 0
+    EXPECT_EQ(run<HalfLambertClamped>(s, kOrigin, {0, 0, -1}).COLOR0.r, 1.0f);  // N.L = 1
+    s.light_dir = kSlantLight;                                                  // N.L = -0.5
+    EXPECT_EQ(run<HalfLambertClamped>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.25f);
+    EXPECT_EQ(run<HalfLambert>(s, kOrigin, {0, 0, 1}).COLOR0.r, 0.0625f);
 }
 
 // ---- full colours ---------------------------------------------------------------------------------

@@ -358,6 +358,31 @@ TEST(NdotL, IsTheCosineTheProgramObserves) {
     }
 }
 
+TEST(Value, IsAnyValueTheProgramObserves) {
+    const scenes::Scene s = scenes::load_scene(source_dir() / "scenes/lesson_nonuniform_sphere.json");
+    scenes::RenderOptions o;
+    o.format = ColorFormat::rgba32f, o.threads = 2, o.program = "lambert_wit";
+    const RenderTarget render = scenes::render_scene(s, o).target;
+    // The colour before saturate, saturated as a view's colours are, is the program's COLOR0.
+    const RenderTarget colour = scenes::render_view(s, o, View::value, "colour before saturate").image;
+    // A scalar is drawn as ndotl draws N.L.
+    const RenderTarget cosine = scenes::render_view(s, o, View::value, "N.L").image;
+    const RenderTarget ndotl = scenes::render_view(s, o, View::ndotl).image;
+    int covered = 0;
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            EXPECT_TRUE(same(cosine.pixel(x, y), float3(ndotl.pixel(x, y)))) << x << "," << y;
+            if (render.depth()[std::size_t(y) * s.width + x] == 1.0f) continue;
+            ++covered;
+            EXPECT_TRUE(same(colour.pixel(x, y), float3(render.pixel(x, y)))) << x << "," << y;
+        }
+    EXPECT_GT(covered, 5000);
+    EXPECT_THROW(scenes::render_view(s, o, View::value, "d * d"), scenes::SceneError);  // Half-Lambert's
+    EXPECT_EQ(scenes::parse_view("value:d * d"), View::value);
+    EXPECT_EQ(scenes::value_name("value:d * d"), "d * d");
+    EXPECT_FALSE(scenes::parse_view("value:"));
+}
+
 TEST(NdotL, NamesTheProgramThatObservesNone) {
     const scenes::Scene s = scenes::load_scene(source_dir() / "scenes/lesson_nonuniform_sphere.json");
     try {

@@ -30,6 +30,7 @@
 #include "tools/cli_main.hpp"
 #include "tools/command_line.hpp"
 #include "tools/image_io.hpp"
+#include "tools/lesson_gallery.hpp"
 #include "tools/tradeoff.hpp"
 #include "tools/view_legend.hpp"
 #include "vertex_programs/registry.hpp"
@@ -79,7 +80,8 @@ int run_render(const cli::Command& c) {
                   << cam.eye.z << ")\n";
     }
     if (!a.view.empty()) {
-        scenes::ViewImage v = scenes::render_view(scene, opt, *scenes::parse_view(a.view));
+        scenes::ViewImage v =
+            scenes::render_view(scene, opt, *scenes::parse_view(a.view), scenes::value_name(a.view));
         if (a.wireframe_overlay) scenes::overlay_wireframe(scene, opt, v.image);
         outputs.write(colour,
                       encode_color(a.output, v.scale ? cli::with_legend(v.image, *v.scale) : v.image));
@@ -230,6 +232,27 @@ int run_compare(const cli::Command& c) {
     return 0;
 }
 
+// The lesson's gallery (tools/lesson_gallery.hpp): every picture and index.html appear together.
+int run_lesson(const cli::Command& c) {
+    const cli::LessonArgs& a = c.lesson;
+    lesson::Options o;
+    o.scenes = a.scenes_dir.empty() ? bench::default_scenes_dir() : std::filesystem::path(a.scenes_dir);
+    o.width = a.width, o.height = a.height, o.threads = a.threads;
+    const std::vector<lesson::Section> gallery = lesson::make_gallery(o);
+    std::filesystem::create_directories(a.out);
+    OutputSet outputs;
+    auto png = [](const RenderTarget& t) { return encode_color("picture.png", t); };
+    for (const lesson::Section& s : gallery)
+        for (const lesson::Picture& p : s.pictures)
+            outputs.write(outputs.add(std::filesystem::path(a.out) / p.file, "--out"), png(p.image));
+    outputs.write(outputs.add(std::filesystem::path(a.out) / "index.html", "--out"),
+                  lesson::to_html(gallery, png));
+    outputs.commit(OutputSet::After::exit);
+    if (!c.scene.quiet)
+        std::cerr << "softvs: wrote " << (std::filesystem::path(a.out) / "index.html").string() << "\n";
+    return 0;
+}
+
 int run_tradeoff(const cli::Command& c) {
     const cli::SceneArgs& sa = c.scene;
     const cli::TradeoffArgs& a = c.tradeoff;
@@ -361,6 +384,8 @@ int main(int argc, char** argv) {
                 return run_explain(c);
             case cli::Subcommand::compare:
                 return run_compare(c);
+            case cli::Subcommand::lesson:
+                return run_lesson(c);
             case cli::Subcommand::tradeoff:
                 return run_tradeoff(c);
             case cli::Subcommand::bench:

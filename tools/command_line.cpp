@@ -209,7 +209,9 @@ CommandLine::CommandLine()
     render_
         ->add_option("--view", ra.view,
                      "draw a debug view instead of the image: " + views + " (see docs/views.md)")
-        ->check(CLI::IsMember(scenes::view_names()));
+        ->check([](const std::string& v) {
+            return scenes::parse_view(v) ? std::string() : "unknown view \"" + scenes::excerpt(v) + "\"";
+        });
     render_->add_flag("--wireframe-overlay", ra.wireframe_overlay,
                       "paint the edges of the triangles that own pixels over the image (or the view)");
     add_knob_options(render_, ra.knobs);
@@ -251,6 +253,17 @@ CommandLine::CommandLine()
         ->check(CLI::Range(1u, 256u));
     add_knob_options(compare_, c_.render.knobs);
     add_limit_options(compare_, limits_);
+
+    LessonArgs& la = c_.lesson;
+    lesson_ = app_.add_subcommand(
+        "lesson", "write the lesson's gallery: its pictures and one self-contained HTML page (index.html)");
+    lesson_->add_option("--out", la.out, "the folder to write (made if missing)")->required();
+    lesson_->add_option("--size", la.size, "each picture's size WxH (default 320x240)");
+    lesson_->add_option("--threads", la.threads, "worker threads, caller included (default: all cores)")
+        ->check(CLI::Range(1u, 256u));
+    lesson_->add_option(
+        "--scenes", la.scenes_dir,
+        "the folder of the shipped scenes (default: " + bench::default_scenes_dir().string() + ")");
 
     TradeoffArgs& ta = c_.tradeoff;
     tradeoff_ = app_.add_subcommand("tradeoff",
@@ -345,6 +358,9 @@ Command CommandLine::parse(int argc, const char* const* argv) {
         } catch (const ImageError& e) {
             throw CLI::ValidationError("--output", e.what());
         }
+    } else if (lesson_->parsed()) {
+        c_.subcommand = Subcommand::lesson;
+        check_size(c_.lesson.size, c_.lesson.width, c_.lesson.height);
     } else if (bench_->parsed()) {
         c_.subcommand = Subcommand::bench;
         check_size(bench_size_, c_.bench.width, c_.bench.height);
@@ -360,7 +376,8 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     } else {
         c_.subcommand = Subcommand::programs;
     }
-    if (c_.subcommand != Subcommand::programs && c_.subcommand != Subcommand::bench)
+    if (c_.subcommand != Subcommand::programs && c_.subcommand != Subcommand::bench &&
+        c_.subcommand != Subcommand::lesson)
         check_scene_args(c_.scene, c_.options);
     return c_;
 }

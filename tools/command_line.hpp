@@ -60,6 +60,12 @@ struct CompareArgs {
     unsigned threads = 0;
 };
 
+struct LessonArgs {
+    std::string out, size, scenes_dir;
+    int width = 320, height = 240;  // --size, parsed
+    unsigned threads = 0;
+};
+
 struct ExplainArgs {
     std::string vertex;  // OBJECT:INDEX, as given
     std::string pixel;   // X,Y, as given
@@ -75,7 +81,7 @@ struct LimitArgs {
     std::uint64_t max_nodes = scenes::Limits{}.max_nodes, max_objects = scenes::Limits{}.max_objects;
 };
 
-enum class Subcommand { render, info, explain, compare, tradeoff, bench, programs };
+enum class Subcommand { render, info, explain, compare, lesson, tradeoff, bench, programs };
 
 struct Command {
     Subcommand subcommand = Subcommand::programs;
@@ -84,6 +90,7 @@ struct Command {
     TradeoffArgs tradeoff;
     ExplainArgs explain;
     CompareArgs compare;
+    LessonArgs lesson;
     bench::Args bench;              // its --size already converted into width and height
     scenes::RenderOptions options;  // size, program, camera, threads, format and knobs, checked
     scenes::Limits limits;
@@ -102,7 +109,7 @@ class CommandLine {
     Command c_;
     LimitArgs limits_;
     std::string bench_size_;
-    CLI::App *render_, *info_, *explain_, *compare_, *tradeoff_, *bench_, *programs_;
+    CLI::App *render_, *info_, *explain_, *compare_, *lesson_, *tradeoff_, *bench_, *programs_;
     void add_bench();
 };
 

@@ -14,7 +14,7 @@ constexpr int kMargin = 8, kRampTop = 4, kRampBottom = 14, kBaseline = 30, kText
 
 std::string number(double v) {
     std::ostringstream s;
-    s.precision(6);
+    s.precision(4);
     s << v;
     return s.str();
 }
@@ -30,7 +30,7 @@ RenderTarget with_legend(const RenderTarget& view, const scenes::ViewScale& scal
         const float rgb[3] = {c.r, c.g, c.b};
         strip.box(x, kRampTop, x, kRampBottom, rgb, true);
     }
-    const std::string text = number(scale.low) + " (left) to " + number(scale.high) + ": " + scale.quantity;
+    const std::string text = number(scale.low) + " .. " + number(scale.high) + ": " + scale.quantity;
     if (const std::string error = strip.text(x0, kBaseline, text, kTextSize, kFont, ink); !error.empty())
         throw ImageError(kPurpose + ": cannot write it with " + kFont + ": " + error +
                          " (install fonts-dejavu-core)");
