@@ -138,6 +138,7 @@ add_library(softvs_scenes
   scenes/camera.cpp
   scenes/json_locate.cpp
   scenes/gltf_container.cpp
+  scenes/animation.cpp
   scenes/gltf.cpp
   scenes/scene.cpp
   scenes/supersampling.cpp

@@ -3,6 +3,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -288,11 +289,29 @@ const char* mode_name(int mode) {
     }
 }
 
-// One primitive as a softvs mesh. Without NORMAL, the triangles are split apart and each gets its
-// flat normal, normalize((b - a) x (c - a)) in double (the spec: "client implementations MUST
-// calculate flat normals"); a degenerate triangle gets (0, 0, 0), which lights as unlit.
+// A strip's or a fan's triangles as a list, in the spec's order (glTF 2.0 §3.7.2.1), which keeps
+// every triangle's winding: strip triangle i is (v_i, v_i+1, v_i+2) for even i and (v_i, v_i+2, v_i+1)
+// for odd i; fan triangle i is (v_i+1, v_i+2, v_0).
+std::vector<std::uint32_t> triangle_list(const std::vector<std::uint32_t>& v, int mode) {
+    std::vector<std::uint32_t> list;
+    for (std::size_t i = 0; i + 2 < v.size(); ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+            list.insert(list.end(), {v[i + 1], v[i + 2], v[0]});
+        else if (i % 2 == 0)
+            list.insert(list.end(), {v[i], v[i + 1], v[i + 2]});
+        else
+            list.insert(list.end(), {v[i], v[i + 2], v[i + 1]});
+    }
+    return list;
+}
+
+// One primitive of mode TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN as a softvs mesh (a triangle list).
+// Without NORMAL, the triangles are split apart and each gets its flat normal,
+// normalize((b - a) x (c - a)) in double (the spec: "client implementations MUST calculate flat
+// normals"); a degenerate triangle gets (0, 0, 0), which lights as unlit.
 Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, const std::string& path,
                     const Checker& check) {
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
     const auto pos = prim.attributes.find("POSITION");
     if (pos == prim.attributes.end()) check.fail(path + ".attributes", "has no POSITION");
     const std::string attr_path = path + ".attributes.";
@@ -362,12 +381,20 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                                ", past the last vertex " + std::to_string(n - 1) + " of " + attr_path +
                                "POSITION");
         }
-        if (indices.size() % 3 != 0)
+        if (mode == TINYGLTF_MODE_TRIANGLES && indices.size() % 3 != 0)
             check.fail(at("accessors", std::size_t(prim.indices)) + ".count",
                        std::to_string(indices.size()) + " is not a multiple of 3 (mode TRIANGLES)");
-    } else if (n % 3 != 0) {
+    } else if (mode == TINYGLTF_MODE_TRIANGLES && n % 3 != 0) {
         check.fail(at("accessors", std::size_t(pos->second)) + ".count",
                    std::to_string(n) + " vertices without indices is not a multiple of 3 (mode TRIANGLES)");
+    }
+    if (mode != TINYGLTF_MODE_TRIANGLES) {  // from here on, a triangle list like any other
+        if (indices.empty())
+            for (std::uint32_t i = 0; i < n; ++i) indices.push_back(i);
+        check.charge(std::uint64_t(indices.size()) * 3 * sizeof(std::uint32_t),
+                     path + " (as a triangle list)");
+        indices = triangle_list(indices, mode);
+        if (indices.empty()) check.fail(path, std::string(mode_name(mode)) + " with fewer than 3 vertices");
     }
 
     if (mesh.normals.empty()) {  // flat normals: every triangle gets its own three vertices
@@ -401,7 +428,97 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
     return mesh;
 }
 
-double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, const Checker& check) {
+// The file's animations, each sampler and channel checked against the spec (glTF 2.0 §3.11): times
+// scalar floats, >= 0 and strictly increasing; outputs of the type the target path takes, as many as
+// the times ask for; channel targets existing nodes without a `matrix`.
+Animation read_animation(const tinygltf::Model& m, std::size_t index, const Checker& check) {
+    const tinygltf::Animation& ga = m.animations[index];
+    const std::string path = at("animations", index);
+    Animation a;
+    a.name = ga.name;
+    const Allowed times{{TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT}};
+    std::vector<int> components(ga.samplers.size(), 0);  // what each sampler's channels ask of it
+    for (std::size_t c = 0; c < ga.channels.size(); ++c) {
+        const tinygltf::AnimationChannel& gc = ga.channels[c];
+        const std::string cpath = path + "." + at("channels", c);
+        if (gc.target_node < 0) continue;  // the spec: no node, the channel is for an extension
+        if (std::size_t(gc.target_node) >= m.nodes.size())
+            check.fail(cpath + ".target.node", "node " + std::to_string(gc.target_node) + " does not exist");
+        if (gc.sampler < 0 || std::size_t(gc.sampler) >= ga.samplers.size())
+            check.fail(cpath + ".sampler", "sampler " + std::to_string(gc.sampler) + " does not exist");
+        if (!m.nodes[std::size_t(gc.target_node)].matrix.empty())
+            check.fail(cpath + ".target.node", "an animated node must not have a \"matrix\"");
+        AnimationChannel ch{gc.sampler, gc.target_node, AnimatedPath::translation};
+        if (gc.target_path == "rotation")
+            ch.path = AnimatedPath::rotation;
+        else if (gc.target_path == "scale")
+            ch.path = AnimatedPath::scale;
+        else if (gc.target_path == "weights")
+            ch.path = AnimatedPath::weights;
+        else if (gc.target_path != "translation")
+            check.fail(cpath + ".target.path",
+                       "\"" + excerpt(gc.target_path) + "\" is not translation, rotation, scale or weights");
+        const int want = ch.path == AnimatedPath::rotation ? 4 : ch.path == AnimatedPath::weights ? 0 : 3;
+        int& have = components[std::size_t(gc.sampler)];
+        if (have != 0 && want != 0 && have != want)
+            check.fail(cpath + ".sampler", "is shared by channels of different types");
+        if (want != 0) have = want;
+        a.channels.push_back(ch);
+    }
+    for (std::size_t s = 0; s < ga.samplers.size(); ++s) {
+        const tinygltf::AnimationSampler& gs = ga.samplers[s];
+        const std::string spath = path + "." + at("samplers", s);
+        AnimationSampler out;
+        out.interpolation = gs.interpolation == "STEP"          ? KeyInterpolation::step
+                            : gs.interpolation == "CUBICSPLINE" ? KeyInterpolation::cubic_spline
+                                                                : KeyInterpolation::linear;
+        if (!gs.interpolation.empty() && gs.interpolation != "LINEAR" && gs.interpolation != "STEP" &&
+            gs.interpolation != "CUBICSPLINE")
+            check.fail(spath + ".interpolation",
+                       "\"" + excerpt(gs.interpolation) + "\" is not a glTF interpolation");
+        out.times = read_accessor(m, gs.input, spath + ".input", times, check).values;
+        for (std::size_t k = 0; k < out.times.size(); ++k)
+            if (!(out.times[k] >= 0) || (k > 0 && !(out.times[k] > out.times[k - 1])))
+                check.fail(spath + ".input", "times must be >= 0 and strictly increasing");
+        const bool rotation = components[s] == 4;
+        const Allowed values =
+            rotation ? Allowed{{TINYGLTF_TYPE_VEC4},
+                               {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}}
+            : components[s] == 3
+                ? Allowed{{TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}}
+                : Allowed{{TINYGLTF_TYPE_SCALAR},
+                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
+        const AccessorData v = read_accessor(m, gs.output, spath + ".output", values, check);
+        const std::size_t per_key = out.interpolation == KeyInterpolation::cubic_spline ? 3 : 1;
+        const std::size_t elements = v.count * std::size_t(v.components), keys = out.times.size() * per_key;
+        out.components = components[s] != 0 ? components[s] : int(elements / keys);  // weights: per target
+        if (out.components == 0 || elements != keys * std::size_t(out.components))
+            check.fail(spath + ".output", "has " + std::to_string(v.count) + " elements where " +
+                                              std::to_string(out.times.size()) +
+                                              " keyframes need a multiple of " + std::to_string(keys));
+        if (out.interpolation == KeyInterpolation::cubic_spline && out.times.size() < 2)
+            check.fail(spath + ".input", "CUBICSPLINE needs at least two keyframes");
+        for (double x : v.values)
+            if (!std::isfinite(x)) check.fail(spath + ".output", "has a non-finite number");
+        out.values = v.values;
+        a.samplers.push_back(std::move(out));
+    }
+    return a;
+}
+
+double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, const Checker& check,
+                       const NodePose* pose = nullptr) {
+    if (pose) {  // the animated properties replace the node's (read_animation: no matrix here)
+        tinygltf::Node posed = node;
+        if (pose->translation) posed.translation.assign(pose->translation->begin(), pose->translation->end());
+        if (pose->rotation) posed.rotation.assign(pose->rotation->begin(), pose->rotation->end());
+        if (pose->scale) posed.scale.assign(pose->scale->begin(), pose->scale->end());
+        return local_matrix(posed, path, check);
+    }
     auto finite = [&](const std::vector<double>& v, const char* key) {
         for (double x : v)
             if (!std::isfinite(x)) check.fail(path + "." + key, "has a non-finite number");
@@ -434,6 +551,24 @@ double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, cons
         s = glm::scale(double4x4(1.0), double3(node.scale[0], node.scale[1], node.scale[2]));
     }
     return t * r * s;  // glTF: T * R * S, column vectors
+}
+
+// The animation `choice` names (its name, else its index), or GltfOptionError listing them.
+const Animation& chosen_animation(const std::vector<Animation>& animations, const std::string& choice,
+                                  const std::string& source) {
+    for (const Animation& a : animations)
+        if (a.name == choice) return a;
+    std::size_t index = 0;
+    const auto [end, ec] = std::from_chars(choice.data(), choice.data() + choice.size(), index);
+    if (ec == std::errc() && end == choice.data() + choice.size() && index < animations.size())
+        return animations[index];
+    std::string names;
+    for (std::size_t i = 0; i < animations.size(); ++i)
+        names += (i ? ", " : "") + std::to_string(i) +
+                 (animations[i].name.empty() ? "" : " \"" + excerpt(animations[i].name) + "\"");
+    throw GltfOptionError(GltfOptionError::Field::animation,
+                          source + " has no animation \"" + excerpt(choice) + "\"" +
+                              (animations.empty() ? " (it has none)" : "; it has " + names));
 }
 
 // tinygltf decodes images by default; softvs does not texture, so it only counts them.
@@ -562,12 +697,28 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
     if (!warn.empty()) out.notes.push_back(source + ": tinygltf: " + short_lines(warn));
     const std::string file_name = fs::path(source).filename().string();
     for (const std::string& required : m.extensionsRequired)
-        if (required != "KHR_lights_punctual")
+        if (required != "KHR_lights_punctual" && required != "KHR_materials_unlit")
             check.fail("extensionsRequired",
                        "softvs does not support the required extension " + excerpt(required));
     if (images > 0 || !m.textures.empty())
         out.notes.push_back(source + ": " + std::to_string(m.images.size()) +
                             " image(s) not applied: textures are out of scope, materials use their factors");
+
+    std::vector<Animation> animations;
+    for (std::size_t a = 0; a < m.animations.size(); ++a) {
+        animations.push_back(read_animation(m, a, check));
+        out.animations.push_back(
+            {animations.back().name, animations.back().duration(), animations.back().channels.size()});
+    }
+    const std::map<int, NodePose> poses =
+        options.animation.empty()
+            ? std::map<int, NodePose>{}
+            : pose_at(chosen_animation(animations, options.animation, source), options.time);
+    auto local = [&](int index, const std::string& path) {
+        const auto it = poses.find(index);
+        return local_matrix(m.nodes[std::size_t(index)], path, check,
+                            it == poses.end() ? nullptr : &it->second);
+    };
 
     int scene = options.scene >= 0 ? options.scene : (m.defaultScene >= 0 ? m.defaultScene : 0);
     std::vector<int> roots;
@@ -605,7 +756,7 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         if (!seen.insert(index).second) check.fail(path, "is the child of two nodes (or listed twice)");
         if (visiting.size() > 256) check.fail(path, "the node hierarchy is deeper than 256");
         const tinygltf::Node& node = m.nodes[std::size_t(index)];
-        const double4x4 world = parent * local_matrix(node, path, check);
+        const double4x4 world = parent * local(index, path);
         const std::string node_name = node.name.empty() ? path : "\"" + excerpt(node.name) + "\"";
 
         if (node.mesh >= 0) {
@@ -616,10 +767,11 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                 const tinygltf::Primitive& prim = mesh.primitives[p];
                 const std::string ppath = at("meshes", std::size_t(node.mesh)) + "." + at("primitives", p);
                 const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-                if (mode != TINYGLTF_MODE_TRIANGLES) {
+                if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                    mode != TINYGLTF_MODE_TRIANGLE_FAN) {
                     if (noted_modes.insert(ppath).second)
                         out.notes.push_back(source + ": " + ppath + ": mode " + std::to_string(mode) + " (" +
-                                            mode_name(mode) + ") skipped: softvs draws triangle lists only");
+                                            mode_name(mode) + ") skipped: softvs draws triangles only");
                     continue;
                 }
                 auto& cached = meshes[{node.mesh, int(p)}];
@@ -642,6 +794,7 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                         mat.emissive =
                             double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
                     o.double_sided = gm.doubleSided;
+                    if (gm.extensions.count("KHR_materials_unlit")) o.program = "unlit";
                 }
                 o.material = mat;
                 out.objects.push_back(std::move(o));
@@ -735,7 +888,7 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         double4x4 above(1.0);
         int depth = 0;
         for (int p = parent[std::size_t(found)]; p >= 0 && depth < 257; p = parent[std::size_t(p)], ++depth)
-            above = local_matrix(m.nodes[std::size_t(p)], at("nodes", std::size_t(p)), check) * above;
+            above = local(p, at("nodes", std::size_t(p))) * above;
         visit(visit, found, above, "nodes");
     } else {
         const std::string via = m.scenes.empty() ? "nodes" : at("scenes", std::size_t(scene)) + ".nodes";

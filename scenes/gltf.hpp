@@ -2,17 +2,21 @@
 //
 // What is read, and how:
 //   - the default scene (or `scene`), its whole node hierarchy with TRS and `matrix` nodes, every mesh
-//     and primitive; primitives of a mode other than TRIANGLES are skipped with a note;
+//     and primitive;
 //   - POSITION, NORMAL, COLOR_0, TEXCOORD_0 (float, or normalized u8/u16 where the spec allows),
 //     u8/u16/u32 indices or none, interleaved buffer views (byteStride), sparse accessors;
 //   - normals absent: flat normals, one per triangle, as the spec requires;
 //   - a node whose world matrix has det < 0 mirrors: the pipeline flips the cull winding for it and
 //     g_WIT keeps its normals outward (the spec's "Instantiation" rule);
 //   - materials: baseColorFactor -> material diffuse and ambient (times COLOR_0 per vertex, when
-//     present), emissiveFactor -> emissive, doubleSided -> no culling; textures are out of scope
-//     (one note says so);
+//     present), emissiveFactor -> emissive, doubleSided -> no culling, KHR_materials_unlit -> the
+//     unlit program; textures are out of scope (one note says so);
+//   - TRIANGLE_STRIP and TRIANGLE_FAN as triangle lists in the spec's order (each winding kept);
+//     POINTS and the LINE modes are skipped with a note;
 //   - cameras: perspective (infinite when zfar is absent) and orthographic, from camera nodes;
-//   - KHR_lights_punctual directional lights: the first becomes the scene's light.
+//   - KHR_lights_punctual directional lights: the first becomes the scene's light;
+//   - animations: every one read and checked (animation.hpp); with GltfOptions::animation, the nodes
+//     are posed by it at GltfOptions::time.
 // Everything is validated before use: the raw JSON first (nesting depth, every index, offset, length
 // and count an integer in range before tinygltf narrows it to int; the .glb container's chunks
 // inside the file), then accessor, buffer view and buffer bounds in 64-bit arithmetic, component
@@ -28,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "animation.hpp"
 #include "scene.hpp"
 
 namespace softvs::scenes {
@@ -35,6 +40,10 @@ namespace softvs::scenes {
 struct GltfOptions {
     int scene = -1;    // -1: the file's default scene (or scene 0)
     std::string node;  // non-empty: only this node (by name) and its children
+    // Non-empty: the nodes posed by this animation (a name, or an index) at `time` seconds
+    // (animation.hpp); its weights are read but not applied (morph targets are not drawn yet).
+    std::string animation;
+    double time = 0;
     std::string program = "lambert_wit";
     Limits limits;
     MemoryBudget* budget = nullptr;  // shared with the scene loading it; null: a budget of its own
@@ -45,13 +54,14 @@ struct GltfContent {
     std::vector<Camera> cameras;  // in node order
     std::optional<Light> light;   // the first directional KHR_lights_punctual light
     std::vector<std::string> notes;
-    std::vector<FileId> inputs;  // the model and every buffer and image file it read
+    std::vector<FileId> inputs;                // the model and every buffer and image file it read
+    std::vector<AnimationSummary> animations;  // every animation in the file
 };
 
 // An option does not fit the file (no node of that name, no such scene): the caller blames its own
 // field (a scene file's objects[i].node), not the glTF file.
 struct GltfOptionError : SceneError {
-    enum class Field { node, scene } field;
+    enum class Field { node, scene, animation } field;
     GltfOptionError(Field f, const std::string& what) : SceneError(what), field(f) {}
 };
 

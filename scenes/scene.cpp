@@ -36,8 +36,9 @@ constexpr double kDegrees = std::numbers::pi / 180.0;
 struct Loader {
     const Limits& limits;
     MemoryBudget budget;
-    std::map<std::string, std::shared_ptr<const Mesh>> meshes;           // by type and parameters
-    std::map<std::tuple<FileId, std::string, int>, GltfContent> models;  // by file, node, scene
+    std::map<std::string, std::shared_ptr<const Mesh>> meshes;  // by type and parameters
+    // By file, node, scene, animation and time.
+    std::map<std::tuple<FileId, std::string, int, std::string, double>, GltfContent> models;
 };
 
 // A procedural mesh's bytes, before it is made: (u + 1)(v + 1) vertices of position and normal,
@@ -154,7 +155,9 @@ double4x4 read_transform(const Node& n, std::vector<std::pair<std::string, doubl
     }
     double4x4 world(1.0);
     auto three = [](const double3& v) {
-        return "(" + format_number(v.x) + ", " + format_number(v.y) + ", " + format_number(v.z) + ")";
+        std::string s(1, '(');  // appended, not "(" + ...: GCC 12 warns falsely on that (-Wrestrict)
+        s += format_number(v.x), s += ", ", s += format_number(v.y), s += ", ", s += format_number(v.z);
+        return s += ')';
     };
     auto apply = [&](std::string name, const double4x4& m) {
         world = hlsl::mul(world, m);
@@ -345,8 +348,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     std::optional<Light> gltf_light;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
-        o.allow_only(
-            {"name", "mesh", "gltf", "node", "scene", "transform", "material", "program", "globals"});
+        o.allow_only({"name", "mesh", "gltf", "node", "scene", "animation", "time", "transform", "material",
+                      "program", "globals"});
         GlobalValues globals;
         if (auto g = o.get("globals")) globals = read_globals(*g);
         const std::string program = o.has("program") ? o.at("program").string() : "lambert_wit";
@@ -362,7 +365,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         if (o.has("mesh") == o.has("gltf"))
             o.fail("give exactly one of \"mesh\" (procedural) and \"gltf\" (a file)");
         if (o.has("mesh")) {
-            if (o.has("node") || o.has("scene")) o.fail("\"node\" and \"scene\" go with \"gltf\"");
+            if (o.has("node") || o.has("scene") || o.has("animation") || o.has("time"))
+                o.fail("\"node\", \"scene\", \"animation\" and \"time\" go with \"gltf\"");
             Object obj;
             obj.name = name;
             obj.mesh = read_mesh(o.at("mesh"), loader, double(s.width) / s.height, obj.for_aspect);
@@ -389,21 +393,30 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         GltfOptions opt;
         if (auto n = o.get("node")) opt.node = n->string();
         if (auto sc = o.get("scene")) opt.scene = sc->integer(0, 1 << 20);
+        if (auto an = o.get("animation")) opt.animation = an->string();
+        if (auto t = o.get("time")) {
+            if (!opt.animation.size()) t->fail("\"time\" poses the object's \"animation\": give one");
+            opt.time = t->number_in(-1e9, 1e9, "a time in seconds");
+        }
         opt.limits = limits;
         opt.budget = &loader.budget;
         // One model, loaded once, however many objects place it: the objects share its meshes.
-        const auto key = std::tuple{id, opt.node, opt.scene};
+        const auto key = std::tuple{id, opt.node, opt.scene, opt.animation, opt.time};
         auto cached = loader.models.find(key);
         if (cached == loader.models.end()) {
             try {
                 cached = loader.models.emplace(key, load_gltf(file, opt)).first;
             } catch (const GltfOptionError& e) {
-                (e.field == GltfOptionError::Field::node ? o.at("node") : o.at("scene")).fail(e.what());
+                (e.field == GltfOptionError::Field::node        ? o.at("node")
+                 : e.field == GltfOptionError::Field::animation ? o.at("animation")
+                                                                : o.at("scene"))
+                    .fail(e.what());
             }
             s.inputs.insert(s.inputs.end(), cached->second.inputs.begin(), cached->second.inputs.end());
         }
         GltfContent content = cached->second;  // objects hold shared meshes: copying them is cheap
-        for (Object& obj : content.objects) obj.program = program;
+        if (o.has("program"))  // else each primitive keeps the file's choice (unlit materials: unlit)
+            for (Object& obj : content.objects) obj.program = program;
         if (s.objects.size() + content.objects.size() > limits.max_objects)
             o.fail("the scene draws more than " + std::to_string(limits.max_objects) +
                    " objects in all; raise the limit with --max-objects");
@@ -451,12 +464,14 @@ Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& opti
     s.light = content.light ? *content.light : default_light();
     s.notes = std::move(content.notes);
     s.inputs = std::move(content.inputs);
+    s.animations = std::move(content.animations);
     if (s.objects.empty()) s.notes.push_back(file.string() + ": nothing to draw (no triangle primitives)");
     return s;
 }
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits& limits) {
+Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits& limits,
+                 const ModelPose& pose) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
@@ -464,13 +479,20 @@ Scene load_scene(const std::filesystem::path& file, int gltf_scene, const Limits
         GltfOptions options;
         options.scene = gltf_scene;
         options.limits = limits;
+        options.animation = pose.animation, options.time = pose.time;
         try {
             return scene_from_gltf(file, options);
         } catch (const GltfOptionError& e) {
+            if (e.field == GltfOptionError::Field::animation)
+                throw SceneError(std::string("--animation: ") + e.what());
             throw SceneError(file.string() + ": --gltf-scene " + std::to_string(gltf_scene) + ": " +
                              e.what());
         }
     }
+    if (!pose.animation.empty())
+        throw SceneError(file.string() +
+                         ": --animation applies to a .gltf/.glb file; in a scene file, give the "
+                         "glTF object an \"animation\" (and a \"time\")");
     if (gltf_scene >= 0)
         throw SceneError(file.string() + ": --gltf-scene applies to a .gltf/.glb file, not a scene file");
     const InputFile in = read_input_file(file, limits.max_file_bytes, "the scene file");

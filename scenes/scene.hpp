@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "animation.hpp"
 #include "camera.hpp"
 #include "input_file.hpp"
 #include "limits.hpp"
@@ -65,15 +66,24 @@ struct Scene {
     Light light;
     Cull cull = Cull::back;
     std::vector<Object> objects;
-    GlobalValues globals;            // values for user globals, for every object's program
-    std::vector<std::string> notes;  // things the user should know (skipped primitives, textures)
-    std::vector<FileId> inputs;      // every file read: no output may replace one of them
+    GlobalValues globals;                      // values for user globals, for every object's program
+    std::vector<std::string> notes;            // things the user should know (skipped primitives, textures)
+    std::vector<FileId> inputs;                // every file read: no output may replace one of them
+    std::vector<AnimationSummary> animations;  // a glTF model's (loaded without a scene file)
 };
 
 // Loads a scene file (.json) or a glTF model (.gltf, .glb) as a scene of its own; `gltf_scene`
 // picks the glTF scene of a bare model (-1: its default scene).
 // Throws SceneError (LimitError past `limits`).
-Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1, const Limits& limits = {});
+// A glTF model's animation and the time to pose it at (animation.hpp); no animation: as the file
+// places its nodes.
+struct ModelPose {
+    std::string animation;  // a name or an index
+    double time = 0;        // seconds
+};
+
+Scene load_scene(const std::filesystem::path& file, int gltf_scene = -1, const Limits& limits = {},
+                 const ModelPose& pose = {});
 // `base_dir` resolves relative paths (glTF files) in the scene.
 Scene parse_scene(const std::string& json_text, const std::string& source_name,
                   const std::filesystem::path& base_dir = ".", const Limits& limits = {});

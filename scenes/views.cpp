@@ -204,47 +204,64 @@ float3 value_color(const std::vector<double>& v) {
     return c;
 }
 
+// gwit-error's passes: each vertex coloured by its angle, on the scale of the largest one.
+std::vector<Pass> gwit_error_passes(const Scene& scene, const std::vector<SceneDraw>& draws,
+                                    ViewScale& scale) {
+    std::vector<std::vector<double>> angles(draws.size());
+    double high = 0;
+    for (std::size_t o = 0; o < draws.size(); ++o) {
+        if (draws[o].mesh->normals.empty())
+            throw SceneError(scene.source + ": the gwit-error view compares normals, and object \"" +
+                             scene.objects[o].name + "\" has none");
+        for (const float3& n : draws[o].mesh->normals) angles[o].push_back(gwit_angle(draws[o].state, n));
+        for (double a : angles[o]) high = std::max(high, a);
+    }
+    scale = ViewScale{"angle, n x World to n x g_WIT (degrees)", 0, high, heat};
+    std::vector<Pass> passes;
+    for (std::size_t o = 0; o < draws.size(); ++o) {
+        const TracedVertices v = trace_vertices(draws[o], scene.objects[o], nullptr);
+        passes.push_back({view_mesh(*draws[o].mesh, v.clip,
+                                    [&](std::size_t, const Corners& tri, std::size_t k) {
+                                        return opaque(heat(high > 0 ? angles[o][tri[k]] / high : 0));
+                                    }),
+                          pass_state(draws[o])});
+    }
+    return passes;
+}
+
+// The passes of a view of what the program observes as `name`: N as 0.5 + 0.5 N, anything else by
+// value_color.
+std::vector<Pass> observed_passes(const Scene& scene, const std::vector<SceneDraw>& draws,
+                                  const std::string& name, bool as_normal) {
+    std::vector<Pass> passes;
+    for (std::size_t o = 0; o < draws.size(); ++o) {
+        const TracedVertices v = trace_vertices(draws[o], scene.objects[o], name.c_str());
+        passes.push_back({view_mesh(*draws[o].mesh, v.clip,
+                                    [&](std::size_t, const Corners& tri, std::size_t k) {
+                                        const std::vector<double>& x = v.observed[tri[k]];
+                                        if (!as_normal) return opaque(value_color(x));
+                                        return opaque(float3(0.5) + 0.5f * float3(x.at(0), x.at(1), x.at(2)));
+                                    }),
+                          pass_state(draws[o])});
+    }
+    return passes;
+}
+
+// normals, ndotl, value:NAME and gwit-error: a colour per vertex, Gouraud-interpolated.
 ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, View view, Size size,
                             const std::string& value) {
     const std::vector<SceneDraw> draws = scene_draws(scene, options, size.width, size.height);
     std::vector<Pass> passes;
     std::optional<ViewScale> scale;
     if (view == View::gwit_error) {
-        std::vector<std::vector<double>> angles(draws.size());
-        double high = 0;
-        for (std::size_t o = 0; o < draws.size(); ++o) {
-            if (draws[o].mesh->normals.empty())
-                throw SceneError(scene.source + ": the gwit-error view compares normals, and object \"" +
-                                 scene.objects[o].name + "\" has none");
-            for (const float3& n : draws[o].mesh->normals) angles[o].push_back(gwit_angle(draws[o].state, n));
-            for (double a : angles[o]) high = std::max(high, a);
-        }
-        scale = ViewScale{"angle, n x World to n x g_WIT (degrees)", 0, high, heat};
-        for (std::size_t o = 0; o < draws.size(); ++o) {
-            const TracedVertices v = trace_vertices(draws[o], scene.objects[o], nullptr);
-            passes.push_back({view_mesh(*draws[o].mesh, v.clip,
-                                        [&](std::size_t, const Corners& tri, std::size_t k) {
-                                            const double a = angles[o][tri[k]];
-                                            return opaque(heat(high > 0 ? a / high : 0));
-                                        }),
-                              pass_state(draws[o])});
-        }
+        scale.emplace();
+        passes = gwit_error_passes(scene, draws, *scale);
     } else {
         const std::string name = view == View::normals ? "N" : view == View::ndotl ? "N.L" : value;
         if (view != View::normals)
             scale = ViewScale{name + ", as the program computes it", -1, 1,
                               [](double t) { return ndotl_color(2 * t - 1); }};
-        for (std::size_t o = 0; o < draws.size(); ++o) {
-            const TracedVertices v = trace_vertices(draws[o], scene.objects[o], name.c_str());
-            passes.push_back({view_mesh(*draws[o].mesh, v.clip,
-                                        [&](std::size_t, const Corners& tri, std::size_t k) {
-                                            const std::vector<double>& x = v.observed[tri[k]];
-                                            if (view != View::normals) return opaque(value_color(x));
-                                            return opaque(float3(0.5) +
-                                                          0.5f * float3(x.at(0), x.at(1), x.at(2)));
-                                        }),
-                              pass_state(draws[o])});
-        }
+        passes = observed_passes(scene, draws, name, view == View::normals);
     }
     const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
     const RenderTarget drawn =
@@ -274,63 +291,62 @@ ViewImage depth_view(const Scene& scene, const RenderOptions& options, Size size
             ViewScale{"depth z/w (clear depth: black)", reversed ? hi : lo, reversed ? lo : hi, depth_grey}};
 }
 
-ViewImage raster_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
+ViewImage id_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
     const std::vector<SceneDraw> draws = scene_draws(scene, options, size.width, size.height);
     const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
-    std::vector<Pass> passes;
-    if (view == View::triangles || view == View::wireframe) {
-        const RenderTarget ids =
-            draw_passes(id_passes(draws, scene), size.width, size.height, {0, 0, 0, 0}, clear_depth, options);
-        return {map_pixels(size.width, size.height, options.format,
-                           [&](int x, int y) {
-                               const std::uint64_t id = id_at(ids, x, y);
-                               if (view == View::triangles) return id ? triangle_color(id) : float3(0.0f);
-                               return on_edge(ids, x, y) ? kEdge : id ? kCovered : float3(0.0f);
-                           }),
-                {}};
+    const RenderTarget ids =
+        draw_passes(id_passes(draws, scene), size.width, size.height, {0, 0, 0, 0}, clear_depth, options);
+    return {map_pixels(size.width, size.height, options.format,
+                       [&](int x, int y) {
+                           const std::uint64_t id = id_at(ids, x, y);
+                           if (view == View::triangles) return id ? triangle_color(id) : float3(0.0f);
+                           return on_edge(ids, x, y) ? kEdge : id ? kCovered : float3(0.0f);
+                       }),
+            {}};
+}
+
+// Which triangles the clipper cuts, by the pipeline's own test (draw.hpp): some vertex outside a
+// plane of the clip volume or the guard band, and not all three outside one.
+Mesh clipped_mesh(const Mesh& mesh, const TracedVertices& v, const DrawState& state, Size size) {
+    const fixed::Grid grid = fixed::Grid::with_bits(state.raster.subpixel_bits);
+    const GuardBand guard = GuardBand::for_viewport(size.width, size.height, grid.guard_window);
+    std::vector<std::uint32_t> codes;
+    for (const float4& c : v.clip) {
+        const float p[4] = {c.x, c.y, c.z, c.w};
+        codes.push_back(outcode(p, guard));
     }
+    return view_mesh(mesh, v.clip, [&](std::size_t, const Corners& tri, std::size_t) {
+        const std::uint32_t a = codes[tri[0]], b = codes[tri[1]], c = codes[tri[2]];
+        return opaque((a | b | c) != 0 && (a & b & c) == 0 ? kClipped : kKept);
+    });
+}
+
+Mesh flat_mesh(const Mesh& mesh, const TracedVertices& v, float4 color) {
+    return view_mesh(mesh, v.clip, [&](std::size_t, const Corners&, std::size_t) { return color; });
+}
+
+// overdraw, clipped and culled: each object's triangles again, in colours of the view.
+ViewImage pass_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
+    const std::vector<SceneDraw> draws = scene_draws(scene, options, size.width, size.height);
+    std::vector<Pass> passes;
     for (std::size_t o = 0; o < draws.size(); ++o) {
         const TracedVertices v = trace_vertices(draws[o], scene.objects[o], nullptr);
         const Mesh& mesh = *draws[o].mesh;
         DrawState state = pass_state(draws[o]);
         if (view == View::overdraw) {
             state.depth_test = DepthTest::always, state.depth_write = false, state.blend = Blend::add;
-            passes.push_back(
-                {view_mesh(mesh, v.clip,
-                           [](std::size_t, const Corners&, std::size_t) { return float4(1.0f); }),
-                 state});
+            passes.push_back({flat_mesh(mesh, v, float4(1.0f)), state});
         } else if (view == View::clipped) {
-            // Which triangles the clipper cuts, by the pipeline's own test (draw.hpp): some vertex
-            // outside a plane of the clip volume or the guard band, and not all three outside one.
-            const fixed::Grid grid = fixed::Grid::with_bits(state.raster.subpixel_bits);
-            const GuardBand guard = GuardBand::for_viewport(size.width, size.height, grid.guard_window);
-            std::vector<std::uint32_t> codes;
-            for (const float4& c : v.clip) {
-                const float p[4] = {c.x, c.y, c.z, c.w};
-                codes.push_back(outcode(p, guard));
-            }
-            passes.push_back(
-                {view_mesh(mesh, v.clip,
-                           [&](std::size_t, const Corners& tri, std::size_t) {
-                               const std::uint32_t a = codes[tri[0]], b = codes[tri[1]], c = codes[tri[2]];
-                               return opaque((a | b | c) != 0 && (a & b & c) == 0 ? kClipped : kKept);
-                           }),
-                 state});
+            passes.push_back({clipped_mesh(mesh, v, state, size), state});
         } else {  // culled: what the cull mode keeps, then what it removes
-            passes.push_back(
-                {view_mesh(mesh, v.clip,
-                           [](std::size_t, const Corners&, std::size_t) { return opaque(kKept); }),
-                 state});
-            if (state.cull != CullMode::none) {
-                state.cull = mirrored(state.cull);
-                passes.push_back(
-                    {view_mesh(mesh, v.clip,
-                               [](std::size_t, const Corners&, std::size_t) { return opaque(kCulled); }),
-                     state});
-            }
+            passes.push_back({flat_mesh(mesh, v, opaque(kKept)), state});
+            if (state.cull == CullMode::none) continue;
+            state.cull = mirrored(state.cull);
+            passes.push_back({flat_mesh(mesh, v, opaque(kCulled)), state});
         }
     }
     const float4 clear = view == View::overdraw ? float4(0.0f) : float4(0, 0, 0, 1);
+    const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
     const RenderTarget drawn = draw_passes(passes, size.width, size.height, clear, clear_depth, options);
     if (view != View::overdraw)
         return {map_pixels(size.width, size.height, options.format,
@@ -390,8 +406,11 @@ ViewImage render_view(const Scene& scene, const RenderOptions& options, View vie
             return vertex_value_view(scene, options, view, size, value);
         case View::depth:
             return depth_view(scene, options, size);
+        case View::triangles:
+        case View::wireframe:
+            return id_view(scene, options, view, size);
         default:
-            return raster_view(scene, options, view, size);
+            return pass_view(scene, options, view, size);
     }
 }
 

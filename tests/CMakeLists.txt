@@ -29,6 +29,7 @@ softvs_test(knobs_test)
 softvs_test(reliability_test)
 softvs_test(library_test)
 target_link_libraries(library_test PRIVATE softvs_library softvs_oiio_api)  # image_buf: softvs/oiio.hpp
+softvs_test(animation_test)
 softvs_test(lesson_test)
 softvs_test(views_test)
 target_link_libraries(views_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>

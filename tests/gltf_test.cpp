@@ -1,6 +1,7 @@
-// gltf_test — glTF 2.0 models: all 13 shared models render, the spec's rules hold (flat normals,
-// mirrored nodes, hierarchies, interleaving, sparse accessors, vertex colours, cameras, lights), and
-// scene files place glTF content with paths relative to themselves.
+// gltf_test — glTF 2.0 models: the 38 shared models that need nothing softvs lacks render (the 39th
+// requires KHR_texture_transform and is refused), the spec's rules hold (flat normals, mirrored nodes,
+// hierarchies, interleaving, sparse accessors, vertex colours, strips and fans, unlit materials,
+// cameras, lights), and scene files place glTF content with paths relative to themselves.
 #include <cmath>
 
 #include "scenes/gltf.hpp"
@@ -59,19 +60,29 @@ TEST_P(SharedModel, RendersAndFillsTheFrame) {
     EXPECT_GT(r.stats.fragments_written, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, SharedModel,
-                         ::testing::Values("Avocado/Avocado.gltf", "Box/Box.gltf",
-                                           "BoxInterleaved/BoxInterleaved.gltf", "Cameras/Cameras.gltf",
-                                           "CesiumMilkTruck/CesiumMilkTruck.gltf", "Duck/Duck.gltf",
-                                           "NegativeScaleTest/NegativeScaleTest.gltf",
-                                           "NonUniformScalingTest/NonUniformScalingTest.glTF",
-                                           "OrientationTest/OrientationTest.gltf",
-                                           "SimpleMeshes/SimpleMeshes.gltf", "ToyCar/ToyCar.gltf",
-                                           "Triangle/Triangle.gltf",
-                                           "TriangleWithoutIndices/TriangleWithoutIndices.gltf"),
-                         [](const ::testing::TestParamInfo<const char*>& p) {
-                             return test_name(fs::path(p.param).stem().string());
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Models, SharedModel,
+    ::testing::Values(
+        "AlphaBlendModeTest/AlphaBlendModeTest.gltf", "AnimatedMorphCube/AnimatedMorphCube.gltf",
+        "Avocado/Avocado.gltf", "Box/Box.gltf", "BoxInterleaved/BoxInterleaved.gltf",
+        "BoxTextured/BoxTextured.gltf", "BoxVertexColors/BoxVertexColors.gltf", "Cameras/Cameras.gltf",
+        "CesiumMan/CesiumMan.gltf", "CesiumMilkTruck/CesiumMilkTruck.gltf", "Duck/Duck.gltf", "Fox/Fox.gltf",
+        "InterpolationTest/InterpolationTest.gltf", "MeshPrimitiveModes/MeshPrimitiveModes.gltf",
+        "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
+        "MorphPrimitivesTest/MorphPrimitivesTest.gltf", "MorphStressTest/MorphStressTest.glb",
+        "MultiUVTest/MultiUVTest.gltf", "MultipleScenes/MultipleScenes.gltf",
+        "NegativeScaleTest/NegativeScaleTest.gltf", "NonUniformScalingTest/NonUniformScalingTest.glTF",
+        "OrientationTest/OrientationTest.gltf", "RecursiveSkeletons/RecursiveSkeletons.gltf",
+        "RiggedFigure/RiggedFigure.glb", "RiggedSimple/RiggedSimple.gltf", "SimpleMeshes/SimpleMeshes.gltf",
+        "SimpleSkin/SimpleSkin.gltf", "SimpleSparseAccessor/SimpleSparseAccessor.gltf",
+        "Suzanne/Suzanne.gltf", "TextureCoordinateTest/TextureCoordinateTest.gltf",
+        "TextureSettingsTest/TextureSettingsTest.gltf", "TextureTransformTest/TextureTransformTest.gltf",
+        "ToyCar/ToyCar.gltf", "Triangle/Triangle.gltf", "TriangleWithoutIndices/TriangleWithoutIndices.gltf",
+        "TwoSidedPlane/TwoSidedPlane.gltf", "UnlitTest/UnlitTest.gltf",
+        "VertexColorTest/VertexColorTest.gltf"),
+    [](const ::testing::TestParamInfo<const char*>& p) {
+        return test_name(fs::path(p.param).stem().string());
+    });
 
 // No NORMAL: the spec requires flat normals; the triangle lies in z = 0 and faces +Z.
 TEST(GltfSpec, TriangleWithoutNormalsGetsFlatNormals) {
@@ -239,6 +250,79 @@ TEST(GltfFeatures, LightsCamerasAndSkippedModes) {
     EXPECT_GT(persp.stats.fragments_written, 1000u);
     EXPECT_NE(ortho.stats.fragments_written, persp.stats.fragments_written);
     EXPECT_THROW(render_float(s, "", "nope"), scenes::SceneError);
+}
+
+// MeshPrimitiveModes: the strip and the fan become triangle lists in the spec's order, wound as the
+// TRIANGLES mesh is, and are drawn. The file's shared positions and the two meshes' indices, as
+// stored in its buffer (accessors 7, 5 and 6):
+TEST(GltfFeatures, StripsAndFansAreTheSpecsTriangles) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("MeshPrimitiveModes/MeshPrimitiveModes.gltf"));
+    ASSERT_EQ(s.objects.size(), 3u);  // TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN; points and lines noted
+    int noted = 0;
+    for (const std::string& n : s.notes) noted += n.find("skipped") != std::string::npos;
+    EXPECT_EQ(noted, 4);
+    const float k = 0.8659999966621399f;
+    const float3 position[7] = {{0, 0, 0},     {k, -0.5f, 0},  {k, 0.5f, 0}, {0, 1, 0},
+                                {-k, 0.5f, 0}, {-k, -0.5f, 0}, {0, -1, 0}};
+    const std::vector<std::uint32_t> strip = {2, 3, 1, 4, 6, 5}, fan = {0, 1, 2, 3, 4, 5, 6, 1};
+    // Strip triangle i: (v_i, v_i+1, v_i+2) for even i, (v_i, v_i+2, v_i+1) for odd; fan: (v_i+1, v_i+2,
+    // v_0).
+    std::vector<std::array<std::uint32_t, 3>> expected[2];
+    for (std::size_t i = 0; i + 2 < strip.size(); ++i)
+        expected[0].push_back(i % 2 ? std::array{strip[i], strip[i + 2], strip[i + 1]}
+                                    : std::array{strip[i], strip[i + 1], strip[i + 2]});
+    for (std::size_t i = 0; i + 2 < fan.size(); ++i) expected[1].push_back({fan[i + 1], fan[i + 2], fan[0]});
+    for (int mode = 0; mode < 2; ++mode) {
+        const Mesh& m = *s.objects[std::size_t(mode) + 1].mesh;  // no NORMAL: three vertices per triangle
+        ASSERT_EQ(m.triangle_count(), expected[mode].size());
+        for (std::size_t t = 0; t < m.triangle_count(); ++t)
+            for (std::size_t c = 0; c < 3; ++c)
+                EXPECT_EQ(m.positions[3 * t + c], position[expected[mode][t][c]])
+                    << mode << " " << t << " " << c;
+    }
+    // Every triangle of the three meshes faces the same way (+Z, as the file's TRIANGLES do).
+    for (const scenes::Object& o : s.objects)
+        for (std::size_t t = 0; t < o.mesh->triangle_count(); ++t) {
+            const double3 a(o.mesh->positions[3 * t]), b(o.mesh->positions[3 * t + 1]),
+                c(o.mesh->positions[3 * t + 2]);
+            EXPECT_GT(glm::cross(b - a, c - a).z, 0) << o.name << " triangle " << t;
+        }
+    const scenes::RenderResult r = render_float(s);
+    EXPECT_EQ(r.stats.triangles_drawn, 16u);  // 6 + 4 + 6: none culled, none lost
+}
+
+TEST(GltfFeatures, ARequiredExtensionSoftvsLacksIsRefusedByName) {
+    REQUIRE_SHARED_MODELS();
+    try {
+        scenes::load_scene(model("GlamVelvetSofa/GlamVelvetSofa.glb"));
+        ADD_FAILURE() << "GlamVelvetSofa requires KHR_texture_transform";
+    } catch (const scenes::SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("extensionsRequired"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("KHR_texture_transform"), std::string::npos) << e.what();
+    }
+}
+
+// UnlitTest requires KHR_materials_unlit: it loads, its primitives are drawn by `unlit`, and each
+// pixel is the material's base colour, as no light changes it.
+TEST(GltfFeatures, UnlitMaterialsShowTheirBaseColour) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("UnlitTest/UnlitTest.gltf"));
+    ASSERT_EQ(s.objects.size(), 2u);
+    for (const scenes::Object& o : s.objects) EXPECT_EQ(o.program, "unlit") << o.name;
+    const RenderTarget image = render_float(s).target;
+    const float3 orange(1, 0.217637640824031f, 0), blue(0, 0.217637640824031f, 1);
+    long seen[2] = {0, 0}, other = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const float4 p = image.pixel(x, y);
+            if (p == float4(s.background)) continue;
+            seen[0] += float3(p) == orange, seen[1] += float3(p) == blue;
+            other += float3(p) != orange && float3(p) != blue;
+        }
+    EXPECT_GT(seen[0], 5000);
+    EXPECT_GT(seen[1], 5000);
+    EXPECT_EQ(other, 0);  // lit, the spheres would shade
 }
 
 // Duck's camera sits under a node scaled by 0.01: the scale is removed from the view, and the duck is

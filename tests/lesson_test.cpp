@@ -111,8 +111,9 @@ TEST(LessonGallery, PageLoadsInHeadlessChromiumWithEveryImage) {
         "--user-data-dir=" +
         profile.string() + " --virtual-time-budget=10000 ";
     const std::string page = "file://" + fs::absolute(dir / "index.html").string();
+    const std::string tag = std::to_string(::getpid());
     const CliRun dom = run_captured(chromium + "--enable-logging=stderr --v=0 --dump-dom " + page,
-                                    (output_dir() / "chromium_dom").string());
+                                    (output_dir() / ("chromium_dom_" + tag)).string());
     ASSERT_EQ(dom.exit_code, 0) << dom.err;
     EXPECT_NE(dom.out.find("data-images-loaded=\"16\""), std::string::npos) << "not every image loaded";
     std::istringstream err(dom.err);
@@ -174,7 +175,7 @@ TEST_P(Walkthrough, EveryCommandRunsAndPrintsWhatIsQuoted) {
     fs::create_directories(work / "docs");
     for (const Step& step : steps) {
         const CliRun r = run_captured("cd '" + work.string() + "' && " + step.command,
-                                      (output_dir() / "walkthrough_step").string());
+                                      (work.string() + "_step"));  // one per process and file
         EXPECT_EQ(r.exit_code, 0) << step.command << "\n" << r.err;
         for (const std::string& line : step.expected)
             EXPECT_NE(r.out.find(line), std::string::npos) << step.command << "\ndoes not print: " << line;

@@ -44,7 +44,8 @@ constexpr int kExitBadInput = 2;
 
 // Loads the scene; prints the notes unless quiet.
 scenes::Scene load(const cli::Command& c) {
-    scenes::Scene scene = scenes::load_scene(c.scene.scene, c.scene.gltf_scene, c.limits);
+    scenes::Scene scene = scenes::load_scene(c.scene.scene, c.scene.gltf_scene, c.limits,
+                                             {c.scene.animation, c.scene.time.value_or(0.0)});
     if (!c.scene.quiet)
         for (const std::string& note : scene.notes) std::cerr << "softvs: note: " << note << "\n";
     return scene;
@@ -196,6 +197,15 @@ int run_info(const cli::Command& c) {
         }
     }
     o << "triangles  " << triangles << "\n";
+    if (!scene.animations.empty()) {
+        o << "animations " << scene.animations.size()
+          << " (pose with --animation NAME|INDEX --time SECONDS)\n";
+        for (std::size_t i = 0; i < scene.animations.size(); ++i) {
+            const scenes::AnimationSummary& a = scene.animations[i];
+            o << "  [" << i << "] \"" << a.name << "\" " << a.duration << " s, " << a.channels << " channel"
+              << (a.channels == 1 ? "" : "s") << "\n";
+        }
+    }
     return 0;
 }
 

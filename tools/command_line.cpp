@@ -51,6 +51,11 @@ void add_scene_options(CLI::App* cmd, SceneArgs& a) {
     cmd->add_option("--gltf-scene", a.gltf_scene,
                     "for a .gltf/.glb: which of its scenes (default: its default)")
         ->check(CLI::Range(0, 1 << 20));
+    cmd->add_option(
+        "--animation", a.animation,
+        "for a .gltf/.glb: pose the model by this animation, its name or index (see `softvs info`)");
+    cmd->add_option("--time", a.time, "with --animation: the time in seconds (default 0)")
+        ->check(CLI::Range(-1e9, 1e9));
     cmd->add_flag("-q,--quiet", a.quiet, "print no notes, only errors");
     cmd->add_flag("-v,--verbose", a.verbose, "say what is loaded and which camera is used");
 }
@@ -117,6 +122,8 @@ void check_size(const std::string& size, int& width, int& height) {
 
 // The options shared by render, info and tradeoff, converted and checked.
 void check_scene_args(const SceneArgs& a, scenes::RenderOptions& opt) {
+    if (a.time && a.animation.empty())
+        throw CLI::ValidationError("--time", "poses the model by an animation: give --animation too");
     check_size(a.size, opt.width, opt.height);
     if (!a.program.empty() && !programs::find(a.program))
         throw CLI::ValidationError("--program", "unknown program \"" + scenes::excerpt(a.program) +

@@ -25,6 +25,8 @@ namespace softvs::cli {
 struct SceneArgs {
     std::string scene, size, program, camera;
     int gltf_scene = -1;
+    std::string animation;  // a glTF model's animation, by name or index
+    std::optional<double> time;
     bool quiet = false, verbose = false;
 };
 
