@@ -199,19 +199,21 @@ class Frame {
             static_cast<AnyPixels&>(observed) = AnyPixels{state.depth_test, state.depth_write, state.blend,
                                                           state.raster.affine, target_.format()};
             observed.trace = state.trace, observed.draw = used_;
-            add<P>(program, globals, observed, mesh, state.cull, vp);
+            add<P>(program, globals, observed, mesh, state.cull, vp, state.morph_weights);
             return;
         }
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp);
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp,
+                       state.morph_weights);
             else
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp);
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp,
+                       state.morph_weights);
             return;
         }
         const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine,
                             target_.format()};
-        add<P>(program, globals, any, mesh, state.cull, vp);
+        add<P>(program, globals, any, mesh, state.cull, vp, state.morph_weights);
     }
 
     // The clear, if one was asked for, and stage 5 for every draw so far, in parallel over bands;
@@ -238,7 +240,7 @@ class Frame {
   private:
     template <VertexProgram P, typename S>
     void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
-             CullMode cull, const Viewport& vp) {
+             CullMode cull, const Viewport& vp, const std::vector<float>* morph_weights) {
         auto& d = next_draw<detail::BinnedDrawOf<P, S>>();
         d.program = program;
         d.globals = globals;
@@ -248,10 +250,13 @@ class Frame {
         auto& v = scratch<OutputLayout<typename P::Out>::floats>();
         v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
-        run_vertex_stage(program, globals, mesh, v.shaded, pool_, [&](std::size_t i, const auto& out) {
-            v.codes[i] = std::uint8_t(outcode(out.data(), guard));
-            v.windows[i] = to_window(out.data(), vp);
-        });
+        run_vertex_stage(
+            program, globals, mesh, v.shaded, pool_,
+            [&](std::size_t i, const auto& out) {
+                v.codes[i] = std::uint8_t(outcode(out.data(), guard));
+                v.windows[i] = to_window(out.data(), vp);
+            },
+            morph_weights);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::setup_and_bin<OutputLayout<typename P::Out>, observes_pixels<S>()>(

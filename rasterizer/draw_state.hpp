@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fixed_point.hpp"
 
@@ -64,6 +65,7 @@ struct DrawState {
     Arithmetic arithmetic = Arithmetic::float32;
     double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
     PixelTrace* trace = nullptr;          // set: `softvs explain --pixel` records one pixel (pixel_trace.hpp)
+    const std::vector<float>* morph_weights = nullptr;  // the mesh's morph target weights (program.hpp)
     constexpr bool operator==(const DrawState&) const = default;
 };
 

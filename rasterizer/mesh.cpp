@@ -13,6 +13,12 @@ std::string validate_streams(const Mesh& mesh) {
     for (std::string e : {stream(mesh.normals.size(), "NORMAL"), stream(mesh.colors.size(), "COLOR0"),
                           stream(mesh.texcoords.size(), "TEXCOORD0")})
         if (!e.empty()) return e;
+    for (std::size_t t = 0; t < mesh.targets.size(); ++t) {
+        const std::string target = "morph target " + std::to_string(t) + " ";
+        if (std::string e = stream(mesh.targets[t].positions.size(), "POSITION"); !e.empty())
+            return target + e;
+        if (std::string e = stream(mesh.targets[t].normals.size(), "NORMAL"); !e.empty()) return target + e;
+    }
     if (mesh.index_count() % 3 != 0)
         return "index count " + std::to_string(mesh.index_count()) + " is not a multiple of 3";
     return {};

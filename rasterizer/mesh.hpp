@@ -17,11 +17,18 @@ namespace softvs {
 // Triangle list indices: none (vertices 0,1,2 form triangle 0, and so on), 16-bit or 32-bit.
 using IndexBuffer = std::variant<std::monostate, std::vector<std::uint16_t>, std::vector<std::uint32_t>>;
 
+// A morph target (glTF): per-vertex displacements of POSITION and NORMAL, each stream empty or one
+// element per vertex. The input assembler adds them, weighted, to the base streams (program.hpp).
+struct MorphTarget {
+    std::vector<hlsl::float3> positions, normals;
+};
+
 struct Mesh {
     std::vector<hlsl::float3> positions;  // POSITION
     std::vector<hlsl::float3> normals;    // NORMAL
     std::vector<hlsl::float4> colors;     // COLOR0
     std::vector<hlsl::float2> texcoords;  // TEXCOORD0
+    std::vector<MorphTarget> targets;
     IndexBuffer indices;
 
     std::size_t vertex_count() const { return positions.size(); }

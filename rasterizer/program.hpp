@@ -113,17 +113,34 @@ void check_inputs(const Mesh& m) {
     if constexpr (requires(In in) { in.TEXCOORD0; }) need(!m.texcoords.empty(), "TEXCOORD0");
 }
 
+// Element i of a base stream with the mesh's morph targets added: base + sum of weight_t * delta_t,
+// in double in target order, rounded to float once (D3D9's vertex tweening, for any number of
+// targets). No weights, or no targets: the base element itself.
+inline hlsl::float3 morphed(const Mesh& m, const std::vector<hlsl::float3>& base, std::size_t i,
+                            const std::vector<float>* weights, bool normal) {
+    if (!weights || m.targets.empty()) return base[i];
+    hlsl::double3 sum(base[i]);
+    for (std::size_t t = 0; t < std::min(weights->size(), m.targets.size()); ++t) {
+        const std::vector<hlsl::float3>& delta = normal ? m.targets[t].normals : m.targets[t].positions;
+        if (!delta.empty()) sum += double((*weights)[t]) * hlsl::double3(delta[i]);
+    }
+    return hlsl::float3(sum);
+}
+
 // Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it). The
-// streams are float; a program in double arithmetic gets them widened (exactly).
+// streams are float; a program in double arithmetic gets them widened (exactly). Morph targets are
+// added here, with the draw's weights (DrawState::morph_weights), before the program runs.
 template <typename In>
-In fetch_vertex(const Mesh& m, std::size_t i) {
+In fetch_vertex(const Mesh& m, std::size_t i, const std::vector<float>* morph_weights = nullptr) {
     In in{};
     using Position = decltype(in.POSITION);
+    const hlsl::float3 position = morphed(m, m.positions, i, morph_weights, false);
     if constexpr (Position::length() == 4)
-        in.POSITION = Position(m.positions[i], 1.0f);
+        in.POSITION = Position(position, 1.0f);
     else
-        in.POSITION = Position(m.positions[i]);
-    if constexpr (requires { in.NORMAL; }) in.NORMAL = decltype(in.NORMAL)(m.normals[i]);
+        in.POSITION = Position(position);
+    if constexpr (requires { in.NORMAL; })
+        in.NORMAL = decltype(in.NORMAL)(morphed(m, m.normals, i, morph_weights, true));
     if constexpr (requires { in.COLOR0; }) in.COLOR0 = decltype(in.COLOR0)(m.colors[i]);
     if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = decltype(in.TEXCOORD0)(m.texcoords[i]);
     return in;

@@ -27,15 +27,16 @@ std::size_t find_object(const Scene& scene, const std::string& object) {
     return index;
 }
 
-// An edge from vertex v of the first triangle that uses it, or nothing.
-std::optional<hlsl::double3> edge_from(const Mesh& mesh, std::size_t v) {
+// An edge from vertex v of the first triangle that uses it (the morphed positions), or nothing.
+std::optional<hlsl::double3> edge_from(const Mesh& mesh, std::size_t v, const std::vector<float>* weights) {
     return std::visit(
         [&](const auto& ib) -> std::optional<hlsl::double3> {
             for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
                 for (std::size_t k = 0; k < 3; ++k) {
                     if (softvs::detail::index_at(ib, 3 * t + k) != v) continue;
                     const std::size_t other = softvs::detail::index_at(ib, 3 * t + (k + 1) % 3);
-                    return hlsl::double3(mesh.positions[other]) - hlsl::double3(mesh.positions[v]);
+                    return hlsl::double3(morphed(mesh, mesh.positions, other, weights, false)) -
+                           hlsl::double3(morphed(mesh, mesh.positions, v, weights, false));
                 }
             return std::nullopt;
         },
@@ -46,15 +47,16 @@ hlsl::double3 mul3(const hlsl::double3& v, const hlsl::double4x4& m) {
     return hlsl::mul(v, hlsl::double3x3(m));  // a row vector by the upper 3x3: no translation
 }
 
-// The lesson's comparison (see explain.hpp), in double.
-void compare_normals(const Mesh& mesh, std::size_t vertex, VertexExplanation& e) {
+// The lesson's comparison (see explain.hpp), in double, of the normal as the program gets it.
+void compare_normals(const Mesh& mesh, std::size_t vertex, const std::vector<float>* weights,
+                     VertexExplanation& e) {
     e.has_normal = true;
-    e.normal = hlsl::double3(mesh.normals[vertex]);
+    e.normal = hlsl::double3(morphed(mesh, mesh.normals, vertex, weights, true));
     e.normal_by_world = glm::normalize(mul3(e.normal, e.world));
     e.normal_by_wit = glm::normalize(mul3(e.normal, e.wit));
     const double c = std::clamp(glm::dot(e.normal_by_world, e.normal_by_wit), -1.0, 1.0);
     e.angle_degrees = std::acos(c) * 180 / std::numbers::pi;
-    if (const auto edge = edge_from(mesh, vertex)) {
+    if (const auto edge = edge_from(mesh, vertex, weights)) {
         const double nn = glm::dot(e.normal, e.normal);
         e.tangent = *edge - e.normal * (glm::dot(*edge, e.normal) / nn);  // in the tangent plane
         if (glm::dot(e.tangent, e.tangent) > 0) {
@@ -91,7 +93,7 @@ VertexExplanation explain_vertex(const Scene& scene, const RenderOptions& option
     e.wit = normal_matrix(d.state.world, d.state.normal_method);
     e.wvp = hlsl::mul(hlsl::mul(d.state.world, d.state.view), d.state.proj);
     e.trace = d.program->trace_vertex({d.state, d.globals, *d.mesh, d.raster}, vertex);
-    if (!d.mesh->normals.empty()) compare_normals(*d.mesh, vertex, e);
+    if (!d.mesh->normals.empty()) compare_normals(*d.mesh, vertex, d.raster.morph_weights, e);
 
     // What the vertex stage computes of its output for setup (draw.hpp), with the same functions.
     const Viewport vp{width,

@@ -363,6 +363,33 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
             for (int c = 0; c < 2; ++c) mesh.texcoords[e][c] = float(d->at(e, c));
     }
 
+    // Morph targets: POSITION and NORMAL displacements (TANGENT is not used).
+    const Allowed delta_like{
+        {TINYGLTF_TYPE_VEC3},
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT}};
+    for (std::size_t t = 0; t < prim.targets.size(); ++t) {
+        MorphTarget target;
+        for (const auto& entry : prim.targets[t]) {
+            const bool is_position = entry.first == "POSITION";
+            if (!is_position && (entry.first != "NORMAL" || mesh.normals.empty())) continue;
+            const std::string tpath = path + "." + at("targets", t) + "." + entry.first;
+            const AccessorData d = read_accessor(m, entry.second, tpath, delta_like, check);
+            if (d.count != n)
+                check.fail(tpath, "has " + std::to_string(d.count) + " elements but POSITION has " +
+                                      std::to_string(n));
+            check.charge(std::uint64_t(n) * sizeof(hlsl::float3), tpath);
+            std::vector<hlsl::float3>& out = is_position ? target.positions : target.normals;
+            out.resize(n);
+            for (std::size_t e = 0; e < n; ++e)
+                for (int c = 0; c < 3; ++c) {
+                    out[e][c] = float(d.at(e, c));
+                    if (!std::isfinite(out[e][c]))
+                        check.fail(tpath, "element " + std::to_string(e) + " is not finite");
+                }
+        }
+        mesh.targets.push_back(std::move(target));
+    }
+
     std::vector<std::uint32_t> indices;
     if (prim.indices >= 0) {
         const AccessorData d =
@@ -399,6 +426,7 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
 
     if (mesh.normals.empty()) {  // flat normals: every triangle gets its own three vertices
         Mesh flat;
+        flat.targets.resize(mesh.targets.size());  // their positions split with the vertices'
         const std::size_t corners = indices.empty() ? n : indices.size();
         check.charge(
             std::uint64_t(corners) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
@@ -415,6 +443,9 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                 flat.normals.push_back(normal);
                 if (!mesh.colors.empty()) flat.colors.push_back(mesh.colors[i]);
                 if (!mesh.texcoords.empty()) flat.texcoords.push_back(mesh.texcoords[i]);
+                for (std::size_t t = 0; t < mesh.targets.size(); ++t)
+                    if (!mesh.targets[t].positions.empty())
+                        flat.targets[t].positions.push_back(mesh.targets[t].positions[i]);
             }
         }
         return flat;  // non-indexed
@@ -714,6 +745,21 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         options.animation.empty()
             ? std::map<int, NodePose>{}
             : pose_at(chosen_animation(animations, options.animation, source), options.time);
+    // A node's morph weights: the animation's, else the node's, else the mesh's, else 0 (glTF 2.0
+    // §3.7.2.2), one per target.
+    auto morph_weights = [&](const tinygltf::Node& node, const tinygltf::Mesh& mesh, int index,
+                             std::size_t targets, const std::string& path, const std::string& ppath) {
+        const auto posed = poses.find(index);
+        std::vector<double> w = posed != poses.end() && posed->second.weights ? *posed->second.weights
+                                : !node.weights.empty()                       ? node.weights
+                                                                              : mesh.weights;
+        if (w.empty()) w.assign(targets, 0.0);
+        if (w.size() != targets)
+            check.fail(node.weights.empty() ? path + ".mesh" : path + ".weights",
+                       std::to_string(w.size()) + " morph weights for the " + std::to_string(targets) +
+                           " targets of " + ppath);
+        return std::vector<float>(w.begin(), w.end());
+    };
     auto local = [&](int index, const std::string& path) {
         const auto it = poses.find(index);
         return local_matrix(m.nodes[std::size_t(index)], path, check,
@@ -779,6 +825,13 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                 Object o;
                 o.name = file_name + " " + node_name + " " + ppath;
                 o.mesh = cached;
+                if (!prim.targets.empty()) {
+                    o.morph_weights = morph_weights(node, mesh, index, prim.targets.size(), path, ppath);
+                    if (prim.attributes.count("NORMAL") == 0 && noted_modes.insert(ppath + " flat").second)
+                        out.notes.push_back(source + ": " + ppath +
+                                            ": no NORMAL: its flat normals are the "
+                                            "unmorphed triangles'");
+                }
                 o.world = world;
                 o.program = options.program;
                 Material mat;

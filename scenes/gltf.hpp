@@ -16,7 +16,9 @@
 //   - cameras: perspective (infinite when zfar is absent) and orthographic, from camera nodes;
 //   - KHR_lights_punctual directional lights: the first becomes the scene's light;
 //   - animations: every one read and checked (animation.hpp); with GltfOptions::animation, the nodes
-//     are posed by it at GltfOptions::time.
+//     are posed by it at GltfOptions::time;
+//   - morph targets: POSITION and NORMAL deltas on the mesh, the weights (animation, node, mesh) on
+//     each object; the input assembler blends them (program.hpp).
 // Everything is validated before use: the raw JSON first (nesting depth, every index, offset, length
 // and count an integer in range before tinygltf narrows it to int; the .glb container's chunks
 // inside the file), then accessor, buffer view and buffer bounds in 64-bit arithmetic, component
@@ -41,7 +43,7 @@ struct GltfOptions {
     int scene = -1;    // -1: the file's default scene (or scene 0)
     std::string node;  // non-empty: only this node (by name) and its children
     // Non-empty: the nodes posed by this animation (a name, or an index) at `time` seconds
-    // (animation.hpp); its weights are read but not applied (morph targets are not drawn yet).
+    // (animation.hpp), their morph weights too.
     std::string animation;
     double time = 0;
     std::string program = "lambert_wit";

@@ -60,9 +60,11 @@ std::uint64_t binned_bytes_per_triangle(const Program::DrawBytes& b) {
 }
 
 std::uint64_t mesh_bytes(const Mesh& m) {
-    const std::uint64_t streams =
+    std::uint64_t streams =
         m.positions.size() * sizeof(hlsl::float3) + m.normals.size() * sizeof(hlsl::float3) +
         m.colors.size() * sizeof(hlsl::float4) + m.texcoords.size() * sizeof(hlsl::float2);
+    for (const MorphTarget& t : m.targets)
+        streams += (t.positions.size() + t.normals.size()) * sizeof(hlsl::float3);
     const std::uint64_t index_bytes = std::holds_alternative<std::vector<std::uint16_t>>(m.indices)   ? 2
                                       : std::holds_alternative<std::vector<std::uint32_t>>(m.indices) ? 4
                                                                                                       : 0;
@@ -169,6 +171,7 @@ std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& opti
         raster.shading = q.shading;
         raster.arithmetic = q.arithmetic;
         if (q.reversed_z) raster.depth_test = DepthTest::greater;
+        if (!object.morph_weights.empty()) raster.morph_weights = &object.morph_weights;
         ObjectState state = object_state(scene, camera, object, width, height);
         state.normal_method = q.normal_matrix;
         if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);

@@ -46,8 +46,9 @@ struct Object {
     std::vector<std::pair<std::string, hlsl::double4x4>> world_from;
     Material material;
     std::string program;
-    bool double_sided = false;  // glTF doubleSided: never culled
-    GlobalValues globals;       // values for its program's user globals (searched before the scene's)
+    bool double_sided = false;         // glTF doubleSided: never culled
+    std::vector<float> morph_weights;  // one per morph target of the mesh (glTF weights), or none
+    GlobalValues globals;              // values for its program's user globals (searched before the scene's)
     std::optional<AspectMesh> for_aspect;  // set when the mesh depends on the image's aspect
 };
 

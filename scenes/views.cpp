@@ -213,7 +213,10 @@ std::vector<Pass> gwit_error_passes(const Scene& scene, const std::vector<SceneD
         if (draws[o].mesh->normals.empty())
             throw SceneError(scene.source + ": the gwit-error view compares normals, and object \"" +
                              scene.objects[o].name + "\" has none");
-        for (const float3& n : draws[o].mesh->normals) angles[o].push_back(gwit_angle(draws[o].state, n));
+        const Mesh& mesh = *draws[o].mesh;
+        for (std::size_t i = 0; i < mesh.normals.size(); ++i)  // the normals as the program gets them
+            angles[o].push_back(gwit_angle(
+                draws[o].state, morphed(mesh, mesh.normals, i, draws[o].raster.morph_weights, true)));
         for (double a : angles[o]) high = std::max(high, a);
     }
     scale = ViewScale{"angle, n x World to n x g_WIT (degrees)", 0, high, heat};

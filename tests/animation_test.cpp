@@ -1,7 +1,8 @@
 // glTF animations (scenes/animation.hpp): the samplers against the specification's formulas, at and
-// between keyframes and outside them; slerp against a rotation by the interpolated angle; and the
-// nine animations of InterpolationTest (STEP, LINEAR, CUBICSPLINE on translation, rotation, scale)
-// posing their nodes as the formulas say, computed here from the file's own accessors.
+// between keyframes and outside them; slerp against a rotation by the interpolated angle; the nine
+// animations of InterpolationTest (STEP, LINEAR, CUBICSPLINE on translation, rotation, scale) posing
+// their nodes as the formulas say, computed here from the file's own accessors; and morph targets,
+// blended by the input assembler with the mesh's or the animation's weights.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "scenes/animation.hpp"
+#include "scenes/explain.hpp"
 #include "scenes/scene.hpp"
 #include "test_util.hpp"
 
@@ -221,6 +223,77 @@ TEST(InterpolationTest, AnimationsAreListedAndRefusedByName) {
     } catch (const scenes::SceneError& e) {
         EXPECT_NE(std::string(e.what()).find("Linear Translation"), std::string::npos) << e.what();
     }
+}
+
+// The accessor's VEC3 floats as float3s.
+std::vector<float3> vec3s_of(const tinygltf::Model& m, int accessor) {
+    const std::vector<double> f = floats_of(m, accessor);
+    std::vector<float3> out;
+    for (std::size_t i = 0; i + 2 < f.size(); i += 3)
+        out.emplace_back(float(f[i]), float(f[i + 1]), float(f[i + 2]));
+    return out;
+}
+
+// MorphPrimitivesTest: mesh.weights [0.5] and no animation. Each vertex reaches the program as
+// base + 0.5 * delta (in double, rounded once), so the vertex stage's clip position is
+// mul(that, g_WVP) in float, for both primitives.
+TEST(MorphTargets, StaticWeightsDisplaceEveryVertex) {
+    const std::filesystem::path file = shared_dir() / "models/MorphPrimitivesTest/MorphPrimitivesTest.gltf";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "SKIPPED: " << file << " is missing";
+    tinygltf::Model m;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadASCIIFromFile(&m, &err, &warn, file.string())) << err;
+    const scenes::Scene s = scenes::load_scene(file);
+    ASSERT_EQ(s.objects.size(), 2u);
+    int moved = 0;
+    for (std::size_t p = 0; p < 2; ++p) {
+        const tinygltf::Primitive& prim = m.meshes[0].primitives[p];
+        const std::vector<float3> base = vec3s_of(m, prim.attributes.at("POSITION")),
+                                  delta = vec3s_of(m, prim.targets[0].at("POSITION"));
+        EXPECT_EQ(s.objects[p].morph_weights, std::vector<float>{0.5f});
+        for (std::size_t v = 0; v < base.size(); ++v) {
+            const scenes::VertexExplanation e = scenes::explain_vertex(s, {}, std::to_string(p), v);
+            const float3 position(hlsl::double3(base[v]) + 0.5 * hlsl::double3(delta[v]));
+            const float4 clip = hlsl::mul(float4(position, 1.0f), hlsl::float4x4(e.wvp));
+            for (int c = 0; c < 4; ++c) EXPECT_EQ(e.clip[c], clip[c]) << "primitive " << p << " vertex " << v;
+            moved += delta[v] != float3(0.0f);
+        }
+    }
+    EXPECT_GT(moved, 3);
+}
+
+// AnimatedMorphCube: its two weights follow the animation (LINEAR), and the vertices with them.
+TEST(MorphTargets, AnimatedWeightsFollowTheSampler) {
+    const std::filesystem::path file = shared_dir() / "models/AnimatedMorphCube/AnimatedMorphCube.gltf";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "SKIPPED: " << file << " is missing";
+    tinygltf::Model m;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadASCIIFromFile(&m, &err, &warn, file.string())) << err;
+    const tinygltf::AnimationSampler& sampler = m.animations[0].samplers[0];
+    EXPECT_EQ(scenes::load_scene(file).objects[0].morph_weights, (std::vector<float>{0, 0}));  // mesh.weights
+    std::vector<std::vector<float>> seen;
+    for (double t : {0.0, 0.7, 1.3, 2.05, 3.9}) {
+        const scenes::Scene s = scenes::load_scene(file, -1, {}, {"0", t});
+        const std::vector<double> w = expected_value(m, sampler, 2, t, false);
+        ASSERT_EQ(s.objects[0].morph_weights.size(), 2u);
+        for (int k = 0; k < 2; ++k) EXPECT_EQ(s.objects[0].morph_weights[k], float(w[k])) << "t = " << t;
+        seen.push_back(s.objects[0].morph_weights);
+        // The vertex the program gets: base + w0 * d0 + w1 * d1.
+        const tinygltf::Primitive& prim = m.meshes[0].primitives[0];
+        const std::vector<float3> base = vec3s_of(m, prim.attributes.at("POSITION")),
+                                  d0 = vec3s_of(m, prim.targets[0].at("POSITION")),
+                                  d1 = vec3s_of(m, prim.targets[1].at("POSITION"));
+        for (std::size_t v = 0; v < base.size(); v += 5) {
+            const scenes::VertexExplanation e = scenes::explain_vertex(s, {}, "0", v);
+            const float3 position(hlsl::double3(base[v]) + double(float(w[0])) * hlsl::double3(d0[v]) +
+                                  double(float(w[1])) * hlsl::double3(d1[v]));
+            const float4 clip = hlsl::mul(float4(position, 1.0f), hlsl::float4x4(e.wvp));
+            for (int c = 0; c < 4; ++c) EXPECT_EQ(e.clip[c], clip[c]) << "t = " << t << " vertex " << v;
+        }
+    }
+    EXPECT_NE(seen[1], seen[3]);
 }
 
 TEST(AnimationCommand, PosesRendersListsAndRefuses) {

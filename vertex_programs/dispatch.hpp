@@ -145,7 +145,7 @@ VertexTrace trace_with(const V& program, const DrawInput& in, std::size_t index,
                                     std::to_string(in.mesh.vertex_count()) + " vertices)");
     check_inputs<typename V::In>(in.mesh);
     const auto globals = make_globals<typename V::Globals>(in.object, in.globals);
-    const auto input = fetch_vertex<typename V::In>(in.mesh, index);
+    const auto input = fetch_vertex<typename V::In>(in.mesh, index, in.state.morph_weights);
     const auto floats = OutputLayout<typename V::Out>::to_floats(program(input, globals));
     VertexTrace t{inputs_of(input), named_members(globals), log, {}, {floats.begin(), floats.end()}};
     t.outputs = named_outputs<typename V::Out>(t.shaded);
