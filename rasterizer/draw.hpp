@@ -185,6 +185,8 @@ class Frame {
         // The streams here; the indices in setup's parallel pass, which reads them anyway (a serial
         // scan of every index would be a few percent of a large frame, on one thread).
         if (std::string e = validate_streams(mesh); !e.empty()) throw std::invalid_argument(e);
+        if (std::string e = validate_morph_weights(mesh, state.morph_weights); !e.empty())
+            throw std::invalid_argument(e);
         check_inputs<typename P::In>(mesh);
         const Viewport vp{target_.width(),
                           target_.height(),

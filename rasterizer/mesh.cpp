@@ -24,6 +24,12 @@ std::string validate_streams(const Mesh& mesh) {
     return {};
 }
 
+std::string validate_morph_weights(const Mesh& mesh, const std::vector<float>* weights) {
+    if (!weights || weights->size() == mesh.targets.size()) return {};
+    return std::to_string(weights->size()) + " morph weights for a mesh with " +
+           std::to_string(mesh.targets.size()) + " morph targets";
+}
+
 std::string validate(const Mesh& mesh) {
     if (std::string e = validate_streams(mesh); !e.empty()) return e;
     const std::size_t n = mesh.vertex_count();

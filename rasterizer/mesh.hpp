@@ -50,5 +50,7 @@ struct Mesh {
 std::string validate(const Mesh& mesh);
 // The same without the index range (constant time): the stream sizes and the index count.
 std::string validate_streams(const Mesh& mesh);
+// One weight per morph target when weights are given (null: none, the base streams alone).
+std::string validate_morph_weights(const Mesh& mesh, const std::vector<float>* weights);
 
 }  // namespace softvs

@@ -65,8 +65,8 @@ std::vector<double> sample(const AnimationSampler& s, double t, bool rotation) {
     const std::size_t n = s.times.size();
     const int v = value_element(s);
     if (n == 0) return std::vector<double>(std::size_t(s.components), 0.0);
-    if (t <= s.times.front()) return element(s, 0, v);
-    if (t >= s.times.back()) return element(s, n - 1, v);
+    if (!(t > s.times.front())) return element(s, 0, v);  // NaN too: never past the keys
+    if (!(t < s.times.back())) return element(s, n - 1, v);
     // The keyframe k with times[k] <= t < times[k + 1].
     const std::size_t k =
         std::size_t(std::upper_bound(s.times.begin(), s.times.end(), t) - s.times.begin()) - 1;

@@ -428,6 +428,8 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
         Mesh flat;
         flat.targets.resize(mesh.targets.size());  // their positions split with the vertices'
         const std::size_t corners = indices.empty() ? n : indices.size();
+        check.charge(std::uint64_t(corners) * mesh.targets.size() * sizeof(hlsl::float3),
+                     path + " (flat normals: morph targets)");
         check.charge(
             std::uint64_t(corners) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
             path + " (flat normals)");
@@ -469,6 +471,7 @@ Animation read_animation(const tinygltf::Model& m, std::size_t index, const Chec
     a.name = ga.name;
     const Allowed times{{TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT}};
     std::vector<int> components(ga.samplers.size(), 0);  // what each sampler's channels ask of it
+    std::vector<bool> used(ga.samplers.size(), false);   // by a channel that targets a node
     for (std::size_t c = 0; c < ga.channels.size(); ++c) {
         const tinygltf::AnimationChannel& gc = ga.channels[c];
         const std::string cpath = path + "." + at("channels", c);
@@ -494,12 +497,17 @@ Animation read_animation(const tinygltf::Model& m, std::size_t index, const Chec
         if (have != 0 && want != 0 && have != want)
             check.fail(cpath + ".sampler", "is shared by channels of different types");
         if (want != 0) have = want;
+        used[std::size_t(gc.sampler)] = true;
         a.channels.push_back(ch);
     }
     for (std::size_t s = 0; s < ga.samplers.size(); ++s) {
         const tinygltf::AnimationSampler& gs = ga.samplers[s];
         const std::string spath = path + "." + at("samplers", s);
         AnimationSampler out;
+        if (!used[s]) {  // only for an extension's channels (or none): not softvs's to read
+            a.samplers.push_back(std::move(out));
+            continue;
+        }
         out.interpolation = gs.interpolation == "STEP"          ? KeyInterpolation::step
                             : gs.interpolation == "CUBICSPLINE" ? KeyInterpolation::cubic_spline
                                                                 : KeyInterpolation::linear;
@@ -544,6 +552,11 @@ Animation read_animation(const tinygltf::Model& m, std::size_t index, const Chec
 double4x4 local_matrix(const tinygltf::Node& node, const std::string& path, const Checker& check,
                        const NodePose* pose = nullptr) {
     if (pose) {  // the animated properties replace the node's (read_animation: no matrix here)
+        if (pose->rotation) {
+            const auto& q = *pose->rotation;
+            if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0))
+                check.fail(path, "the animation gives it a zero rotation quaternion at this time");
+        }
         tinygltf::Node posed = node;
         if (pose->translation) posed.translation.assign(pose->translation->begin(), pose->translation->end());
         if (pose->rotation) posed.rotation.assign(pose->rotation->begin(), pose->rotation->end());
@@ -750,14 +763,17 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
     auto morph_weights = [&](const tinygltf::Node& node, const tinygltf::Mesh& mesh, int index,
                              std::size_t targets, const std::string& path, const std::string& ppath) {
         const auto posed = poses.find(index);
-        std::vector<double> w = posed != poses.end() && posed->second.weights ? *posed->second.weights
-                                : !node.weights.empty()                       ? node.weights
-                                                                              : mesh.weights;
+        const bool animated = posed != poses.end() && posed->second.weights.has_value();
+        std::vector<double> w = animated                ? *posed->second.weights
+                                : !node.weights.empty() ? node.weights
+                                                        : mesh.weights;
+        const std::string from = animated                ? "the animation's weights channel for " + path
+                                 : !node.weights.empty() ? path + ".weights"
+                                                         : at("meshes", std::size_t(node.mesh)) + ".weights";
         if (w.empty()) w.assign(targets, 0.0);
         if (w.size() != targets)
-            check.fail(node.weights.empty() ? path + ".mesh" : path + ".weights",
-                       std::to_string(w.size()) + " morph weights for the " + std::to_string(targets) +
-                           " targets of " + ppath);
+            check.fail(from, std::to_string(w.size()) + " morph weights for the " + std::to_string(targets) +
+                                 " targets of " + ppath);
         return std::vector<float>(w.begin(), w.end());
     };
     auto local = [&](int index, const std::string& path) {

@@ -527,12 +527,20 @@ std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect) {
     return std::make_shared<const Mesh>(a->remake(aspect));
 }
 
+Bounds object_bounds(const Object& o, double aspect) {
+    Bounds b;
+    const std::shared_ptr<const Mesh> mesh = aspect > 0 ? mesh_for(o, aspect) : o.mesh;
+    const std::vector<float>* weights = o.morph_weights.empty() ? nullptr : &o.morph_weights;
+    for (std::size_t i = 0; i < mesh->positions.size(); ++i)  // as the program gets them (morphed)
+        b.add(double3(o.world *
+                      hlsl::double4(double3(morphed(*mesh, mesh->positions, i, weights, false)), 1.0)));
+    return b;
+}
+
 Bounds world_bounds(const Scene& scene, double aspect) {
     Bounds b;
     for (const Object& o : scene.objects) {
-        const std::shared_ptr<const Mesh> mesh = aspect > 0 ? mesh_for(o, aspect) : o.mesh;
-        for (const hlsl::float3& p : mesh->positions)
-            b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
+        b.add(object_bounds(o, aspect));
     }
     return b;
 }

@@ -96,8 +96,10 @@ Camera choose_camera(const Scene& scene, const std::string& choice, double aspec
 // The mesh `object` draws into an image of this aspect (width / height).
 std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect);
 
-// The world-space bounding box of everything the scene draws into an image of this aspect (width /
-// height; 0: the meshes as loaded).
+// The world-space box of an object's (of every object's) vertices as drawn into an image of this
+// aspect (width / height; 0: the meshes as loaded): morphed, and made for the aspect when they depend
+// on it.
+Bounds object_bounds(const Object& object, double aspect = 0);
 Bounds world_bounds(const Scene& scene, double aspect = 0);
 
 }  // namespace softvs::scenes

@@ -235,10 +235,19 @@ std::vector<Pass> gwit_error_passes(const Scene& scene, const std::vector<SceneD
 // The passes of a view of what the program observes as `name`: N as 0.5 + 0.5 N, anything else by
 // value_color.
 std::vector<Pass> observed_passes(const Scene& scene, const std::vector<SceneDraw>& draws,
-                                  const std::string& name, bool as_normal) {
+                                  const std::string& name, bool as_normal, bool& scalar) {
     std::vector<Pass> passes;
+    scalar = true;
     for (std::size_t o = 0; o < draws.size(); ++o) {
         const TracedVertices v = trace_vertices(draws[o], scene.objects[o], name.c_str());
+        for (const std::vector<double>& x : v.observed) {
+            scalar = scalar && x.size() == 1;
+            if (as_normal && x.size() < 3)
+                throw SceneError("the normals view shows the program's \"N\" as a colour; the program " +
+                                 draws[o].program->name + " of object \"" + scene.objects[o].name +
+                                 "\" observes \"N\" with " + std::to_string(x.size()) +
+                                 " component(s), not 3");
+        }
         passes.push_back({view_mesh(*draws[o].mesh, v.clip,
                                     [&](std::size_t, const Corners& tri, std::size_t k) {
                                         const std::vector<double>& x = v.observed[tri[k]];
@@ -261,10 +270,11 @@ ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, Vi
         passes = gwit_error_passes(scene, draws, *scale);
     } else {
         const std::string name = view == View::normals ? "N" : view == View::ndotl ? "N.L" : value;
-        if (view != View::normals)
+        bool scalar = false;
+        passes = observed_passes(scene, draws, name, view == View::normals, scalar);
+        if (view != View::normals && scalar)  // a vector is drawn as RGB: no ramp stands for it
             scale = ViewScale{name + ", as the program computes it", -1, 1,
                               [](double t) { return ndotl_color(2 * t - 1); }};
-        passes = observed_passes(scene, draws, name, view == View::normals);
     }
     const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
     const RenderTarget drawn =
@@ -371,11 +381,22 @@ Size view_size(const Scene& scene, const RenderOptions& options) {
         throw std::invalid_argument("a view shows the per-vertex pipeline: leave --shading at vertex");
     const Size s{options.width > 0 ? options.width : scene.width,
                  options.height > 0 ? options.height : scene.height};
+    // What rendering the scene needs, and the view's own: each vertex traced (its clip position) and
+    // each triangle's three vertices of its own (position, w, colour), per pass (culled draws two).
+    std::uint64_t view_bytes = 0;
+    for (const Object& o : scene.objects) {
+        const Mesh& m = *mesh_for(o, double(s.width) / s.height);
+        view_bytes += m.vertex_count() * sizeof(float4) +
+                      2 * 3 * m.triangle_count() * (sizeof(float3) + sizeof(float2) + sizeof(float4));
+    }
+    const std::uint64_t need = estimate_memory(scene, options).total() + view_bytes;
+    if (need > options.max_memory)
+        throw LimitError(scene.source + ": this view needs about " + format_bytes(need) +
+                         ", more than the limit of " + format_bytes(options.max_memory) +
+                         "; raise it with --max-memory");
     return s;
 }
 }  // namespace
-
-std::string_view to_string(View view) { return kNames[std::size_t(view)]; }
 
 std::optional<View> parse_view(std::string_view name) {
     if (name.starts_with("value:") && name.size() > 6) return View::value;

@@ -29,7 +29,6 @@ namespace softvs::scenes {
 
 enum class View { normals, ndotl, gwit_error, depth, overdraw, triangles, wireframe, clipped, culled, value };
 
-std::string_view to_string(View view);
 // A view's name, or "value:NAME" (View::value; value_name gives NAME).
 std::optional<View> parse_view(std::string_view name);
 std::string value_name(std::string_view view);
@@ -53,8 +52,9 @@ struct ViewImage {
 
 // The view of the scene as options would render it. Views draw one sample per pixel with
 // per-vertex shading: throws std::invalid_argument for options.quality.samples > 1 or per-pixel
-// shading; SceneError for a program that observes no "N" (normals), "N.L" (ndotl) or `value`
-// (View::value), naming it; and what render_scene throws.
+// shading; LimitError when the render and the view's traced vertices and view meshes would need
+// more than options.max_memory; SceneError for a program that observes no "N" (normals), "N.L"
+// (ndotl) or `value` (View::value), naming it; and what render_scene throws.
 ViewImage render_view(const Scene& scene, const RenderOptions& options, View view,
                       const std::string& value = "");
 

@@ -318,6 +318,7 @@ TEST(AnimationCommand, PosesRendersListsAndRefuses) {
     const std::string scene = (source_dir() / "scenes/lesson_nonuniform_sphere.json").string();
     for (const auto& [args, flag] : {std::pair{"info " + model + " --time 1", "--time"},
                                      std::pair{"info " + model + " --animation Bounce", "--animation"},
+                                     std::pair{"info " + model + " --animation 0 --time nan", "--time"},
                                      std::pair{"info " + scene + " --animation 0", "--animation"}}) {
         const CliRun bad = run_softvs(args, "animation");
         EXPECT_EQ(bad.exit_code, 2) << args;

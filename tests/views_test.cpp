@@ -159,28 +159,38 @@ TEST(Depth, IsTheDepthOfTheAnalyticPlane) {
     const scenes::ViewImage v = view_of(s, View::depth);
     ASSERT_TRUE(v.scale);
     const Projection pr = projection_of(s, 0);
+    // The depth of the plane at each pixel centre it covers (well inside: no edge decides it).
+    std::vector<std::pair<std::pair<int, int>, double>> inside;
     double lowest = INFINITY, highest = -INFINITY;
-    int covered = 0;
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
             const double3 p = pr.on_plane(x + 0.5, y + 0.5);
-            const bool inside = std::abs(p.x) < 1.5 && std::abs(p.z) < 1.5;
-            const bool clear = std::abs(p.x) > 1.5 + 0.05 || std::abs(p.z) > 1.5 + 0.05;
-            if (clear) {
-                EXPECT_TRUE(same(v.image.pixel(x, y), float3(0))) << x << "," << y;
+            if (std::abs(p.x) > 1.5 + 0.05 || std::abs(p.z) > 1.5 + 0.05) {
+                EXPECT_TRUE(same(v.image.pixel(x, y), float3(0))) << x << "," << y << ": the clear depth";
+                continue;
             }
-            if (!inside || std::abs(p.x) > 1.45 || std::abs(p.z) > 1.45) continue;
-            ++covered;
+            if (std::abs(p.x) > 1.45 || std::abs(p.z) > 1.45) continue;
             const double z = pr.window(p).z;
+            inside.push_back({{x, y}, z});
             lowest = std::min(lowest, z), highest = std::max(highest, z);
-            const double t = (z - v.scale->low) / (v.scale->high - v.scale->low);
-            EXPECT_NEAR(v.image.pixel(x, y).r, 1 - 0.8 * t, 1e-3) << x << "," << y;
         }
-    EXPECT_GT(covered, 800);
-    // The scale's ends are the nearest and farthest depths drawn: those of pixel centres on the plane.
+    ASSERT_GT(inside.size(), 800u);
+    // The ramp runs from the nearest to the farthest depth drawn; near the analytic extremes (the
+    // drawn ones include pixels nearer the edges than those taken here).
     EXPECT_LE(v.scale->low, lowest + 1e-6);
     EXPECT_GE(v.scale->high, highest - 1e-6);
-    EXPECT_GT(v.scale->high - v.scale->low, 1e-3);
+    EXPECT_NEAR(v.scale->high - v.scale->low, highest - lowest, 0.2 * (highest - lowest));
+    for (const auto& [at, z] : inside) {
+        const double t = (z - v.scale->low) / (v.scale->high - v.scale->low);
+        EXPECT_NEAR(v.image.pixel(at.first, at.second).r, 1 - 0.8 * t, 1e-3) << at.first << "," << at.second;
+    }
+    // Nearer is brighter, by the analytic order of the pixels.
+    const auto nearest =
+        std::min_element(inside.begin(), inside.end(), [](auto& a, auto& b) { return a.second < b.second; });
+    const auto farthest =
+        std::max_element(inside.begin(), inside.end(), [](auto& a, auto& b) { return a.second < b.second; });
+    EXPECT_GT(v.image.pixel(nearest->first.first, nearest->first.second).r,
+              v.image.pixel(farthest->first.first, farthest->first.second).r + 0.3f);
 }
 
 TEST(Wireframe, MarksThePixelsOnTheTrianglesEdges) {
@@ -364,14 +374,13 @@ TEST(Value, IsAnyValueTheProgramObserves) {
     o.format = ColorFormat::rgba32f, o.threads = 2, o.program = "lambert_wit";
     const RenderTarget render = scenes::render_scene(s, o).target;
     // The colour before saturate, saturated as a view's colours are, is the program's COLOR0.
-    const RenderTarget colour = scenes::render_view(s, o, View::value, "colour before saturate").image;
-    // A scalar is drawn as ndotl draws N.L.
-    const RenderTarget cosine = scenes::render_view(s, o, View::value, "N.L").image;
-    const RenderTarget ndotl = scenes::render_view(s, o, View::ndotl).image;
+    const scenes::ViewImage vector = scenes::render_view(s, o, View::value, "colour before saturate");
+    const RenderTarget& colour = vector.image;
+    EXPECT_FALSE(vector.scale);  // drawn as RGB: no ramp stands for it
+    EXPECT_TRUE(scenes::render_view(s, o, View::value, "N.L").scale);
     int covered = 0;
     for (int y = 0; y < s.height; ++y)
         for (int x = 0; x < s.width; ++x) {
-            EXPECT_TRUE(same(cosine.pixel(x, y), float3(ndotl.pixel(x, y)))) << x << "," << y;
             if (render.depth()[std::size_t(y) * s.width + x] == 1.0f) continue;
             ++covered;
             EXPECT_TRUE(same(colour.pixel(x, y), float3(render.pixel(x, y)))) << x << "," << y;
@@ -484,8 +493,14 @@ TEST(CompareCommand, PastesEachRenderAndItsDifferenceUnderTheirLabels) {
             for (int x = x0; x < x0 + w; ++x) ink += byte(x, y, 0) > 128;
         EXPECT_GT(ink, 10) << "cell " << k;
     }
-    for (const std::string& args : {std::string("--programs nosuch"), std::string("--knobs samples=3"),
-                                    std::string("--knobs bogus=1"), std::string("--knobs subpixel-bits")}) {
+    for (const std::string& args :
+         {std::string("--programs nosuch"), std::string("--knobs samples=3"), std::string("--knobs bogus=1"),
+          std::string("--knobs subpixel-bits"),
+          std::string("--knobs ") +
+              std::string("samples=1,samples=4,samples=16,samples=64,edges=fixed,edges=float,"
+                          "subpixel-bits=4,subpixel-bits=8,subpixel-bits=12,subpixel-bits=16,"
+                          "interpolation=affine,interpolation=perspective,shading=vertex,"
+                          "shading=pixel,depth=forward,depth=reversed,arithmetic=double")}) {
         const CliRun bad = run_softvs("compare " + scene + " " + args + " -o " + out, "compare");
         EXPECT_EQ(bad.exit_code, 2) << args;
         EXPECT_NE(bad.err.find(args.substr(0, args.find(' '))), std::string::npos) << args << ": " << bad.err;

@@ -152,10 +152,7 @@ int run_info(const cli::Command& c) {
         const std::string& pname = opt.program.empty() ? ob.program : opt.program;
         const Program* p = programs::find(pname);
         const double det = glm::determinant(hlsl::double3x3(ob.world));
-        scenes::Bounds b;
-        const std::shared_ptr<const Mesh> mesh = scenes::mesh_for(ob, aspect);  // as drawn at this size
-        for (const hlsl::float3& v : mesh->positions)
-            b.add(hlsl::double3(ob.world * hlsl::double4(hlsl::double3(v), 1.0)));
+        const scenes::Bounds b = scenes::object_bounds(ob, aspect);  // as drawn at this size
         const CullMode cull = scenes::cull_mode(scene, cam, ob);
         triangles += ob.mesh->triangle_count();
         std::string globals;
@@ -202,8 +199,8 @@ int run_info(const cli::Command& c) {
           << " (pose with --animation NAME|INDEX --time SECONDS)\n";
         for (std::size_t i = 0; i < scene.animations.size(); ++i) {
             const scenes::AnimationSummary& a = scene.animations[i];
-            o << "  [" << i << "] \"" << a.name << "\" " << a.duration << " s, " << a.channels << " channel"
-              << (a.channels == 1 ? "" : "s") << "\n";
+            o << "  [" << i << "] \"" << scenes::excerpt(a.name) << "\" " << a.duration << " s, "
+              << a.channels << " channel" << (a.channels == 1 ? "" : "s") << "\n";
         }
     }
     return 0;
@@ -258,8 +255,7 @@ int run_lesson(const cli::Command& c) {
     outputs.write(outputs.add(std::filesystem::path(a.out) / "index.html", "--out"),
                   lesson::to_html(gallery, png));
     outputs.commit(OutputSet::After::exit);
-    if (!c.scene.quiet)
-        std::cerr << "softvs: wrote " << (std::filesystem::path(a.out) / "index.html").string() << "\n";
+    std::cerr << "softvs: wrote " << (std::filesystem::path(a.out) / "index.html").string() << "\n";
     return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "scenes/json_locate.hpp"
@@ -124,6 +125,8 @@ void check_size(const std::string& size, int& width, int& height) {
 void check_scene_args(const SceneArgs& a, scenes::RenderOptions& opt) {
     if (a.time && a.animation.empty())
         throw CLI::ValidationError("--time", "poses the model by an animation: give --animation too");
+    if (a.time && !std::isfinite(*a.time))
+        throw CLI::ValidationError("--time", "must be a finite number of seconds");
     check_size(a.size, opt.width, opt.height);
     if (!a.program.empty() && !programs::find(a.program))
         throw CLI::ValidationError("--program", "unknown program \"" + scenes::excerpt(a.program) +
@@ -353,8 +356,11 @@ Command CommandLine::parse(int argc, const char* const* argv) {
             if (!programs::find(p))
                 throw CLI::ValidationError("--programs", "unknown program \"" + scenes::excerpt(p) +
                                                              "\"; known: " + programs::names());
-        if (c_.compare.programs.size() * std::max<std::size_t>(1, c_.compare.knobs.size()) > 16)
-            throw CLI::ValidationError("--programs", "at most 16 panels (programs times knob settings)");
+        if (std::max<std::size_t>(1, c_.compare.programs.size()) *
+                std::max<std::size_t>(1, c_.compare.knobs.size()) >
+            16)
+            throw CLI::ValidationError(c_.compare.programs.empty() ? "--knobs" : "--programs",
+                                       "at most 16 panels (programs times knob settings)");
         for (const std::string& k : c_.compare.knobs) try {
                 c_.compare.settings.push_back(compare::parse_setting(k));
             } catch (const std::invalid_argument& e) {

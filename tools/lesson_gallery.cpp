@@ -43,6 +43,15 @@ struct Maker {
         return {file, what + "\n" + command("--program " + program + " --view \"" + view_name + "\""),
                 i.scale ? cli::with_legend(i.image, *i.scale) : std::move(i.image)};
     }
+    // The image's centre pixel, on the sphere.
+    Trace pixel(const std::string& program) const {
+        const int x = options.width / 2, y = options.height / 2;
+        const std::string at = std::to_string(x) + "," + std::to_string(y);
+        return {"Pixel " + at + " with " + program,
+                "softvs explain scenes/" + std::string(kSphere) + " --program " + program + " --size " +
+                    std::to_string(options.width) + "x" + std::to_string(options.height) + " --pixel " + at,
+                scenes::to_text(scenes::explain_pixel(scene, render_options(program), x, y))};
+    }
     Trace vertex(const std::string& program, std::size_t index, const std::string& why) const {
         const scenes::VertexExplanation e =
             scenes::explain_vertex(scene, render_options(program), "0", index);
@@ -94,6 +103,7 @@ Section wrong_normal(const Maker& m, std::size_t vertex) {
                                 "the angle between the two normals, per vertex"));
     s.traces.push_back(m.vertex("lambert_world", vertex, "where the two normals are furthest apart"));
     s.traces.push_back(m.vertex("lambert_wit", vertex, "the same vertex, lit right"));
+    for (const char* program : {"lambert_world", "lambert_wit"}) s.traces.push_back(m.pixel(program));
     return s;
 }
 

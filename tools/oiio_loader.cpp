@@ -182,7 +182,9 @@ std::string Canvas::text(int x, int y, const std::string& text, int size, const 
 }
 
 void Canvas::paste(int x, int y, int width, int height, const float* rgb) {
-    m_.canvas_paste(canvas_, x, y, width, height, rgb);
+    Sink<std::string> sink;
+    if (!m_.canvas_paste(canvas_, x, y, width, height, rgb, &sink.c))
+        throw ImageError("pasting an image onto a canvas: " + sink.error);
 }
 
 std::vector<float> Canvas::pixels() const {

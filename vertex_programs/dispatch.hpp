@@ -143,6 +143,9 @@ VertexTrace trace_with(const V& program, const DrawInput& in, std::size_t index,
     if (index >= in.mesh.vertex_count())
         throw std::invalid_argument("vertex " + std::to_string(index) + " is past the mesh's last (" +
                                     std::to_string(in.mesh.vertex_count()) + " vertices)");
+    for (const std::string& e :
+         {validate_streams(in.mesh), validate_morph_weights(in.mesh, in.state.morph_weights)})
+        if (!e.empty()) throw std::invalid_argument(e);
     check_inputs<typename V::In>(in.mesh);
     const auto globals = make_globals<typename V::Globals>(in.object, in.globals);
     const auto input = fetch_vertex<typename V::In>(in.mesh, index, in.state.morph_weights);

@@ -69,7 +69,8 @@ struct softvs_oiio_module {
     // cannot be loaded.
     int (*text_size)(const char* text, int size, const char* font, int* box);
     // A width x height float RGB image pasted with its top-left corner at (x, y) (clipped to the canvas).
-    void (*canvas_paste)(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb);
+    int (*canvas_paste)(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb,
+                        softvs_oiio_sink* sink);
     // |a - b| * gain on RGB of two float RGBA images of the same size, into `rgb` (width * height * 3).
     int (*difference)(const float* a, const float* b, int width, int height, float gain, float* rgb,
                       softvs_oiio_sink* sink);

@@ -63,14 +63,15 @@ void canvas_pixels(const softvs_oiio_canvas* canvas, float* rgb) noexcept {
     }
 }
 
-void canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height,
-                  const float* rgb) noexcept {
-    try {
+int canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb,
+                 softvs_oiio_sink* sink) noexcept {
+    return guarded(sink, [&] {
         OIIO::ImageBuf tile(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-        tile.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb);
-        OIIO::ImageBufAlgo::paste(canvas->image, x, y, 0, 0, tile);
-    } catch (...) {
-    }
+        if (!tile.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb) ||
+            !OIIO::ImageBufAlgo::paste(canvas->image, x, y, 0, 0, tile))
+            return fail(sink, tile.has_error() ? tile.geterror() : canvas->image.geterror());
+        return 1;
+    });
 }
 
 int text_size(const char* text, int size, const char* font, int* box) noexcept {

@@ -15,6 +15,7 @@ int canvas_text(softvs_oiio_canvas* canvas, int x, int y, const char* text, int 
                 const float* rgb, softvs_oiio_sink* sink) noexcept;
 void canvas_pixels(const softvs_oiio_canvas* canvas, float* rgb) noexcept;
 int text_size(const char* text, int size, const char* font, int* box) noexcept;
-void canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb) noexcept;
+int canvas_paste(softvs_oiio_canvas* canvas, int x, int y, int width, int height, const float* rgb,
+                 softvs_oiio_sink* sink) noexcept;
 
 }  // namespace softvs::oiio_module

@@ -85,7 +85,7 @@ int difference(const float* a, const float* b, int width, int height, float gain
         if (d.has_error()) return fail(sink, d.geterror());
         channels = d.roi();  // the result may keep A's four channels: read back three
         channels.chbegin = 0, channels.chend = 3;
-        d.get_pixels(channels, TypeDesc::FLOAT, rgb);
+        if (!d.get_pixels(channels, TypeDesc::FLOAT, rgb)) return fail(sink, d.geterror());
         return 1;
     });
 }

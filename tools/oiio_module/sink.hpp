@@ -11,10 +11,11 @@
 
 namespace softvs::oiio_module {
 
-inline int fail(softvs_oiio_sink* sink, const std::string& message) {
-    sink->error(sink->context, message.c_str());
+inline int fail(softvs_oiio_sink* sink, const char* message) {
+    sink->error(sink->context, message);
     return 0;
 }
+inline int fail(softvs_oiio_sink* sink, const std::string& message) { return fail(sink, message.c_str()); }
 
 // Copies `bytes` into a buffer the caller gives.
 inline int deliver(softvs_oiio_sink* sink, const void* data, std::size_t bytes) {
