@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <set>
 
 #include "scenes/procedural.hpp"
@@ -18,6 +17,12 @@ namespace softvs::test {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A command prefix for a process that writes through OpenImageIO's module: under the sanitizers,
+// LeakSanitizer's tracer crashes at exit in some of them ("Tracer caught signal 11" on a garbage
+// entry of the dynamic-TLS vector of OpenImageIO's ~260-library closure) while AddressSanitizer
+// finds nothing, so leak checking is off for them. Without the sanitizers it changes nothing.
+constexpr const char* kNoLeakTracer = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
 
 std::string read_text(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -56,12 +61,17 @@ const fs::path& small_gallery() {
     return dir;
 }
 
+// The alt text (the file name) of every embedded PNG of the page (scanned: std::regex's recursion
+// over a megabyte of base64 overflows the stack).
 std::vector<std::string> pictures_in(const std::string& html) {
     std::vector<std::string> names;
-    const std::regex alt(
-        "<img src=\"data:image/png;base64,[A-Za-z0-9+/=]+\" width=\"\\d+\" height=\"\\d+\" alt=\"([^\"]+)\"");
-    for (auto it = std::sregex_iterator(html.begin(), html.end(), alt); it != std::sregex_iterator(); ++it)
-        names.push_back((*it)[1]);
+    const std::string img = "<img src=\"data:image/png;base64,", alt = "alt=\"";
+    for (std::size_t at = html.find(img); at != std::string::npos; at = html.find(img, at + 1)) {
+        const std::size_t data_end = html.find('"', at + img.size());
+        const std::size_t a = html.find(alt, data_end);
+        if (data_end == std::string::npos || a == std::string::npos || html.find('>', data_end) < a) break;
+        names.push_back(html.substr(a + alt.size(), html.find('"', a + alt.size()) - a - alt.size()));
+    }
     return names;
 }
 
@@ -178,7 +188,7 @@ TEST_P(Walkthrough, EveryCommandRunsAndPrintsWhatIsQuoted) {
     fs::create_symlink(source_dir() / "scenes", work / "scenes");
     fs::create_directories(work / "docs");
     for (const Step& step : steps) {
-        const CliRun r = run_captured("cd '" + work.string() + "' && " + step.command,
+        const CliRun r = run_captured("cd '" + work.string() + "' && " + kNoLeakTracer + step.command,
                                       (work.string() + "_step"));  // one per process and file
         EXPECT_EQ(r.exit_code, 0) << step.command << "\n" << r.err;
         for (const std::string& line : step.expected)
@@ -190,10 +200,12 @@ TEST_P(Walkthrough, EveryCommandRunsAndPrintsWhatIsQuoted) {
 TEST_P(Walkthrough, PicturesAreWhatTheLessonMakesToday) {
     const std::string markdown = read_text(source_dir() / "docs" / GetParam());
     std::set<std::string> linked;
-    const std::regex picture("\\]\\(walkthrough/([^)]+\\.png)\\)");
-    for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), picture);
-         it != std::sregex_iterator(); ++it)
-        linked.insert((*it)[1]);
+    const std::string link = "](walkthrough/";  // ![caption](walkthrough/NAME.png)
+    for (std::size_t at = markdown.find(link); at != std::string::npos; at = markdown.find(link, at + 1)) {
+        const std::size_t begin = at + link.size(), end = markdown.find(')', begin);
+        if (end != std::string::npos && markdown.compare(end - 4, 4, ".png") == 0)
+            linked.insert(markdown.substr(begin, end - begin));
+    }
     EXPECT_GE(linked.size(), 15u);
     static const fs::path fresh = [] {
         const fs::path d = output_dir() / ("lesson_default_" + std::to_string(::getpid()));
