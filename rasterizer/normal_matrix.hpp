@@ -11,6 +11,7 @@
 // that is the fallback: cof(A) * sign, with sign = +1 when det is 0.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "hlsl.hpp"
@@ -100,6 +101,20 @@ inline hlsl::double4x4 normal_matrix(const hlsl::double4x4& world, NormalMatrix 
             return hlsl::double4x4(
                 scale_free(hlsl::double3x3(world_inverse_transpose(hlsl::double4x4(scale_free(a))))));
     }
+}
+
+// The lesson's comparison, in double: an object-space normal taken by World (as a position is) and
+// by the normal matrix `wit` (g_WIT), each by the matrices' 3x3 and normalised, and the angle
+// between the two.
+struct NormalsCompared {
+    hlsl::double3 by_world, by_wit;
+    double angle_degrees;
+};
+inline NormalsCompared compare_normal(const hlsl::double3& normal, const hlsl::double4x4& world,
+                                      const hlsl::double4x4& wit) {
+    const hlsl::double3 a = glm::normalize(hlsl::mul(normal, hlsl::double3x3(world)));
+    const hlsl::double3 b = glm::normalize(hlsl::mul(normal, hlsl::double3x3(wit)));
+    return {a, b, std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)) * 180 / 3.141592653589793};
 }
 
 }  // namespace softvs

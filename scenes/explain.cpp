@@ -52,10 +52,9 @@ void compare_normals(const Mesh& mesh, std::size_t vertex, const std::vector<flo
                      VertexExplanation& e) {
     e.has_normal = true;
     e.normal = hlsl::double3(morphed(mesh, mesh.normals, vertex, weights, true));
-    e.normal_by_world = glm::normalize(mul3(e.normal, e.world));
-    e.normal_by_wit = glm::normalize(mul3(e.normal, e.wit));
-    const double c = std::clamp(glm::dot(e.normal_by_world, e.normal_by_wit), -1.0, 1.0);
-    e.angle_degrees = std::acos(c) * 180 / std::numbers::pi;
+    const NormalsCompared compared = compare_normal(e.normal, e.world, e.wit);
+    e.normal_by_world = compared.by_world, e.normal_by_wit = compared.by_wit;
+    e.angle_degrees = compared.angle_degrees;
     if (const auto edge = edge_from(mesh, vertex, weights)) {
         const double nn = glm::dot(e.normal, e.normal);
         e.tangent = *edge - e.normal * (glm::dot(*edge, e.normal) / nn);  // in the tangent plane

@@ -60,9 +60,9 @@ std::uint64_t binned_bytes_per_triangle(const Program::DrawBytes& b) {
 }
 
 std::uint64_t mesh_bytes(const Mesh& m) {
-    std::uint64_t streams =
-        m.positions.size() * sizeof(hlsl::float3) + m.normals.size() * sizeof(hlsl::float3) +
-        m.colors.size() * sizeof(hlsl::float4) + m.texcoords.size() * sizeof(hlsl::float2);
+    std::uint64_t streams = m.positions.size() * sizeof(hlsl::float3) +
+                            m.normals.size() * sizeof(hlsl::float3) + m.colors.size() * sizeof(hlsl::float4) +
+                            m.texcoords.size() * sizeof(hlsl::float2);
     for (const MorphTarget& t : m.targets)
         streams += (t.positions.size() + t.normals.size()) * sizeof(hlsl::float3);
     const std::uint64_t index_bytes = std::holds_alternative<std::vector<std::uint16_t>>(m.indices)   ? 2

@@ -114,6 +114,8 @@ RenderTarget draw_passes(const std::vector<Pass>& passes, int width, int height,
     return target;
 }
 
+float clear_depth_of(const RenderOptions& o) { return o.quality.reversed_z ? 0.0f : 1.0f; }
+
 DrawState pass_state(const SceneDraw& d) {
     DrawState s = d.raster;
     s.sample_dx = s.sample_dy = 0, s.trace = nullptr;
@@ -183,10 +185,7 @@ RenderTarget map_pixels(int width, int height, ColorFormat format, Color&& color
 
 // The angle between the normal by World and by g_WIT, in degrees (double).
 double gwit_angle(const ObjectState& s, const float3& normal) {
-    const double4 n(double3(normal), 0.0);  // w = 0: the matrices' 3x3, as (float3x3) in HLSL
-    const double3 by_world = glm::normalize(double3(hlsl::mul(n, s.world)));
-    const double3 by_wit = glm::normalize(double3(hlsl::mul(n, normal_matrix(s.world, s.normal_method))));
-    return std::acos(std::clamp(glm::dot(by_world, by_wit), -1.0, 1.0)) * 180.0 / 3.141592653589793;
+    return compare_normal(double3(normal), s.world, normal_matrix(s.world, s.normal_method)).angle_degrees;
 }
 
 float3 ndotl_color(double d) { return d >= 0 ? float3(float(d)) : float3(0.0f, 0.0f, float(-d)); }
@@ -276,7 +275,7 @@ ViewImage vertex_value_view(const Scene& scene, const RenderOptions& options, Vi
             scale = ViewScale{name + ", as the program computes it", -1, 1,
                               [](double t) { return ndotl_color(2 * t - 1); }};
     }
-    const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
+    const float clear_depth = clear_depth_of(options);
     const RenderTarget drawn =
         draw_passes(passes, size.width, size.height, {0, 0, 0, 1}, clear_depth, options);
     return {map_pixels(size.width, size.height, options.format,
@@ -288,7 +287,7 @@ ViewImage depth_view(const Scene& scene, const RenderOptions& options, Size size
     RenderOptions o = options;
     o.keep_depth = true, o.frames = 1, o.format = ColorFormat::rgba32f;
     const RenderTarget drawn = render_scene(scene, o).target;
-    const float clear = options.quality.reversed_z ? 0.0f : 1.0f;
+    const float clear = clear_depth_of(options);
     float lo = INFINITY, hi = -INFINITY;
     for (float z : drawn.depth())
         if (z != clear) lo = std::min(lo, z), hi = std::max(hi, z);
@@ -306,7 +305,7 @@ ViewImage depth_view(const Scene& scene, const RenderOptions& options, Size size
 
 ViewImage id_view(const Scene& scene, const RenderOptions& options, View view, Size size) {
     const std::vector<SceneDraw> draws = scene_draws(scene, options, size.width, size.height);
-    const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
+    const float clear_depth = clear_depth_of(options);
     const RenderTarget ids =
         draw_passes(id_passes(draws, scene), size.width, size.height, {0, 0, 0, 0}, clear_depth, options);
     return {map_pixels(size.width, size.height, options.format,
@@ -359,7 +358,7 @@ ViewImage pass_view(const Scene& scene, const RenderOptions& options, View view,
         }
     }
     const float4 clear = view == View::overdraw ? float4(0.0f) : float4(0, 0, 0, 1);
-    const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
+    const float clear_depth = clear_depth_of(options);
     const RenderTarget drawn = draw_passes(passes, size.width, size.height, clear, clear_depth, options);
     if (view != View::overdraw)
         return {map_pixels(size.width, size.height, options.format,
@@ -442,7 +441,7 @@ void overlay_wireframe(const Scene& scene, const RenderOptions& options, RenderT
     RenderOptions o = options;  // the positions are the same per vertex or per pixel; traced per vertex
     o.quality.shading = Shading::per_vertex;
     const std::vector<SceneDraw> draws = scene_draws(scene, o, image.width(), image.height());
-    const float clear_depth = options.quality.reversed_z ? 0.0f : 1.0f;
+    const float clear_depth = clear_depth_of(options);
     const RenderTarget ids = draw_passes(id_passes(draws, scene), image.width(), image.height(), {0, 0, 0, 0},
                                          clear_depth, options);
     for (int y = 0; y < image.height(); ++y)

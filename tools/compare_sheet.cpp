@@ -11,7 +11,6 @@
 
 namespace softvs::compare {
 namespace {
-const std::string kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
 const std::string kPurpose = "the contact sheet";
 const float kBackground[3] = {0.12f, 0.12f, 0.12f}, kInk[3] = {0.95f, 0.95f, 0.95f};
 constexpr int kTextSize = 13;
@@ -36,7 +35,7 @@ std::vector<float> rgb_of(const RenderTarget& t) {
 // The label cut to `width` pixels of ink, with "..." where it was cut.
 std::string fitted(const std::string& label, int width) {
     auto ink = [](const std::string& t) {
-        const auto box = oiio::text_size(t, kTextSize, kFont, kPurpose);
+        const auto box = oiio::text_size(t, kTextSize, oiio::kLabelFont, kPurpose);
         return box ? (*box)[1] - (*box)[0] : int(0.6 * kTextSize * double(t.size()));
     };
     if (ink(label) <= width) return label;
@@ -120,10 +119,7 @@ RenderTarget contact_sheet(const std::vector<Panel>& panels, float gain, ColorFo
         const auto [x, y] = cell_origin(k, columns, w, h);
         sheet.paste(x, y, w, h, rgb.data());
         label = fitted(label, w - 4);
-        if (const std::string e = sheet.text(x + 2, y + h + kLabelHeight - 7, label, kTextSize, kFont, kInk);
-            !e.empty())
-            throw ImageError(kPurpose + ": cannot write its labels with " + kFont + ": " + e +
-                             " (install fonts-dejavu-core)");
+        sheet.label(x + 2, y + h + kLabelHeight - 7, label, kTextSize, kInk);
     };
     for (std::size_t k = 0; k < panels.size(); ++k)
         cell(int(k), rgb_of(panels[k].image), std::to_string(k + 1) + ": " + panels[k].label);
@@ -135,18 +131,7 @@ RenderTarget contact_sheet(const std::vector<Panel>& panels, float gain, ColorFo
              std::to_string(k + 1) + " - 1, x" + number(gain) + ": max " + number(e.max_error) + ", " +
                  std::to_string(e.pixels_over) + " px differ");
     }
-    const std::vector<float> rgb = sheet.pixels();
-    RenderTarget out(sheet_w, sheet_h, format, false);
-    for (int y = 0; y < sheet_h; ++y)
-        for (int x = 0; x < sheet_w; ++x)
-            for (int c = 0; c < 4; ++c) {
-                const float v = c < 3 ? rgb[(std::size_t(y) * sheet_w + x) * 3 + c] : 1.0f;
-                if (format == ColorFormat::rgba32f)
-                    out.color_f32_row(y)[4 * x + c] = v;
-                else
-                    out.color_u8_row(y)[4 * x + c] = to_unorm8(v);
-            }
-    return out;
+    return sheet.target(format);
 }
 
 }  // namespace softvs::compare

@@ -73,12 +73,9 @@ std::pair<std::size_t, std::size_t> chosen_vertices(const Maker& m) {
     double widest_angle = -1, dark_gap = INFINITY;
     const std::vector<hlsl::float3>& normals = draws[0].mesh->normals;
     for (std::size_t i = 0; i < normals.size(); ++i) {
-        const hlsl::double4 n(hlsl::double3(normals[i]), 0.0);
-        const hlsl::double3 a = glm::normalize(hlsl::double3(hlsl::mul(n, s.world)));
-        const hlsl::double3 b = glm::normalize(hlsl::double3(hlsl::mul(n, wit)));
-        if (const double angle = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0)); angle > widest_angle)
-            widest_angle = angle, widest = i;
-        if (const double gap = std::abs(glm::dot(b, -s.light_dir) + 0.5); gap < dark_gap)
+        const NormalsCompared n = compare_normal(hlsl::double3(normals[i]), s.world, wit);
+        if (n.angle_degrees > widest_angle) widest_angle = n.angle_degrees, widest = i;
+        if (const double gap = std::abs(glm::dot(n.by_wit, -s.light_dir) + 0.5); gap < dark_gap)
             dark_gap = gap, dark = i;
     }
     return {widest, dark};

@@ -160,7 +160,11 @@ std::vector<float> difference(const float* a, const float* b, int width, int hei
 }
 
 Canvas::Canvas(int width, int height, const float* rgb, const std::string& purpose)
-    : m_(module(purpose)), canvas_(m_.canvas_create(width, height, rgb)), width_(width), height_(height) {
+    : m_(module(purpose)),
+      canvas_(m_.canvas_create(width, height, rgb)),
+      width_(width),
+      height_(height),
+      purpose_(purpose) {
     if (!canvas_) throw std::bad_alloc();
 }
 
@@ -185,6 +189,28 @@ void Canvas::paste(int x, int y, int width, int height, const float* rgb) {
     Sink<std::string> sink;
     if (!m_.canvas_paste(canvas_, x, y, width, height, rgb, &sink.c))
         throw ImageError("pasting an image onto a canvas: " + sink.error);
+}
+
+void Canvas::label(int x, int y, const std::string& text, int size, const float* rgb) {
+    if (const std::string error = this->text(x, y, text, size, kLabelFont, rgb); !error.empty())
+        throw ImageError(purpose_ + ": cannot write its text with " + kLabelFont + ": " + error +
+                         " (install fonts-dejavu-core)");
+}
+
+RenderTarget Canvas::target(ColorFormat format) const {
+    const std::vector<float> rgb = pixels();
+    RenderTarget out(width_, height_, format, false);
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x)
+            for (int c = 0; c < 4; ++c) {
+                const float v =
+                    c < 3 ? rgb[(std::size_t(y) * std::size_t(width_) + std::size_t(x)) * 3 + c] : 1.0f;
+                if (format == ColorFormat::rgba32f)
+                    out.color_f32_row(y)[4 * x + c] = v;
+                else
+                    out.color_u8_row(y)[4 * x + c] = to_unorm8(v);
+            }
+    return out;
 }
 
 std::vector<float> Canvas::pixels() const {

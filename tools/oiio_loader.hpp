@@ -37,6 +37,10 @@ softvs_oiio_errors compare(const float* a, const float* b, int width, int height
 // ImageBufAlgo::absdiff times `gain` on RGB of two float RGBA images of the same size: RGB floats.
 std::vector<float> difference(const float* a, const float* b, int width, int height, float gain);
 
+// The font of every label softvs writes on an image: DejaVu Sans, from Debian's fonts-dejavu-core
+// (tools/install-deps.sh).
+inline const std::string kLabelFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
 // A float RGB image drawn with ImageBufAlgo (abi.hpp: canvas_*); `purpose` says what needs the
 // module. Boxes are inclusive, as ImageBufAlgo::render_box's.
 class Canvas {
@@ -54,7 +58,11 @@ class Canvas {
                                    const float* rgb);
     // A width x height float RGB image (rows top first) with its top-left corner at (x, y).
     void paste(int x, int y, int width, int height, const float* rgb);
-    std::vector<float> pixels() const;  // width * height * 3, top row first
+    // Text in kLabelFont, as text() draws it; throws ImageError naming the purpose and the font when
+    // it cannot.
+    void label(int x, int y, const std::string& text, int size, const float* rgb);
+    std::vector<float> pixels() const;              // width * height * 3, top row first
+    RenderTarget target(ColorFormat format) const;  // the pixels with alpha 1
     int width() const { return width_; }
     int height() const { return height_; }
 
@@ -62,6 +70,7 @@ class Canvas {
     const softvs_oiio_module& m_;
     softvs_oiio_canvas* canvas_;
     int width_, height_;
+    std::string purpose_;
 };
 
 // The text's ink box {xbegin, xend, ybegin, yend} relative to its origin; none without the font.

@@ -14,7 +14,6 @@
 namespace softvs::tradeoff {
 namespace {
 
-const std::string kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
 const std::string kPurpose = "the trade-off plot";
 constexpr int kWidth = 1100, kLeft = 90, kRight = 260;  // margins: tick labels left, the key right
 constexpr int kPanelHeight = 400, kErrorTop = 70, kChangeTop = 570;
@@ -32,7 +31,7 @@ struct TextExtent {
     int w = 0, h = 0, dx = 0, dy = 0;
 };
 TextExtent measure(const std::string& text, int size) {
-    const auto r = oiio::text_size(text, size, kFont, kPurpose);  // {xbegin, xend, ybegin, yend}
+    const auto r = oiio::text_size(text, size, oiio::kLabelFont, kPurpose);  // {xbegin, xend, ybegin, yend}
     if (!r)  // no font: an estimate, enough for a layout (drawing will fail and say why)
         return {int(std::ceil(0.65 * size * double(text.size()))), size, 0, int(0.8 * size)};
     return {(*r)[1] - (*r)[0], (*r)[3] - (*r)[2], -(*r)[0], -(*r)[2]};
@@ -167,27 +166,14 @@ class Canvas {
     void line(int x0, int y0, int x1, int y1, const float* c) { img_.line(x0, y0, x1, y1, c); }
     void box(const Box& b, const float* c, bool fill) { img_.box(b.x0, b.y0, b.x1 - 1, b.y1 - 1, c, fill); }
     void text(int x, int y, const std::string& t, const float* c, int size = 14) {
-        if (const std::string error = img_.text(x, y, t, size, kFont, c); !error.empty())
-            throw ImageError(kPurpose + ": cannot draw its labels with " + kFont + ": " + error +
-                             " (install fonts-dejavu-core)");
+        img_.label(x, y, t, size, c);
     }
     // Text whose ink fills the box (a label or key box of the layout).
     void text_in(const Box& b, const std::string& t, const float* c, int size, int pad = 0) {
         const TextExtent e = measure(t, size);
         text(b.x0 + pad + e.dx, b.y0 + pad + e.dy, t, c, size);
     }
-    RenderTarget target() const {
-        const int w = img_.width(), h = img_.height();
-        RenderTarget out(w, h, ColorFormat::rgba8);
-        const std::vector<float> rgb = img_.pixels();
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                std::uint8_t* p = out.color_u8_row(y) + 4 * x;
-                for (int c = 0; c < 3; ++c) p[c] = to_unorm8(rgb[(std::size_t(y) * w + x) * 3 + c]);
-                p[3] = 255;
-            }
-        return out;
-    }
+    RenderTarget target() const { return img_.target(ColorFormat::rgba8); }
 
   private:
     static constexpr float kWhiteRgb[3] = {1, 1, 1};

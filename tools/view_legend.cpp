@@ -8,7 +8,6 @@
 
 namespace softvs::cli {
 namespace {
-const std::string kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
 const std::string kPurpose = "the view's legend";
 constexpr int kMargin = 8, kRampTop = 4, kRampBottom = 14, kBaseline = 30, kTextSize = 12;
 
@@ -31,28 +30,21 @@ RenderTarget with_legend(const RenderTarget& view, const scenes::ViewScale& scal
         strip.box(x, kRampTop, x, kRampBottom, rgb, true);
     }
     const std::string text = number(scale.low) + " .. " + number(scale.high) + ": " + scale.quantity;
-    if (const std::string error = strip.text(x0, kBaseline, text, kTextSize, kFont, ink); !error.empty())
-        throw ImageError(kPurpose + ": cannot write it with " + kFont + ": " + error +
-                         " (install fonts-dejavu-core)");
+    strip.label(x0, kBaseline, text, kTextSize, ink);
 
+    // The view's rows, then the strip's: the same format, the same width.
     RenderTarget out(w, h + kLegendHeight, view.format(), false);
-    const std::size_t row_floats = std::size_t(w) * 4;
-    for (int y = 0; y < h; ++y) {
-        if (view.format() == ColorFormat::rgba32f)
-            std::copy_n(view.color_f32().data() + y * row_floats, row_floats, out.color_f32_row(y));
-        else
-            std::copy_n(view.color_u8().data() + y * row_floats, row_floats, out.color_u8_row(y));
-    }
-    const std::vector<float> rgb = strip.pixels();
-    for (int y = 0; y < kLegendHeight; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 4; ++c) {
-                const float v = c < 3 ? rgb[(std::size_t(y) * w + x) * 3 + c] : 1.0f;
-                if (out.format() == ColorFormat::rgba32f)
-                    out.color_f32_row(h + y)[4 * x + c] = v;
-                else
-                    out.color_u8_row(h + y)[4 * x + c] = to_unorm8(v);
-            }
+    auto copy_rows = [&](const RenderTarget& from, int to_row) {
+        const std::size_t row = std::size_t(w) * 4;
+        for (int y = 0; y < from.height(); ++y) {
+            if (from.format() == ColorFormat::rgba32f)
+                std::copy_n(from.color_f32().data() + y * row, row, out.color_f32_row(to_row + y));
+            else
+                std::copy_n(from.color_u8().data() + y * row, row, out.color_u8_row(to_row + y));
+        }
+    };
+    copy_rows(view, 0);
+    copy_rows(strip.target(view.format()), h);
     return out;
 }
 
