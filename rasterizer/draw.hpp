@@ -185,8 +185,16 @@ class Frame {
         // The streams here; the indices in setup's parallel pass, which reads them anyway (a serial
         // scan of every index would be a few percent of a large frame, on one thread).
         if (std::string e = validate_streams(mesh); !e.empty()) throw std::invalid_argument(e);
-        if (std::string e = validate_morph_weights(mesh, state.morph_weights); !e.empty())
+        if (std::string e = validate_morph_weights(mesh, state.deform.morph_weights); !e.empty())
             throw std::invalid_argument(e);
+        // Bone indices name palette entries: the input assembler's, or a skinning program's g_Bones.
+        if constexpr (skins_itself<typename P::In> && requires { globals.g_Bones; }) {
+            if (std::string e = validate_skin(mesh, std::extent_v<decltype(globals.g_Bones)>); !e.empty())
+                throw std::invalid_argument(e);
+        } else if (state.deform.bones && !skins_itself<typename P::In>) {
+            if (std::string e = validate_skin(mesh, state.deform.bones->bones.size()); !e.empty())
+                throw std::invalid_argument(e);
+        }
         check_inputs<typename P::In>(mesh);
         const Viewport vp{target_.width(),
                           target_.height(),
@@ -201,21 +209,21 @@ class Frame {
             static_cast<AnyPixels&>(observed) = AnyPixels{state.depth_test, state.depth_write, state.blend,
                                                           state.raster.affine, target_.format()};
             observed.trace = state.trace, observed.draw = used_;
-            add<P>(program, globals, observed, mesh, state.cull, vp, state.morph_weights);
+            add<P>(program, globals, observed, mesh, state.cull, vp, state.deform);
             return;
         }
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
                 add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp,
-                       state.morph_weights);
+                       state.deform);
             else
                 add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp,
-                       state.morph_weights);
+                       state.deform);
             return;
         }
         const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine,
                             target_.format()};
-        add<P>(program, globals, any, mesh, state.cull, vp, state.morph_weights);
+        add<P>(program, globals, any, mesh, state.cull, vp, state.deform);
     }
 
     // The clear, if one was asked for, and stage 5 for every draw so far, in parallel over bands;
@@ -242,7 +250,7 @@ class Frame {
   private:
     template <VertexProgram P, typename S>
     void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
-             CullMode cull, const Viewport& vp, const std::vector<float>* morph_weights) {
+             CullMode cull, const Viewport& vp, const VertexDeform& deform) {
         auto& d = next_draw<detail::BinnedDrawOf<P, S>>();
         d.program = program;
         d.globals = globals;
@@ -258,7 +266,7 @@ class Frame {
                 v.codes[i] = std::uint8_t(outcode(out.data(), guard));
                 v.windows[i] = to_window(out.data(), vp);
             },
-            morph_weights);
+            deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::setup_and_bin<OutputLayout<typename P::Out>, observes_pixels<S>()>(

@@ -12,7 +12,16 @@
 
 namespace softvs {
 
-struct PixelTrace;  // pixel_trace.hpp
+struct PixelTrace;   // pixel_trace.hpp
+struct BonePalette;  // skinning.hpp
+
+// What the input assembler does to each vertex before the program runs: morph targets blended with
+// these weights (program.hpp), then skinning by this palette (skinning.hpp). Null: not done.
+struct VertexDeform {
+    const std::vector<float>* morph_weights = nullptr;  // one per morph target of the mesh
+    const BonePalette* bones = nullptr;
+    constexpr bool operator==(const VertexDeform&) const = default;
+};
 
 // Which on-screen winding is discarded, as D3D9's D3DRS_CULLMODE names it: D3DCULL_CCW (the D3D9
 // default, for left-handed content with clockwise front faces) culls counter-clockwise triangles.
@@ -65,7 +74,7 @@ struct DrawState {
     Arithmetic arithmetic = Arithmetic::float32;
     double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
     PixelTrace* trace = nullptr;          // set: `softvs explain --pixel` records one pixel (pixel_trace.hpp)
-    const std::vector<float>* morph_weights = nullptr;  // the mesh's morph target weights (program.hpp)
+    VertexDeform deform;                  // morphing and skinning before the program
     constexpr bool operator==(const DrawState&) const = default;
 };
 

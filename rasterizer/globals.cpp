@@ -7,7 +7,7 @@ namespace softvs {
 namespace {
 constexpr std::string_view kKnownGlobals[] = {
 #define SOFTVS_NAME(name, value) #name,
-    SOFTVS_GLOBALS(SOFTVS_NAME)
+    SOFTVS_GLOBALS(SOFTVS_NAME) SOFTVS_PALETTE_GLOBALS(SOFTVS_NAME)
 #undef SOFTVS_NAME
 };
 }  // namespace

@@ -3,7 +3,7 @@
 // A program's Globals struct is its constant table. Every member is found by its name (reflect.hpp):
 //   - a name softvs knows (kKnownGlobals: g_WVP, g_WIT, g_LightDir, ...) is computed from the object's
 //     state, in double, and rounded once to the member's type;
-//   - any other name is a user global (g_SpecularPower, g_LightPos, float4x4 g_Bones[64]): its value
+//   - any other name is a user global (g_SpecularPower, g_LightPos, float4x4 g_Palette[64]): its value
 //     comes from a GlobalValues table, the object's first and then the scene's, given in C++ or in
 //     the scene file ("globals": {...}). A user global nobody gives is an error that names it; it
 //     is never silently zero.

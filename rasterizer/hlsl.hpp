@@ -41,6 +41,7 @@ using double3 = glm::dvec3;
 using double4 = glm::dvec4;
 using double3x3 = glm::dmat3;
 using double4x4 = glm::dmat4;
+using uint4 = glm::uvec4;  // BLENDINDICES
 
 // ---- intrinsics -----------------------------------------------------------------------------------
 // mul(row vector, matrix), mul(matrix, matrix) and mul(matrix, column vector), as in HLSL.

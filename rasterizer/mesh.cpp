@@ -19,6 +19,13 @@ std::string validate_streams(const Mesh& mesh) {
             return target + e;
         if (std::string e = stream(mesh.targets[t].normals.size(), "NORMAL"); !e.empty()) return target + e;
     }
+    for (std::size_t k = 0; k < mesh.skin.size(); ++k) {
+        const SkinInfluences& s = mesh.skin[k];
+        if (s.joints.size() != n || s.weights.size() != n)
+            return "skin influence set " + std::to_string(k) + " has " + std::to_string(s.joints.size()) +
+                   " BLENDINDICES and " + std::to_string(s.weights.size()) +
+                   " BLENDWEIGHT elements but POSITION has " + std::to_string(n);
+    }
     if (mesh.index_count() % 3 != 0)
         return "index count " + std::to_string(mesh.index_count()) + " is not a multiple of 3";
     return {};

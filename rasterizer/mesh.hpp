@@ -23,12 +23,21 @@ struct MorphTarget {
     std::vector<hlsl::float3> positions, normals;
 };
 
+// One set of skin influences (glTF JOINTS_n and WEIGHTS_n; D3D9's BLENDINDICES and BLENDWEIGHT): per
+// vertex, four indices into the draw's bone palette and their weights (skinning.hpp). A mesh has any
+// number of sets; a vertex's influences are all of them, set by set.
+struct SkinInfluences {
+    std::vector<hlsl::uint4> joints;
+    std::vector<hlsl::float4> weights;
+};
+
 struct Mesh {
     std::vector<hlsl::float3> positions;  // POSITION
     std::vector<hlsl::float3> normals;    // NORMAL
     std::vector<hlsl::float4> colors;     // COLOR0
     std::vector<hlsl::float2> texcoords;  // TEXCOORD0
     std::vector<MorphTarget> targets;
+    std::vector<SkinInfluences> skin;  // BLENDINDICES and BLENDWEIGHT, empty when not skinned
     IndexBuffer indices;
 
     std::size_t vertex_count() const { return positions.size(); }

@@ -19,10 +19,12 @@
 #include <string_view>
 #include <vector>
 
+#include "draw_state.hpp"
 #include "globals.hpp"
 #include "hlsl.hpp"
 #include "mesh.hpp"
 #include "normal_matrix.hpp"
+#include "skinning.hpp"
 #include "varyings.hpp"
 
 namespace softvs {
@@ -55,6 +57,9 @@ struct ObjectState {
     hlsl::double4 mat_diffuse{1, 1, 1, 1}, mat_ambient{1, 1, 1, 1}, mat_emissive{0, 0, 0, 0};
     hlsl::double3 eye{0, 0, 0};                                           // camera position in world space
     NormalMatrix normal_method = NormalMatrix::inverse_transpose_double;  // how g_WIT is computed
+    // A skinned object's bones (skinning.hpp), inverseBindMatrix x joint world each; `world` is then
+    // the identity. Empty: not skinned.
+    std::vector<hlsl::double4x4> bones;
 };
 
 // The globals softvs knows, each with how it is computed. One list serves both filling a program's
@@ -75,6 +80,22 @@ struct ObjectState {
     X(g_MatEmissive, s.mat_emissive)                        \
     X(g_EyePos, s.eye)
 
+// The palette globals, arrays of a size the program chooses (float4x4 g_Bones[64]): bone k of the
+// object's bones, or of their normal matrices (skinning.hpp), rounded once; the entries past the
+// object's last bone are zero, as unset shader constants are.
+#define SOFTVS_PALETTE_GLOBALS(X) \
+    X(g_Bones, s.bones[k])        \
+    X(g_BonesIT, bone_normal_matrix(s.bones[k], s.normal_method))
+
+template <typename M>
+void check_palette_size(const M&, const ObjectState& s, const char* name, const GlobalSources& sources) {
+    static_assert(std::is_array_v<M>, "g_Bones and g_BonesIT are arrays: float4x4 g_Bones[N]");
+    if (s.bones.size() > std::extent_v<M>)
+        throw GlobalsError("the program " + sources.program_name + " (drawing " + sources.object_name +
+                           ") declares " + global_type_name<M>() + " " + name + " but the skin has " +
+                           std::to_string(s.bones.size()) + " bones");
+}
+
 // Each declared global: the known ones from their double value, rounded once to the member's type
 // (float for the lesson's programs, double for a program in double arithmetic, hlsl::Double), the
 // user's from `sources` (globals.hpp; throws GlobalsError for one that is missing or misshapen).
@@ -85,6 +106,14 @@ G make_globals(const ObjectState& s, const GlobalSources& sources = {}) {
     if constexpr (requires { g.name; }) g.name = decltype(g.name)(value);
     SOFTVS_GLOBALS(SOFTVS_FILL)
 #undef SOFTVS_FILL
+#define SOFTVS_FILL_PALETTE(name, value)                                 \
+    if constexpr (requires { g.name; }) {                                \
+        check_palette_size(g.name, s, #name, sources);                   \
+        for (std::size_t k = 0; k < s.bones.size(); ++k)                 \
+            g.name[k] = std::remove_cvref_t<decltype(g.name[k])>(value); \
+    }
+    SOFTVS_PALETTE_GLOBALS(SOFTVS_FILL_PALETTE)
+#undef SOFTVS_FILL_PALETTE
     bind_user_globals(g, sources);
     return g;
 }
@@ -97,6 +126,8 @@ std::vector<std::string> declared_inputs() {
     if constexpr (requires(In in) { in.NORMAL; }) names.push_back("NORMAL");
     if constexpr (requires(In in) { in.COLOR0; }) names.push_back("COLOR0");
     if constexpr (requires(In in) { in.TEXCOORD0; }) names.push_back("TEXCOORD0");
+    if constexpr (requires(In in) { in.BLENDINDICES; }) names.push_back("BLENDINDICES");
+    if constexpr (requires(In in) { in.BLENDWEIGHT; }) names.push_back("BLENDWEIGHT");
     return names;
 }
 
@@ -111,7 +142,26 @@ void check_inputs(const Mesh& m) {
     if constexpr (requires(In in) { in.NORMAL; }) need(!m.normals.empty(), "NORMAL");
     if constexpr (requires(In in) { in.COLOR0; }) need(!m.colors.empty(), "COLOR0");
     if constexpr (requires(In in) { in.TEXCOORD0; }) need(!m.texcoords.empty(), "TEXCOORD0");
+    static_assert(
+        requires(In in) { in.BLENDINDICES; } == requires(In in) { in.BLENDWEIGHT; },
+        "a program that skins declares both BLENDINDICES and BLENDWEIGHT");
+    if constexpr (requires(In in) { in.BLENDINDICES; }) {
+        need(!m.skin.empty(), "BLENDINDICES");
+        if (m.skin.size() > 1)
+            throw std::invalid_argument(
+                "the program reads one set of BLENDINDICES and BLENDWEIGHT but the "
+                "mesh has " +
+                std::to_string(m.skin.size()) +
+                " sets: draw it with a program that does not skin itself, and the "
+                "input assembler skins it with all of them");
+    }
 }
+
+// A program that declares BLENDINDICES skins the vertex itself (skinning.hpp).
+template <typename In>
+inline constexpr bool skins_itself = requires(In in) {
+    in.BLENDINDICES;
+};
 
 // Element i of a base stream with the mesh's morph targets added: base + sum of weight_t * delta_t,
 // in double in target order, rounded to float once (D3D9's vertex tweening, for any number of
@@ -127,22 +177,36 @@ inline hlsl::float3 morphed(const Mesh& m, const std::vector<hlsl::float3>& base
     return hlsl::float3(sum);
 }
 
+// Vertex i's position and (when `normal` is given) normal as the program gets them: morphed with the
+// deform's weights, then skinned by its palette unless the program skins itself.
+inline void deformed_vertex(const Mesh& m, std::size_t i, const VertexDeform& deform, bool skin,
+                            hlsl::float3& position, hlsl::float3* normal) {
+    position = morphed(m, m.positions, i, deform.morph_weights, false);
+    if (normal) *normal = morphed(m, m.normals, i, deform.morph_weights, true);
+    if (skin && deform.bones && !m.skin.empty()) skin_vertex(m, i, *deform.bones, position, normal);
+}
+
 // Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it). The
-// streams are float; a program in double arithmetic gets them widened (exactly). Morph targets are
-// added here, with the draw's weights (DrawState::morph_weights), before the program runs.
+// streams are float; a program in double arithmetic gets them widened (exactly). Morph targets and
+// skinning (DrawState::deform) are applied here, before the program runs.
 template <typename In>
-In fetch_vertex(const Mesh& m, std::size_t i, const std::vector<float>* morph_weights = nullptr) {
+In fetch_vertex(const Mesh& m, std::size_t i, const VertexDeform& deform = {}) {
     In in{};
     using Position = decltype(in.POSITION);
-    const hlsl::float3 position = morphed(m, m.positions, i, morph_weights, false);
+    hlsl::float3 position, normal;
+    constexpr bool reads_normal = requires { in.NORMAL; };
+    deformed_vertex(m, i, deform, !skins_itself<In>, position, reads_normal ? &normal : nullptr);
     if constexpr (Position::length() == 4)
         in.POSITION = Position(position, 1.0f);
     else
         in.POSITION = Position(position);
-    if constexpr (requires { in.NORMAL; })
-        in.NORMAL = decltype(in.NORMAL)(morphed(m, m.normals, i, morph_weights, true));
+    if constexpr (reads_normal) in.NORMAL = decltype(in.NORMAL)(normal);
     if constexpr (requires { in.COLOR0; }) in.COLOR0 = decltype(in.COLOR0)(m.colors[i]);
     if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = decltype(in.TEXCOORD0)(m.texcoords[i]);
+    if constexpr (skins_itself<In>) {
+        in.BLENDINDICES = decltype(in.BLENDINDICES)(m.skin[0].joints[i]);
+        in.BLENDWEIGHT = decltype(in.BLENDWEIGHT)(m.skin[0].weights[i]);
+    }
     return in;
 }
 

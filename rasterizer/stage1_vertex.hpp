@@ -27,7 +27,7 @@ struct NothingAfter {
 template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool,
-                      const After& after = {}, const std::vector<float>* morph_weights = nullptr) {
+                      const After& after = {}, const VertexDeform& deform = {}) {
     const std::size_t n = mesh.vertex_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(n / (4 * pool.size()), 256, 4096);
     out.resize(n);
@@ -35,7 +35,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         for (std::size_t i = chunk * chunk_size; i < end; ++i) {
             out[i] = OutputLayout<typename P::Out>::to_floats(
-                program(fetch_vertex<typename P::In>(mesh, i, morph_weights), globals));
+                program(fetch_vertex<typename P::In>(mesh, i, deform), globals));
             after(i, out[i]);
         }
     });

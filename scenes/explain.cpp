@@ -27,16 +27,22 @@ std::size_t find_object(const Scene& scene, const std::string& object) {
     return index;
 }
 
-// An edge from vertex v of the first triangle that uses it (the morphed positions), or nothing.
-std::optional<hlsl::double3> edge_from(const Mesh& mesh, std::size_t v, const std::vector<float>* weights) {
+hlsl::double3 position_of(const Mesh& mesh, std::size_t v, const VertexDeform& deform) {
+    hlsl::float3 p;
+    deformed_vertex(mesh, v, deform, true, p, nullptr);
+    return hlsl::double3(p);
+}
+
+// An edge from vertex v of the first triangle that uses it (the positions as the program gets
+// them: morphed and skinned), or nothing.
+std::optional<hlsl::double3> edge_from(const Mesh& mesh, std::size_t v, const VertexDeform& deform) {
     return std::visit(
         [&](const auto& ib) -> std::optional<hlsl::double3> {
             for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
                 for (std::size_t k = 0; k < 3; ++k) {
                     if (softvs::detail::index_at(ib, 3 * t + k) != v) continue;
                     const std::size_t other = softvs::detail::index_at(ib, 3 * t + (k + 1) % 3);
-                    return hlsl::double3(morphed(mesh, mesh.positions, other, weights, false)) -
-                           hlsl::double3(morphed(mesh, mesh.positions, v, weights, false));
+                    return position_of(mesh, other, deform) - position_of(mesh, v, deform);
                 }
             return std::nullopt;
         },
@@ -48,14 +54,15 @@ hlsl::double3 mul3(const hlsl::double3& v, const hlsl::double4x4& m) {
 }
 
 // The lesson's comparison (see explain.hpp), in double, of the normal as the program gets it.
-void compare_normals(const Mesh& mesh, std::size_t vertex, const std::vector<float>* weights,
-                     VertexExplanation& e) {
+void compare_normals(const Mesh& mesh, std::size_t vertex, const VertexDeform& deform, VertexExplanation& e) {
     e.has_normal = true;
-    e.normal = hlsl::double3(morphed(mesh, mesh.normals, vertex, weights, true));
+    hlsl::float3 position, normal;
+    deformed_vertex(mesh, vertex, deform, true, position, &normal);
+    e.normal = hlsl::double3(normal);
     const NormalsCompared compared = compare_normal(e.normal, e.world, e.wit);
     e.normal_by_world = compared.by_world, e.normal_by_wit = compared.by_wit;
     e.angle_degrees = compared.angle_degrees;
-    if (const auto edge = edge_from(mesh, vertex, weights)) {
+    if (const auto edge = edge_from(mesh, vertex, deform)) {
         const double nn = glm::dot(e.normal, e.normal);
         e.tangent = *edge - e.normal * (glm::dot(*edge, e.normal) / nn);  // in the tangent plane
         if (glm::dot(e.tangent, e.tangent) > 0) {
@@ -92,7 +99,12 @@ VertexExplanation explain_vertex(const Scene& scene, const RenderOptions& option
     e.wit = normal_matrix(d.state.world, d.state.normal_method);
     e.wvp = hlsl::mul(hlsl::mul(d.state.world, d.state.view), d.state.proj);
     e.trace = d.program->trace_vertex({d.state, d.globals, *d.mesh, d.raster}, vertex);
-    if (!d.mesh->normals.empty()) compare_normals(*d.mesh, vertex, d.raster.morph_weights, e);
+    if (!d.mesh->normals.empty()) {
+        const BonePalette palette = make_palette(d.state.bones, d.state.normal_method);
+        VertexDeform deform = d.raster.deform;
+        if (!d.state.bones.empty()) deform.bones = &palette;
+        compare_normals(*d.mesh, vertex, deform, e);
+    }
 
     // What the vertex stage computes of its output for setup (draw.hpp), with the same functions.
     const Viewport vp{width,

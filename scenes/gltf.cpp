@@ -94,8 +94,10 @@ int element_components(int type) {
             return 3;
         case TINYGLTF_TYPE_VEC4:
             return 4;
+        case TINYGLTF_TYPE_MAT4:  // inverse bind matrices: float only, so no column padding
+            return 16;
         default:
-            return 0;  // matrices: no vertex attribute softvs reads is one
+            return 0;  // the other matrices: nothing softvs reads is one
     }
 }
 
@@ -363,6 +365,38 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
             for (int c = 0; c < 2; ++c) mesh.texcoords[e][c] = float(d->at(e, c));
     }
 
+    // Skin influences, set by set while JOINTS_n is there: joints as unsigned integers, weights as
+    // floats or normalized integers (glTF 2.0 §3.7.3.3).
+    const Allowed joints_like{{TINYGLTF_TYPE_VEC4},
+                              {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                              false};
+    const Allowed weights_like{{TINYGLTF_TYPE_VEC4},
+                               {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
+    for (int set = 0;; ++set) {
+        const std::string joints = "JOINTS_" + std::to_string(set),
+                          weights = "WEIGHTS_" + std::to_string(set);
+        const bool has_joints = prim.attributes.count(joints) > 0;
+        if (has_joints != (prim.attributes.count(weights) > 0))
+            check.fail(attr_path + (has_joints ? joints : weights),
+                       "comes without " + (has_joints ? weights : joints));
+        if (!has_joints) break;
+        check.charge(std::uint64_t(n) * (sizeof(hlsl::uint4) + sizeof(hlsl::float4)), attr_path + joints);
+        const auto j = attribute(joints.c_str(), joints_like);
+        const auto w = attribute(weights.c_str(), weights_like);
+        SkinInfluences influences;
+        influences.joints.resize(n), influences.weights.resize(n);
+        for (std::size_t e = 0; e < n; ++e)
+            for (int c = 0; c < 4; ++c) {
+                influences.joints[e][c] = unsigned(j->at(e, c));
+                influences.weights[e][c] = float(w->at(e, c));
+                if (!std::isfinite(influences.weights[e][c]) || influences.weights[e][c] < 0)
+                    check.fail(attr_path + weights, "element " + std::to_string(e) +
+                                                        " has a weight that is negative or not finite");
+            }
+        mesh.skin.push_back(std::move(influences));
+    }
+
     // Morph targets: POSITION and NORMAL displacements (TANGENT is not used).
     const Allowed delta_like{
         {TINYGLTF_TYPE_VEC3},
@@ -427,6 +461,10 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
     if (mesh.normals.empty()) {  // flat normals: every triangle gets its own three vertices
         Mesh flat;
         flat.targets.resize(mesh.targets.size());  // their positions split with the vertices'
+        flat.skin.resize(mesh.skin.size());        // and the skin influences
+        check.charge(std::uint64_t(indices.empty() ? n : indices.size()) * mesh.skin.size() *
+                         (sizeof(hlsl::uint4) + sizeof(hlsl::float4)),
+                     path + " (flat normals: skin)");
         const std::size_t corners = indices.empty() ? n : indices.size();
         check.charge(std::uint64_t(corners) * mesh.targets.size() * sizeof(hlsl::float3),
                      path + " (flat normals: morph targets)");
@@ -448,6 +486,10 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                 for (std::size_t t = 0; t < mesh.targets.size(); ++t)
                     if (!mesh.targets[t].positions.empty())
                         flat.targets[t].positions.push_back(mesh.targets[t].positions[i]);
+                for (std::size_t set = 0; set < mesh.skin.size(); ++set) {
+                    flat.skin[set].joints.push_back(mesh.skin[set].joints[i]);
+                    flat.skin[set].weights.push_back(mesh.skin[set].weights[i]);
+                }
             }
         }
         return flat;  // non-indexed
@@ -782,6 +824,60 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                             it == poses.end() ? nullptr : &it->second);
     };
 
+    // Every node's parent (the spec allows one): the world matrix of a node off the path being
+    // visited (a skin's joint, or the parents of GltfOptions::node) is the product up this chain.
+    std::vector<int> parent_of(m.nodes.size(), -1);
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)
+        for (int c : m.nodes[i].children)
+            if (c >= 0 && std::size_t(c) < m.nodes.size()) parent_of[std::size_t(c)] = int(i);
+    auto parents_world = [&](int index) {
+        double4x4 above(1.0);
+        int depth = 0;
+        for (int p = parent_of[std::size_t(index)]; p >= 0; p = parent_of[std::size_t(p)]) {
+            if (++depth > 256)
+                check.fail(at("nodes", std::size_t(index)), "the node hierarchy is deeper than 256");
+            above = local(p, at("nodes", std::size_t(p))) * above;
+        }
+        return above;
+    };
+    // A skin's bones (ObjectState::bones), once per skin: joint world x inverse bind matrix, in double
+    // (glm's column-vector order; HLSL's is inverseBindMatrix x joint world).
+    std::map<int, std::vector<double4x4>> skin_bones;
+    auto bones_of = [&](int index, const std::string& via) -> const std::vector<double4x4>& {
+        if (index < 0 || std::size_t(index) >= m.skins.size())
+            check.fail(via, "skin " + std::to_string(index) + " does not exist");
+        auto [it, fresh] = skin_bones.try_emplace(index);
+        if (!fresh) return it->second;
+        const tinygltf::Skin& skin = m.skins[std::size_t(index)];
+        const std::string spath = at("skins", std::size_t(index));
+        if (skin.joints.empty()) check.fail(spath + ".joints", "is empty");
+        std::vector<double> inverse_bind;
+        if (skin.inverseBindMatrices >= 0) {
+            const AccessorData d =
+                read_accessor(m, skin.inverseBindMatrices, spath + ".inverseBindMatrices",
+                              {{TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT}}, check);
+            if (d.count < skin.joints.size())
+                check.fail(spath + ".inverseBindMatrices",
+                           "has " + std::to_string(d.count) + " matrices for " +
+                               std::to_string(skin.joints.size()) + " joints");
+            for (double x : d.values)
+                if (!std::isfinite(x)) check.fail(spath + ".inverseBindMatrices", "has a non-finite number");
+            inverse_bind = d.values;
+        }
+        check.charge(skin.joints.size() * sizeof(double4x4) * 2, spath + ".joints");
+        for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+            const int joint = skin.joints[j];
+            if (joint < 0 || std::size_t(joint) >= m.nodes.size())
+                check.fail(spath + "." + at("joints", j),
+                           "node " + std::to_string(joint) + " does not exist");
+            const double4x4 world = parents_world(joint) * local(joint, at("nodes", std::size_t(joint)));
+            const double4x4 ibm =
+                inverse_bind.empty() ? double4x4(1.0) : glm::make_mat4(&inverse_bind[16 * j]);
+            it->second.push_back(world * ibm);
+        }
+        return it->second;
+    };
+
     int scene = options.scene >= 0 ? options.scene : (m.defaultScene >= 0 ? m.defaultScene : 0);
     std::vector<int> roots;
     if (m.scenes.empty()) {
@@ -849,6 +945,17 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                                             "unmorphed triangles'");
                 }
                 o.world = world;
+                if (node.skin >= 0) {  // world space from the joints; the node's own transform is ignored
+                    if (cached->skin.empty())
+                        check.fail(ppath + ".attributes", "has no JOINTS_0 and WEIGHTS_0, but node " +
+                                                              std::to_string(index) + " skins it");
+                    o.bones = bones_of(node.skin, path + ".skin");
+                    if (const std::string e = validate_skin(*cached, o.bones.size()); !e.empty())
+                        check.fail(ppath + ".attributes.JOINTS_0",
+                                   e + " (" + at("skins", std::size_t(node.skin)) + " has " +
+                                       std::to_string(o.bones.size()) + " joints)");
+                    o.world = double4x4(1.0);
+                }
                 o.program = options.program;
                 Material mat;
                 mat.ambient = mat.diffuse = double3(1.0);  // the spec's default material is white
@@ -949,16 +1056,7 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         if (found < 0)
             throw GltfOptionError(GltfOptionError::Field::node,
                                   "no node is named \"" + excerpt(options.node) + "\" in " + source);
-        // Its parents' transforms: walk up through the unique parent of each node.
-        std::vector<int> parent(m.nodes.size(), -1);
-        for (std::size_t i = 0; i < m.nodes.size(); ++i)
-            for (int c : m.nodes[i].children)
-                if (c >= 0 && std::size_t(c) < m.nodes.size()) parent[std::size_t(c)] = int(i);
-        double4x4 above(1.0);
-        int depth = 0;
-        for (int p = parent[std::size_t(found)]; p >= 0 && depth < 257; p = parent[std::size_t(p)], ++depth)
-            above = local(p, at("nodes", std::size_t(p))) * above;
-        visit(visit, found, above, "nodes");
+        visit(visit, found, parents_world(found), "nodes");
     } else {
         const std::string via = m.scenes.empty() ? "nodes" : at("scenes", std::size_t(scene)) + ".nodes";
         for (int r : roots) visit(visit, r, double4x4(1.0), via);

@@ -18,7 +18,9 @@
 //   - animations: every one read and checked (animation.hpp); with GltfOptions::animation, the nodes
 //     are posed by it at GltfOptions::time;
 //   - morph targets: POSITION and NORMAL deltas on the mesh, the weights (animation, node, mesh) on
-//     each object; the input assembler blends them (program.hpp).
+//     each object; the input assembler blends them (program.hpp);
+//   - skins: JOINTS_n and WEIGHTS_n on the mesh, each skinned object's bones (inverseBindMatrix x
+//     joint world, posed) on the object, whose world is then the identity (skinning.hpp).
 // Everything is validated before use: the raw JSON first (nesting depth, every index, offset, length
 // and count an integer in range before tinygltf narrows it to int; the .glb container's chunks
 // inside the file), then accessor, buffer view and buffer bounds in 64-bit arithmetic, component

@@ -28,8 +28,8 @@ std::vector<Knob> make_table() {
         choice("normal-matrix", &Quality::normal_matrix, {"wit-double", "wit-float", "cofactor", "world"},
                {NormalMatrix::inverse_transpose_double, NormalMatrix::inverse_transpose_float,
                 NormalMatrix::cofactor_sign, NormalMatrix::world},
-               "g_WIT: inverse-transpose in double or in float, cofactor x sign(det), or the lesson's wrong "
-               "World 3x3"),
+               "g_WIT and skin bones' g_BonesIT: inverse-transpose in double or in float, cofactor x "
+               "sign(det), or the lesson's wrong World (bone) 3x3"),
         {"subpixel-bits",
          {"8", "4", "12", "16"},
          "setup's snapping grid, 1/2^B px",

@@ -15,6 +15,7 @@ ObjectState object_state(const Scene& scene, const Camera& camera, const Object&
                          int height) {
     ObjectState s;
     s.world = object.world;
+    s.bones = object.bones;
     s.view = camera.view;
     s.proj = projection(camera, double(width) / height);
     s.eye = camera.eye;
@@ -171,7 +172,7 @@ std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& opti
         raster.shading = q.shading;
         raster.arithmetic = q.arithmetic;
         if (q.reversed_z) raster.depth_test = DepthTest::greater;
-        if (!object.morph_weights.empty()) raster.morph_weights = &object.morph_weights;
+        if (!object.morph_weights.empty()) raster.deform.morph_weights = &object.morph_weights;
         ObjectState state = object_state(scene, camera, object, width, height);
         state.normal_method = q.normal_matrix;
         if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);

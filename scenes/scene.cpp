@@ -530,10 +530,15 @@ std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect) {
 Bounds object_bounds(const Object& o, double aspect) {
     Bounds b;
     const std::shared_ptr<const Mesh> mesh = aspect > 0 ? mesh_for(o, aspect) : o.mesh;
-    const std::vector<float>* weights = o.morph_weights.empty() ? nullptr : &o.morph_weights;
-    for (std::size_t i = 0; i < mesh->positions.size(); ++i)  // as the program gets them (morphed)
-        b.add(double3(o.world *
-                      hlsl::double4(double3(morphed(*mesh, mesh->positions, i, weights, false)), 1.0)));
+    const BonePalette palette = make_palette(o.bones, NormalMatrix::inverse_transpose_double);
+    VertexDeform deform;
+    if (!o.morph_weights.empty()) deform.morph_weights = &o.morph_weights;
+    if (!o.bones.empty()) deform.bones = &palette;
+    for (std::size_t i = 0; i < mesh->positions.size(); ++i) {  // as the program gets them
+        hlsl::float3 p;
+        deformed_vertex(*mesh, i, deform, true, p, nullptr);
+        b.add(double3(o.world * hlsl::double4(double3(p), 1.0)));
+    }
     return b;
 }
 

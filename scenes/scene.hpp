@@ -48,7 +48,10 @@ struct Object {
     std::string program;
     bool double_sided = false;         // glTF doubleSided: never culled
     std::vector<float> morph_weights;  // one per morph target of the mesh (glTF weights), or none
-    GlobalValues globals;              // values for its program's user globals (searched before the scene's)
+    // A skinned object's bones, inverseBindMatrix x joint world (ObjectState::bones); its world is
+    // then the identity. Empty: not skinned.
+    std::vector<hlsl::double4x4> bones;
+    GlobalValues globals;  // values for its program's user globals (searched before the scene's)
     std::optional<AspectMesh> for_aspect;  // set when the mesh depends on the image's aspect
 };
 

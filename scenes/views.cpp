@@ -213,9 +213,14 @@ std::vector<Pass> gwit_error_passes(const Scene& scene, const std::vector<SceneD
             throw SceneError(scene.source + ": the gwit-error view compares normals, and object \"" +
                              scene.objects[o].name + "\" has none");
         const Mesh& mesh = *draws[o].mesh;
-        for (std::size_t i = 0; i < mesh.normals.size(); ++i)  // the normals as the program gets them
-            angles[o].push_back(gwit_angle(
-                draws[o].state, morphed(mesh, mesh.normals, i, draws[o].raster.morph_weights, true)));
+        const BonePalette palette = make_palette(draws[o].state.bones, draws[o].state.normal_method);
+        VertexDeform deform = draws[o].raster.deform;
+        if (!draws[o].state.bones.empty()) deform.bones = &palette;
+        for (std::size_t i = 0; i < mesh.normals.size(); ++i) {  // the normals as the program gets them
+            float3 position, normal;
+            deformed_vertex(mesh, i, deform, true, position, &normal);
+            angles[o].push_back(gwit_angle(draws[o].state, normal));
+        }
         for (double a : angles[o]) high = std::max(high, a);
     }
     scale = ViewScale{"angle, n x World to n x g_WIT (degrees)", 0, high, heat};

@@ -1,8 +1,9 @@
 // glTF animations (scenes/animation.hpp): the samplers against the specification's formulas, at and
 // between keyframes and outside them; slerp against a rotation by the interpolated angle; the nine
 // animations of InterpolationTest (STEP, LINEAR, CUBICSPLINE on translation, rotation, scale) posing
-// their nodes as the formulas say, computed here from the file's own accessors; and morph targets,
-// blended by the input assembler with the mesh's or the animation's weights.
+// their nodes as the formulas say, computed here from the file's own accessors; morph targets,
+// blended by the input assembler with the mesh's or the animation's weights; and skins: positions and
+// normals against the joint chain computed here, a skinning program against the input assembler's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,12 +13,16 @@
 #include <fstream>
 
 #include <tiny_gltf.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include "scenes/animation.hpp"
 #include "scenes/explain.hpp"
+#include "scenes/render.hpp"
 #include "scenes/scene.hpp"
 #include "test_util.hpp"
+#include "vertex_programs/dispatch.hpp"
 
 namespace softvs::test {
 namespace {
@@ -96,7 +101,10 @@ const std::filesystem::path kModel = shared_dir() / "models/InterpolationTest/In
 std::vector<double> floats_of(const tinygltf::Model& m, int accessor) {
     const tinygltf::Accessor& a = m.accessors[std::size_t(accessor)];
     const tinygltf::BufferView& v = m.bufferViews[std::size_t(a.bufferView)];
-    const int n = a.type == TINYGLTF_TYPE_SCALAR ? 1 : a.type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+    const int n = a.type == TINYGLTF_TYPE_SCALAR ? 1
+                  : a.type == TINYGLTF_TYPE_VEC3 ? 3
+                  : a.type == TINYGLTF_TYPE_MAT4 ? 16
+                                                 : 4;
     const unsigned char* p = m.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
     std::vector<double> out(a.count * std::size_t(n));
     for (std::size_t i = 0; i < out.size(); ++i) {
@@ -323,6 +331,182 @@ TEST(AnimationCommand, PosesRendersListsAndRefuses) {
         const CliRun bad = run_softvs(args, "animation");
         EXPECT_EQ(bad.exit_code, 2) << args;
         EXPECT_NE(bad.err.find(flag), std::string::npos) << args << ": " << bad.err;
+    }
+}
+
+// ---- Skins --------------------------------------------------------------------------------------------
+
+// An input the program got, from explain's trace.
+hlsl::double3 input_of(const scenes::VertexExplanation& e, const std::string& name) {
+    for (const NamedValue& v : e.trace.inputs)
+        if (v.name == name) return {v.numbers[0], v.numbers[1], v.numbers[2]};
+    ADD_FAILURE() << "no input " << name;
+    return {};
+}
+
+const std::filesystem::path kSkinnedSphere = source_dir() / "tests/gltf_cases/skinned_sphere.gltf";
+
+// skinned_sphere.gltf (make_cases.py): bone 0 is the identity, bone 1 turns 30 degrees about Z after
+// scaling by (2, 0.5, 1); a vertex's weight on bone 1 is (y + 1) / 2. Positions reach the program as
+// the weighted bones' images, in world space (the node's translation by 10 ignored); normals by each
+// bone's inverse-transpose, or, with the lesson's mistake as the knob, by the bone itself.
+TEST(Skins, PositionsAndNormalsAreTheWeightedBones) {
+    const scenes::Scene s = scenes::load_scene(kSkinnedSphere);
+    ASSERT_EQ(s.objects.size(), 1u);
+    ASSERT_EQ(s.objects[0].bones.size(), 2u);
+    const double c = std::cos(3.141592653589793 / 6), sn = std::sin(3.141592653589793 / 6);
+    const hlsl::double3x3 turn(c, sn, 0, -sn, c, 0, 0, 0, 1), squash(2, 0, 0, 0, 0.5, 0, 0, 0, 1);  // columns
+    const hlsl::double3x3 bone1 = turn * squash, bone1_it = glm::transpose(glm::inverse(bone1));
+    const Mesh& mesh = *s.objects[0].mesh;
+    scenes::RenderOptions wrong;
+    wrong.quality.normal_matrix = NormalMatrix::world;
+    double widest = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count(); v += 7) {
+        const hlsl::double3 p(mesh.positions[v]), n(mesh.normals[v]);
+        const double w1 = (p.y + 1) / 2, w0 = 1 - w1;
+        const hlsl::double3 position = w0 * p + w1 * (bone1 * p), normal = w0 * n + w1 * (bone1_it * n);
+        const scenes::VertexExplanation e = scenes::explain_vertex(s, {}, "0", v);
+        EXPECT_LT(glm::length(input_of(e, "POSITION") - position), 1e-6) << "vertex " << v;
+        EXPECT_LT(glm::length(input_of(e, "NORMAL") - normal), 1e-6) << "vertex " << v;
+        const hlsl::double3 by_bone = input_of(scenes::explain_vertex(s, wrong, "0", v), "NORMAL");
+        EXPECT_LT(glm::length(by_bone - (w0 * n + w1 * (bone1 * n))), 1e-6) << "vertex " << v;
+        const double cos_angle = glm::dot(glm::normalize(by_bone), glm::normalize(normal));
+        widest = std::max(widest, std::acos(std::clamp(cos_angle, -1.0, 1.0)) * 180 / 3.141592653589793);
+    }
+    EXPECT_GT(widest, 20);  // the wrong normals are visibly wrong where bone 1 weighs
+    const scenes::Bounds b = scenes::object_bounds(s.objects[0]);  // skinned, and not moved by 10
+    EXPECT_LT(b.max.x, 2.5);
+    EXPECT_GT(b.min.x, -2.5);
+}
+
+// RiggedSimple at a keyframe of its animation: every vertex is where the joint chain, computed here
+// from the file's nodes and the keyframe's values, puts it.
+TEST(Skins, RiggedSimpleFollowsItsJointChain) {
+    const std::filesystem::path file = shared_dir() / "models/RiggedSimple/RiggedSimple.gltf";
+    if (!std::filesystem::exists(file)) GTEST_SKIP() << "SKIPPED: " << file << " is missing";
+    tinygltf::Model m;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadASCIIFromFile(&m, &err, &warn, file.string())) << err;
+    // The chain: Z_UP -> Armature -> Bone -> Bone.001 (animated), each a matrix but the last.
+    const tinygltf::Animation& anim = m.animations[0];
+    const std::size_t key = 20;
+    const double t = floats_of(m, anim.samplers[0].input)[key];
+    auto keyed = [&](const char* path) {
+        for (const auto& ch : anim.channels)
+            if (ch.target_path == path) {
+                const std::vector<double> out = floats_of(m, anim.samplers[std::size_t(ch.sampler)].output);
+                const std::size_t n = std::string(path) == "rotation" ? 4 : 3;
+                return std::vector<double>(out.begin() + std::ptrdiff_t(key * n),
+                                           out.begin() + std::ptrdiff_t(key * n + n));
+            }
+        return std::vector<double>{};
+    };
+    const std::vector<double> tr = keyed("translation"), ro = keyed("rotation"), sc = keyed("scale");
+    ASSERT_EQ(ro.size(), 4u);
+    auto matrix_of = [&](int node) { return glm::make_mat4(m.nodes[std::size_t(node)].matrix.data()); };
+    const hlsl::double4x4 bone = matrix_of(0) * matrix_of(1) * matrix_of(3);
+    const glm::dquat q(ro[3], ro[0], ro[1], ro[2]);
+    const hlsl::double4x4 bone001 = bone * glm::translate(hlsl::double4x4(1.0), {tr[0], tr[1], tr[2]}) *
+                                    glm::mat4_cast(glm::normalize(q)) *
+                                    glm::scale(hlsl::double4x4(1.0), {sc[0], sc[1], sc[2]});
+    const std::vector<double> ibm = floats_of(m, m.skins[0].inverseBindMatrices);
+    const hlsl::double4x4 joints[2] = {bone * glm::make_mat4(&ibm[0]), bone001 * glm::make_mat4(&ibm[16])};
+    const tinygltf::Primitive& prim = m.meshes[0].primitives[0];
+    const std::vector<float3> positions = vec3s_of(m, prim.attributes.at("POSITION"));
+    const std::vector<double> weights = floats_of(m, prim.attributes.at("WEIGHTS_0"));
+    // JOINTS_0: four unsigned shorts per vertex, 8 bytes apart.
+    const tinygltf::Accessor& ja = m.accessors[std::size_t(prim.attributes.at("JOINTS_0"))];
+    const tinygltf::BufferView& jv = m.bufferViews[std::size_t(ja.bufferView)];
+    ASSERT_EQ(ja.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+    auto joint = [&](std::size_t v, int k) {
+        std::uint16_t j;
+        std::memcpy(&j, m.buffers[0].data.data() + jv.byteOffset + ja.byteOffset + v * 8 + 2 * std::size_t(k),
+                    2);
+        return j;
+    };
+    const scenes::Scene s = scenes::load_scene(file, -1, {}, {"0", t});
+    double moved = 0;
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+        const hlsl::double4 p(hlsl::double3(positions[v]), 1.0);
+        hlsl::double4 sum(0.0);
+        for (int k = 0; k < 4; ++k) {
+            ASSERT_LT(joint(v, k), 2);
+            sum += weights[4 * v + std::size_t(k)] * (joints[joint(v, k)] * p);
+        }
+        const hlsl::double3 expected(sum);
+        const hlsl::double3 got = input_of(scenes::explain_vertex(s, {}, "0", v), "POSITION");
+        EXPECT_LT(glm::length(got - expected), 1e-5 * std::max(1.0, glm::length(expected))) << "vertex " << v;
+        moved = std::max(moved, glm::length(expected - hlsl::double3(bone * p)));
+    }
+    EXPECT_GT(moved, 0.5);  // the keyframe bends the cylinder
+}
+
+// A program that skins the vertex itself, line for line the input assembler's blending and then
+// lambert_wit: declares BLENDINDICES, BLENDWEIGHT and the palette globals.
+struct SkinnedLambert {
+    static constexpr const char* name = "skinned_lambert";
+    struct In {
+        float4 POSITION;
+        float3 NORMAL;
+        hlsl::uint4 BLENDINDICES;
+        float4 BLENDWEIGHT;
+    };
+    struct Globals {
+        float4x4 g_WVP, g_WIT;
+        float4x4 g_Bones[4], g_BonesIT[4];
+        float3 g_LightDir;
+        float4 g_LightDiffuse, g_LightAmbient, g_MatDiffuse, g_MatAmbient, g_MatEmissive;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+    };
+    Out operator()(const In& in, const Globals& g) const {
+        using hlsl::mul, hlsl::normalize;
+        float3 P(0.0f), N(0.0f);
+        for (int k = 0; k < 4; ++k) {
+            P += in.BLENDWEIGHT[k] * float3(mul(in.POSITION, g.g_Bones[in.BLENDINDICES[k]]));
+            N += in.BLENDWEIGHT[k] * mul(in.NORMAL, hlsl::float3x3(g.g_BonesIT[in.BLENDINDICES[k]]));
+        }
+        Out out;
+        out.SV_Position = mul(float4(P, 1.0f), g.g_WVP);
+        const float3 n = normalize(mul(N, hlsl::float3x3(g.g_WIT)));
+        const float diffuse = hlsl::max(0, glm::dot(n, -g.g_LightDir));
+        out.COLOR0 = hlsl::saturate(g.g_MatEmissive + g.g_LightAmbient * g.g_MatAmbient +
+                                    g.g_LightDiffuse * g.g_MatDiffuse * diffuse);
+        return out;
+    }
+};
+struct TooFewBones {
+    float4x4 g_WVP, g_Bones[1];
+};
+
+TEST(Skins, AProgramThatSkinsItselfDrawsWhatTheInputAssemblerDoes) {
+    const scenes::Scene s = scenes::load_scene(kSkinnedSphere);
+    const Program own = make_program<SkinnedLambert>();
+    scenes::RenderOptions o;
+    o.threads = 2;
+    const RenderTarget by_input_assembler = scenes::render_scene(s, o).target;
+    o.program_override = &own;
+    const RenderTarget by_program = scenes::render_scene(s, o).target;
+    EXPECT_EQ(by_program.color_u8(), by_input_assembler.color_u8());
+    o.quality.normal_matrix = NormalMatrix::world;  // the knob reaches g_BonesIT too
+    const RenderTarget wrong = scenes::render_scene(s, o).target;
+    EXPECT_NE(wrong.color_u8(), by_program.color_u8());
+    o.quality.normal_matrix = NormalMatrix::inverse_transpose_double;
+    o.quality.shading = Shading::per_pixel;  // its inputs are not the skinned ones: refused
+    EXPECT_THROW(scenes::render_scene(s, o), std::invalid_argument);
+    // A palette smaller than the skin is an error naming it.
+    ObjectState state;
+    state.bones.assign(2, hlsl::double4x4(1.0));
+    try {
+        (void)make_globals<TooFewBones>(state, {nullptr, nullptr, "object \"x\"", "too_few"});
+        ADD_FAILURE() << "no error";
+    } catch (const GlobalsError& e) {
+        EXPECT_NE(std::string(e.what()).find("declares float4x4[1] g_Bones but the skin has 2 bones"),
+                  std::string::npos)
+            << e.what();
     }
 }
 

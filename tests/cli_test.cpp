@@ -171,6 +171,11 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/gltf_stride_not_multiple_of_4.gltf -o OUT",
             "bufferViews[0].byteStride: 14 is not a multiple of 4 from 4 to 252"},
         Bad{"BAD/gltf_nan_position.gltf -o OUT", "accessors[0]: POSITION element 1 is not finite"},
+        Bad{"BAD/gltf_joint_past_skin.gltf -o OUT",
+            "meshes[0].primitives[0].attributes.JOINTS_0: skin influence set 0: vertex 0 names bone 1 of a "
+            "palette of 1 (skins[0] has 1 joints)"},
+        Bad{"BAD/gltf_joints_without_weights.gltf -o OUT",
+            "meshes[0].primitives[0].attributes.JOINTS_0: comes without WEIGHTS_0"},
         Bad{"BAD/gltf_count_past_view.gltf -o OUT", "accessors[0].count: 30 elements"},
         Bad{"BAD/gltf_no_position.gltf -o OUT", "meshes[0].primitives[0].attributes: has no POSITION"},
         Bad{"BAD/gltf_position_not_float.gltf -o OUT",

@@ -160,7 +160,12 @@ int run_info(const cli::Command& c) {
         o << "  [" << i << "] " << ob.name << "\n"
           << "      mesh      " << ob.mesh->triangle_count() << " triangles, " << ob.mesh->vertex_count()
           << " vertices" << (ob.mesh->normals.empty() ? "" : ", normals")
-          << (ob.mesh->colors.empty() ? "" : ", colours") << "\n"
+          << (ob.mesh->colors.empty() ? "" : ", colours")
+          << (ob.bones.empty()
+                  ? ""
+                  : ", skinned by " + std::to_string(ob.bones.size()) + " bones (" +
+                        std::to_string(4 * ob.mesh->skin.size()) + " per vertex; world from the joints)")
+          << "\n"
           << "      program   " << pname << (ob.mesh->colors.empty() ? "" : " (material colour times COLOR0)")
           << "\n"
           << "      globals   " << globals << "\n"

@@ -93,23 +93,40 @@ std::vector<std::string> describe_outputs() {
     return d;
 }
 
+// The draw's state with the object's bone palette (skinning.hpp) made into `palette` and used by the
+// input assembler, when the object is skinned and the state has none of its own.
+inline DrawState with_palette(const DrawInput& in, BonePalette& palette) {
+    DrawState state = in.state;
+    if (!in.object.bones.empty() && !state.deform.bones) {
+        palette = make_palette(in.object.bones, in.object.normal_method);
+        state.deform.bones = &palette;
+    }
+    return state;
+}
+
 // P drawn with the mesh's colours or without, per vertex or per pixel.
 template <VertexProgram P>
 void add_variant(Frame& frame, const DrawInput& in) {
     constexpr bool reads_color = requires(typename P::In i) { i.COLOR0; };
     const bool modulate = !reads_color && !in.mesh.colors.empty();
     const auto globals = make_globals<typename P::Globals>(in.object, in.globals);
+    BonePalette palette;
+    const DrawState state = with_palette(in, palette);
     using programs::PerPixel, programs::WithVertexColor;
-    if (in.state.shading == Shading::per_pixel) {
-        if (modulate)
-            frame.draw(PerPixel<P, true>{}, globals, in.mesh, in.state);
+    if (state.shading == Shading::per_pixel) {
+        if constexpr (skins_itself<typename P::In>)
+            throw std::invalid_argument(std::string("the program ") + P::name +
+                                        " skins the vertex itself (it reads BLENDINDICES), so its inputs "
+                                        "cannot be interpolated for per-pixel shading");
+        else if (modulate)
+            frame.draw(PerPixel<P, true>{}, globals, in.mesh, state);
         else
-            frame.draw(PerPixel<P>{}, globals, in.mesh, in.state);
+            frame.draw(PerPixel<P>{}, globals, in.mesh, state);
     } else {
         if (modulate)
-            frame.draw(WithVertexColor<P>{}, globals, in.mesh, in.state);
+            frame.draw(WithVertexColor<P>{}, globals, in.mesh, state);
         else
-            frame.draw(P{}, globals, in.mesh, in.state);
+            frame.draw(P{}, globals, in.mesh, state);
     }
 }
 
@@ -143,12 +160,18 @@ VertexTrace trace_with(const V& program, const DrawInput& in, std::size_t index,
     if (index >= in.mesh.vertex_count())
         throw std::invalid_argument("vertex " + std::to_string(index) + " is past the mesh's last (" +
                                     std::to_string(in.mesh.vertex_count()) + " vertices)");
+    BonePalette palette;
+    const DrawState state = with_palette(in, palette);
+    const std::size_t bones = skins_itself<typename V::In> ? in.object.bones.size()
+                              : state.deform.bones         ? state.deform.bones->bones.size()
+                                                           : 0;
     for (const std::string& e :
-         {validate_streams(in.mesh), validate_morph_weights(in.mesh, in.state.morph_weights)})
+         {validate_streams(in.mesh), validate_morph_weights(in.mesh, state.deform.morph_weights),
+          bones || skins_itself<typename V::In> ? validate_skin(in.mesh, bones) : std::string()})
         if (!e.empty()) throw std::invalid_argument(e);
     check_inputs<typename V::In>(in.mesh);
     const auto globals = make_globals<typename V::Globals>(in.object, in.globals);
-    const auto input = fetch_vertex<typename V::In>(in.mesh, index, in.state.morph_weights);
+    const auto input = fetch_vertex<typename V::In>(in.mesh, index, state.deform);
     const auto floats = OutputLayout<typename V::Out>::to_floats(program(input, globals));
     VertexTrace t{inputs_of(input), named_members(globals), log, {}, {floats.begin(), floats.end()}};
     t.outputs = named_outputs<typename V::Out>(t.shaded);
@@ -204,8 +227,10 @@ Program describe() {
     constexpr bool reads_color = requires(typename P::In i) { i.COLOR0; };
     p.bytes[0][0] = draw_bytes<P>();
     p.bytes[0][1] = reads_color ? draw_bytes<P>() : draw_bytes<WithVertexColor<P>>();
-    p.bytes[1][0] = draw_bytes<PerPixel<P>>();
-    p.bytes[1][1] = reads_color ? draw_bytes<PerPixel<P>>() : draw_bytes<PerPixel<P, true>>();
+    if constexpr (!skins_itself<typename P::In>) {  // per-pixel shading interpolates the inputs
+        p.bytes[1][0] = draw_bytes<PerPixel<P>>();
+        p.bytes[1][1] = reads_color ? draw_bytes<PerPixel<P>>() : draw_bytes<PerPixel<P, true>>();
+    }
     return p;
 }
 }  // namespace detail

@@ -160,6 +160,67 @@ def good_cases():
         f.write(glb)
 
 
+def skinned_sphere():
+    """A unit UV sphere (24 x 12) skinned to two joints: "root" (the identity) and "squash", a child of
+    root scaled (2, 0.5, 1) after a 30-degree turn about Z. Both inverse bind matrices are the identity
+    (bound with both joints at the origin), so the rest pose deforms the sphere. A vertex's weight on
+    squash is (y + 1) / 2: the north pole is squash's alone, the south pole root's, the rest a blend.
+    The mesh node is translated by (10, 0, 0), which a skinned mesh must ignore."""
+    seg, rings = 24, 12
+    pos, nrm, joints, weights, idx = [], [], [], [], []
+    for r in range(rings + 1):
+        theta = math.pi * r / rings
+        for s in range(seg + 1):
+            phi = 2 * math.pi * s / seg
+            n = (math.sin(theta) * math.cos(phi), math.cos(theta), math.sin(theta) * math.sin(phi))
+            pos.append(n)
+            nrm.append(n)
+            joints.append((0, 1, 0, 0))
+            w = (n[1] + 1) / 2
+            weights.append((1 - w, w, 0, 0))
+    for r in range(rings):
+        for s in range(seg):
+            a, b = r * (seg + 1) + s, (r + 1) * (seg + 1) + s
+            idx += [a, a + 1, b, a + 1, b + 1, b]
+    blob, views, accessors = b"", [], []
+
+    def add(data, count, typ, ctype, **kw):
+        nonlocal blob
+        while len(blob) % 4:
+            blob += b"\0"
+        views.append(dict(buffer=0, byteOffset=len(blob), byteLength=len(data)))
+        blob += data
+        accessors.append(dict(bufferView=len(views) - 1, componentType=ctype, count=count, type=typ, **kw))
+        return len(accessors) - 1
+
+    attributes = {
+        "POSITION": add(pack("fff", pos), len(pos), "VEC3", 5126, min=[-1, -1, -1], max=[1, 1, 1]),
+        "NORMAL": add(pack("fff", nrm), len(nrm), "VEC3", 5126),
+        "JOINTS_0": add(pack("BBBB", joints), len(joints), "VEC4", 5121),
+        "WEIGHTS_0": add(pack("ffff", weights), len(weights), "VEC4", 5126),
+    }
+    indices = add(pack("H", idx), len(idx), "SCALAR", 5123)
+    identity = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+    ibm = add(pack("f" * 16, [identity, identity, identity]), 3, "MAT4", 5126)
+    c, s30 = math.cos(math.radians(15)), math.sin(math.radians(15))  # a quaternion of 30 degrees about Z
+    g = {
+        "asset": {"version": "2.0", "generator": "softvs tests/gltf_cases/make_cases.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [
+            {"name": "sphere", "mesh": 0, "skin": 0, "translation": [10, 0, 0]},
+            {"name": "root", "children": [2]},
+            {"name": "squash", "rotation": [0, 0, s30, c], "scale": [2, 0.5, 1]},
+        ],
+        "skins": [{"joints": [1, 2], "inverseBindMatrices": ibm}],
+        "meshes": [{"primitives": [{"attributes": attributes, "indices": indices}]}],
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": len(blob), "uri": data_uri(blob)}],
+    }
+    return g
+
+
 def bad_cases():
     def case(name, **kw):
         write(os.path.join(BAD, name), triangle_gltf(**kw))
@@ -190,6 +251,12 @@ def bad_cases():
     edit("gltf_missing_buffer_file.gltf", lambda g: g["buffers"][0].update(uri="no_such_file.bin"))
     edit("gltf_index_normalized.gltf", lambda g: g["accessors"][2].update(normalized=True))
     edit("gltf_missing_scene.gltf", lambda g: g.update(scene=3))
+    g = skinned_sphere()
+    g["skins"][0]["joints"] = [1]  # JOINTS_0 names joint 1 of a skin of one
+    write(os.path.join(BAD, "gltf_joint_past_skin.gltf"), g)
+    g = skinned_sphere()
+    del g["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"]
+    write(os.path.join(BAD, "gltf_joints_without_weights.gltf"), g)
     with open(os.path.join(BAD, "gltf_truncated.gltf"), "w") as f:
         f.write(json.dumps(triangle_gltf(), indent=1)[:300])
     with open(os.path.join(BAD, "gltf_garbage.glb"), "wb") as f:
@@ -198,4 +265,5 @@ def bad_cases():
 
 if __name__ == "__main__":
     good_cases()
+    write(os.path.join(HERE, "skinned_sphere.gltf"), skinned_sphere())
     bad_cases()
