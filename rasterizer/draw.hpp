@@ -100,8 +100,8 @@ struct VertexScratch : VertexScratchBase {
 template <typename Layout, bool kKeepSources, std::size_t N, std::size_t V>
 bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
                    const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
-                   CullMode cull, const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
-                   std::vector<PipelineStats>& per_worker) {
+                   CullMode cull, CullMode back_faces, const Viewport& vp, ThreadPool& pool,
+                   std::vector<BinnedChunk<V>>& chunks, std::vector<PipelineStats>& per_worker) {
     // Enough chunks to keep every thread busy, few enough that bin lists stay long. The chunking
     // only groups triangles; reading chunks in order restores submission order for any size.
     const std::size_t triangles = mesh.triangle_count();
@@ -148,13 +148,15 @@ bool setup_and_bin(const std::vector<ClipVertex<N>>& shaded, const std::vector<s
                         }
                     };
                     if ((ca | cb | cc) == 0) {
-                        count(setup_triangle(a, b, d, windows[ia], windows[ibb], windows[id], vp, cull, t));
+                        count(setup_triangle<Layout::back_face_floats>(a, b, d, windows[ia], windows[ibb],
+                                                                       windows[id], vp, cull, t, back_faces));
                         continue;
                     }
                     ++st.triangles_clipped;
                     clip_triangle<Layout>(a, b, d, ca | cb | cc, guard, poly);
                     for (int k = 1; k + 1 < poly.count; ++k)
-                        count(setup_triangle(poly.v[0], poly.v[k], poly.v[k + 1], vp, cull, t));
+                        count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1],
+                                                                       vp, cull, t, back_faces));
                 }
             },
             mesh.indices);
@@ -209,21 +211,19 @@ class Frame {
             static_cast<AnyPixels&>(observed) = AnyPixels{state.depth_test, state.depth_write, state.blend,
                                                           state.raster.affine, target_.format()};
             observed.trace = state.trace, observed.draw = used_;
-            add<P>(program, globals, observed, mesh, state.cull, vp, state.deform);
+            add<P>(program, globals, observed, mesh, state, vp);
             return;
         }
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state.cull, vp,
-                       state.deform);
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state, vp);
             else
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state.cull, vp,
-                       state.deform);
+                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state, vp);
             return;
         }
         const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine,
                             target_.format()};
-        add<P>(program, globals, any, mesh, state.cull, vp, state.deform);
+        add<P>(program, globals, any, mesh, state, vp);
     }
 
     // The clear, if one was asked for, and stage 5 for every draw so far, in parallel over bands;
@@ -250,7 +250,7 @@ class Frame {
   private:
     template <VertexProgram P, typename S>
     void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
-             CullMode cull, const Viewport& vp, const VertexDeform& deform) {
+             const DrawState& state, const Viewport& vp) {
         auto& d = next_draw<detail::BinnedDrawOf<P, S>>();
         d.program = program;
         d.globals = globals;
@@ -266,11 +266,12 @@ class Frame {
                 v.codes[i] = std::uint8_t(outcode(out.data(), guard));
                 v.windows[i] = to_window(out.data(), vp);
             },
-            deform);
+            state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::setup_and_bin<OutputLayout<typename P::Out>, observes_pixels<S>()>(
-                v.shaded, v.codes, v.windows, guard, mesh, cull, vp, pool_, d.chunks, stats)) {
+                v.shaded, v.codes, v.windows, guard, mesh, state.cull, state.back_faces, vp, pool_, d.chunks,
+                stats)) {
             --used_;  // an index past the last vertex: the draw is dropped, its counts too
             throw std::invalid_argument(validate(mesh));
         }

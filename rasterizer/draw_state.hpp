@@ -66,6 +66,9 @@ inline std::string to_string(const RasterConfig& c) {
 
 struct DrawState {
     CullMode cull = CullMode::counter_clockwise;  // D3D9's default
+    // Two-sided lighting (glTF doubleSided): triangles of this winding are back faces and take the
+    // program's back-face values (vertex_programs/two_sided.hpp); none: every triangle its front's.
+    CullMode back_faces = CullMode::none;
     DepthTest depth_test = DepthTest::less;
     bool depth_write = true;
     Blend blend = Blend::replace;

@@ -109,10 +109,14 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
 // Sets up the triangle (a, b, c) of clip vertices, whose window vertices are wa, wb, wc. Returns
 // `culled` for back faces and zero area, `outside` for non-finite or out-of-range positions
 // (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
-template <std::size_t N>
+// kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
+// takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
+// test that culls.
+template <std::size_t kBackFloats = 0, std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                            const WindowVertex& wa, const WindowVertex& wb, const WindowVertex& wc,
-                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t,
+                           CullMode back_faces = CullMode::none) {
     const fixed::Grid& grid = vp.grid;
     const ClipVertex<N>* v[3] = {&a, &b, &c};
     const WindowVertex* wv[3] = {&wa, &wb, &wc};
@@ -130,6 +134,7 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     if (area2 == 0) return SetupResult::culled;
     const bool clockwise = area2 > 0;
     if (detail::culled(cull, clockwise)) return SetupResult::culled;
+    [[maybe_unused]] const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
     if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
         std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(fX[1], fX[2]), std::swap(fY[1], fY[2]);
         std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]);
@@ -161,8 +166,11 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     if (t.row_begin >= t.row_end) return SetupResult::drawn;
     t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
     for (std::size_t k = 0; k < N - 4; ++k) {
-        const float a0 = (*v[0])[4 + k];
-        t.a0[k] = a0, t.da1[k] = (*v[1])[4 + k] - a0, t.da2[k] = (*v[2])[4 + k] - a0;
+        std::size_t from = 4 + k;
+        if constexpr (kBackFloats > 0)
+            if (back && k < kBackFloats) from += kBackFloats;
+        const float a0 = (*v[0])[from];
+        t.a0[k] = a0, t.da1[k] = (*v[1])[from] - a0, t.da2[k] = (*v[2])[from] - a0;
     }
     // area2 is exact in double for fixed point: |area2| < 2^62.01 rounds once, as the int64 did
     // when it was converted to double for 1/area2.
@@ -173,11 +181,12 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
 }
 
 // The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
-template <std::size_t N>
+template <std::size_t kBackFloats = 0, std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
-                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t) {
-    return setup_triangle(a, b, c, to_window(a.data(), vp), to_window(b.data(), vp), to_window(c.data(), vp),
-                          vp, cull, t);
+                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t,
+                           CullMode back_faces = CullMode::none) {
+    return setup_triangle<kBackFloats>(a, b, c, to_window(a.data(), vp), to_window(b.data(), vp),
+                                       to_window(c.data(), vp), vp, cull, t, back_faces);
 }
 
 }  // namespace softvs

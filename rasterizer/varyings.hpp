@@ -168,9 +168,19 @@ concept OutputSignature =
     offsetof(Out, SV_Position) == 0;
 // clang-format on
 
+// A two-sided signature (vertex_programs/two_sided.hpp) says `static constexpr std::size_t
+// back_face_floats = F`: its first F varying floats are the front face's values, the next F the back
+// face's, and setup gives a back-facing triangle the back face's in place of the front's.
 template <OutputSignature Out>
 struct OutputLayout : SignatureLayout<Out> {
     static constexpr std::size_t varying_floats = SignatureLayout<Out>::floats - 4;
+    static constexpr std::size_t back_face_floats = [] {
+        if constexpr (requires { Out::back_face_floats; })
+            return std::size_t(Out::back_face_floats);
+        else
+            return std::size_t(0);
+    }();
+    static_assert(2 * back_face_floats <= varying_floats);
 };
 
 }  // namespace softvs

@@ -9,7 +9,7 @@
 //   - a node whose world matrix has det < 0 mirrors: the pipeline flips the cull winding for it and
 //     g_WIT keeps its normals outward (the spec's "Instantiation" rule);
 //   - materials: baseColorFactor -> material diffuse and ambient (times COLOR_0 per vertex, when
-//     present), emissiveFactor -> emissive, doubleSided -> no culling, KHR_materials_unlit -> the
+//     present), emissiveFactor -> emissive, doubleSided -> no culling and two-sided lighting, KHR_materials_unlit -> the
 //     unlit program; textures are out of scope (one note says so);
 //   - TRIANGLE_STRIP and TRIANGLE_FAN as triangle lists in the spec's order (each winding kept);
 //     POINTS and the LINE modes are skipped with a note;

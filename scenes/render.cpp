@@ -28,14 +28,17 @@ ObjectState object_state(const Scene& scene, const Camera& camera, const Object&
     return s;
 }
 
-CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& object) {
-    if (scene.cull == Cull::none || object.double_sided) return CullMode::none;
+CullMode back_face_winding(const Camera& camera, const Object& object) {
     // softvs meshes are counter-clockwise seen from outside in a right-handed world. A right-handed
     // camera shows them counter-clockwise on screen, a left-handed one mirrors them to clockwise.
-    const bool front_is_ccw = camera.right_handed;
-    const bool cull_ccw = (scene.cull == Cull::back) != front_is_ccw;
-    const CullMode mode = cull_ccw ? CullMode::counter_clockwise : CullMode::clockwise;
-    return glm::determinant(hlsl::double3x3(object.world)) < 0 ? mirrored(mode) : mode;
+    const CullMode back = camera.right_handed ? CullMode::clockwise : CullMode::counter_clockwise;
+    return glm::determinant(hlsl::double3x3(object.world)) < 0 ? mirrored(back) : back;
+}
+
+CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& object) {
+    if (scene.cull == Cull::none || object.double_sided) return CullMode::none;
+    const CullMode back = back_face_winding(camera, object);
+    return scene.cull == Cull::back ? back : mirrored(back);
 }
 
 namespace {
@@ -168,6 +171,7 @@ std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& opti
         }
         DrawState raster;
         raster.cull = cull_mode(scene, camera, object);
+        if (object.double_sided) raster.back_faces = back_face_winding(camera, object);
         raster.raster = q.raster;
         raster.shading = q.shading;
         raster.arithmetic = q.arithmetic;

@@ -83,5 +83,7 @@ ObjectState object_state(const Scene& scene, const Camera& camera, const Object&
 // Which on-screen winding to discard for this object: by the scene's cull mode and the camera's
 // handedness, flipped for a mirroring world matrix (det < 0); none for a double-sided glTF material.
 CullMode cull_mode(const Scene& scene, const Camera& camera, const Object& object);
+// The winding of the object's back faces on screen, whatever is culled (two-sided lighting).
+CullMode back_face_winding(const Camera& camera, const Object& object);
 
 }  // namespace softvs::scenes

@@ -219,6 +219,31 @@ TEST(GltfFeatures, VertexColoursMultiplyTheMaterial) {
     EXPECT_LT(right.r, 0.3f);
 }
 
+// doubleSided: seen from behind, the triangle (facing +Z) is drawn and lit with its normal reversed
+// (-Z), so a light travelling +Z lights its back face fully and a light travelling -Z leaves it at
+// the ambient term; from the front the other way round. One-sided, it is culled from behind.
+TEST(GltfFeatures, DoubleSidedIsLitFromTheSideSeen) {
+    auto centre = [](const char* eye, const char* light, const char* file) {
+        const std::string text =
+            std::string(R"({"image": {"width": 64, "height": 64, "background": [0, 0, 1, 1]},
+            "camera": {"eye": )") +
+            eye + R"(, "target": [0.3, 0.3, 0]},
+            "light": {"direction": )" +
+            light + R"(, "diffuse": [0.75, 0.75, 0.75], "ambient": [0.25, 0.25, 0.25]},
+            "objects": [{"gltf": ")" +
+            file + R"("}]})";
+        const scenes::Scene s = scenes::parse_scene(text, "double_sided", source_dir() / "tests/gltf_cases");
+        return render_float(s).target.pixel(32, 32);
+    };
+    const char* two = "double_sided_triangle.gltf";
+    // White material: lit = 0.25 + 0.75 * 1, unlit = 0.25.
+    EXPECT_EQ(centre("[0.3, 0.3, -3]", "[0, 0, 1]", two), float4(1, 1, 1, 1));  // back face, lit
+    EXPECT_EQ(centre("[0.3, 0.3, -3]", "[0, 0, -1]", two), float4(0.25f, 0.25f, 0.25f, 1));
+    EXPECT_EQ(centre("[0.3, 0.3, 3]", "[0, 0, -1]", two), float4(1, 1, 1, 1));  // front face, lit
+    EXPECT_EQ(centre("[0.3, 0.3, 3]", "[0, 0, 1]", two), float4(0.25f, 0.25f, 0.25f, 1));
+    EXPECT_EQ(centre("[0.3, 0.3, -3]", "[0, 0, 1]", "triangle.glb").b, 1.0f);  // one-sided: culled
+}
+
 // A sparse accessor moves vertex 2 from (5, 5, 0) to (0, 1, 0); the binary .glb holds the same
 // triangle: the two render alike.
 TEST(GltfFeatures, SparseAccessorAndBinaryGlb) {

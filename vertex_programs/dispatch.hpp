@@ -18,6 +18,7 @@
 #include "per_pixel.hpp"
 #include "rasterizer/draw.hpp"
 #include "rasterizer/observe.hpp"
+#include "two_sided.hpp"
 #include "vertex_color.hpp"
 
 namespace softvs {
@@ -104,6 +105,22 @@ inline DrawState with_palette(const DrawInput& in, BonePalette& palette) {
     return state;
 }
 
+// V per vertex, lit from both sides when the state asks for it and V can be (TwoSided), else from the
+// front only.
+template <VertexProgram V>
+void draw_per_vertex(Frame& frame, const typename V::Globals& globals, const Mesh& mesh,
+                     const DrawState& state) {
+    if (state.back_faces != CullMode::none) {
+        if constexpr (programs::TwoSidedLightable<V>) {
+            frame.draw(programs::TwoSided<V>{}, globals, mesh, state);
+            return;
+        }
+    }
+    DrawState one_sided = state;
+    one_sided.back_faces = CullMode::none;
+    frame.draw(V{}, globals, mesh, one_sided);
+}
+
 // P drawn with the mesh's colours or without, per vertex or per pixel.
 template <VertexProgram P>
 void add_variant(Frame& frame, const DrawInput& in) {
@@ -124,9 +141,9 @@ void add_variant(Frame& frame, const DrawInput& in) {
             frame.draw(PerPixel<P>{}, globals, in.mesh, state);
     } else {
         if (modulate)
-            frame.draw(WithVertexColor<P>{}, globals, in.mesh, state);
+            draw_per_vertex<WithVertexColor<P>>(frame, globals, in.mesh, state);
         else
-            frame.draw(P{}, globals, in.mesh, state);
+            draw_per_vertex<P>(frame, globals, in.mesh, state);
     }
 }
 

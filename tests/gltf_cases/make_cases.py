@@ -127,6 +127,12 @@ def good_cases():
         g["buffers"][0] = {"byteLength": len(blob), "uri": data_uri(blob)}
     write(os.path.join(HERE, "sparse_positions.gltf"), triangle_gltf(extra=sparse))
 
+    # The triangle, doubleSided: drawn from behind too, lit there with its normal reversed.
+    def double_sided(g):
+        g["materials"] = [{"doubleSided": True}]
+        g["meshes"][0]["primitives"][0]["material"] = 0
+    write(os.path.join(HERE, "double_sided_triangle.gltf"), triangle_gltf(extra=double_sided))
+
     # A directional KHR light travelling along -Y (node rotated -90 degrees about X), an orthographic
     # and a perspective camera, and a LINES primitive that must be skipped with a note.
     def lights_cameras(g):
