@@ -7,7 +7,9 @@ namespace softvs {
 namespace {
 constexpr std::string_view kKnownGlobals[] = {
 #define SOFTVS_NAME(name, value) #name,
-    SOFTVS_GLOBALS(SOFTVS_NAME) SOFTVS_PALETTE_GLOBALS(SOFTVS_NAME)
+#define SOFTVS_ARRAY_NAME(name, source, what, value) #name,
+    SOFTVS_GLOBALS(SOFTVS_NAME) SOFTVS_ARRAY_GLOBALS(SOFTVS_ARRAY_NAME)
+#undef SOFTVS_ARRAY_NAME
 #undef SOFTVS_NAME
 };
 }  // namespace

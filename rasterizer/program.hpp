@@ -22,6 +22,7 @@
 #include "draw_state.hpp"
 #include "globals.hpp"
 #include "hlsl.hpp"
+#include "lights.hpp"
 #include "mesh.hpp"
 #include "normal_matrix.hpp"
 #include "skinning.hpp"
@@ -60,7 +61,18 @@ struct ObjectState {
     // A skinned object's bones (skinning.hpp), inverseBindMatrix x joint world each; `world` is then
     // the identity. Empty: not skinned.
     std::vector<hlsl::double4x4> bones;
+    // Every punctual light (lights.hpp), for programs that read the light arrays. Empty: the light
+    // above (light_dir, light_diffuse) is the only one, a directional light.
+    std::vector<PunctualLight> lights;
 };
+
+// The lights a program's light arrays hold.
+inline std::vector<PunctualLight> lights_of(const ObjectState& s) {
+    if (!s.lights.empty()) return s.lights;
+    PunctualLight l;
+    l.direction = s.light_dir, l.color = hlsl::double3(s.light_diffuse);
+    return {l};
+}
 
 // The globals softvs knows, each with how it is computed. One list serves both filling a program's
 // Globals and telling a user which of them a program reads (`softvs programs`).
@@ -78,22 +90,28 @@ struct ObjectState {
     X(g_MatDiffuse, s.mat_diffuse)                          \
     X(g_MatAmbient, s.mat_ambient)                          \
     X(g_MatEmissive, s.mat_emissive)                        \
-    X(g_EyePos, s.eye)
+    X(g_EyePos, s.eye)                                      \
+    X(g_LightCount, lights_of(s).size())
 
-// The palette globals, arrays of a size the program chooses (float4x4 g_Bones[64]): bone k of the
-// object's bones, or of their normal matrices (skinning.hpp), rounded once; the entries past the
-// object's last bone are zero, as unset shader constants are.
-#define SOFTVS_PALETTE_GLOBALS(X) \
-    X(g_Bones, s.bones[k])        \
-    X(g_BonesIT, bone_normal_matrix(s.bones[k], s.normal_method))
+// The array globals, of a size the program chooses (float4x4 g_Bones[64], float4 g_LightColor[8]):
+// element k from the object's bones (skinning.hpp) or lights (lights.hpp), rounded once; the
+// elements past the last are zero, as unset shader constants are.
+#define SOFTVS_ARRAY_GLOBALS(X)                                                                 \
+    X(g_Bones, s.bones, "bones in the skin", s.bones[k])                                        \
+    X(g_BonesIT, s.bones, "bones in the skin", bone_normal_matrix(s.bones[k], s.normal_method)) \
+    X(g_LightPosition, lights, "lights", light_position(lights[k]))                             \
+    X(g_LightDirection, lights, "lights", light_direction(lights[k]))                           \
+    X(g_LightColor, lights, "lights", light_color(lights[k]))                                   \
+    X(g_LightFalloff, lights, "lights", light_falloff(lights[k]))
 
 template <typename M>
-void check_palette_size(const M&, const ObjectState& s, const char* name, const GlobalSources& sources) {
-    static_assert(std::is_array_v<M>, "g_Bones and g_BonesIT are arrays: float4x4 g_Bones[N]");
-    if (s.bones.size() > std::extent_v<M>)
+void check_array_size(const M&, std::size_t count, const char* name, const char* what,
+                      const GlobalSources& sources) {
+    static_assert(std::is_array_v<M>, "an array global is declared as an array: float4 g_LightColor[8]");
+    if (count > std::extent_v<M>)
         throw GlobalsError("the program " + sources.program_name + " (drawing " + sources.object_name +
-                           ") declares " + global_type_name<M>() + " " + name + " but the skin has " +
-                           std::to_string(s.bones.size()) + " bones");
+                           ") declares " + global_type_name<M>() + " " + name + " but there are " +
+                           std::to_string(count) + " " + what);
 }
 
 // Each declared global: the known ones from their double value, rounded once to the member's type
@@ -106,14 +124,20 @@ G make_globals(const ObjectState& s, const GlobalSources& sources = {}) {
     if constexpr (requires { g.name; }) g.name = decltype(g.name)(value);
     SOFTVS_GLOBALS(SOFTVS_FILL)
 #undef SOFTVS_FILL
-#define SOFTVS_FILL_PALETTE(name, value)                                 \
+    constexpr bool reads_lights = requires { g.g_LightPosition; }
+    || requires { g.g_LightDirection; }
+    || requires { g.g_LightColor; }
+    || requires { g.g_LightFalloff; };
+    [[maybe_unused]] const std::vector<PunctualLight> lights =
+        reads_lights ? lights_of(s) : std::vector<PunctualLight>{};
+#define SOFTVS_FILL_ARRAY(name, source, what, value)                     \
     if constexpr (requires { g.name; }) {                                \
-        check_palette_size(g.name, s, #name, sources);                   \
-        for (std::size_t k = 0; k < s.bones.size(); ++k)                 \
+        check_array_size(g.name, source.size(), #name, what, sources);   \
+        for (std::size_t k = 0; k < source.size(); ++k)                  \
             g.name[k] = std::remove_cvref_t<decltype(g.name[k])>(value); \
     }
-    SOFTVS_PALETTE_GLOBALS(SOFTVS_FILL_PALETTE)
-#undef SOFTVS_FILL_PALETTE
+    SOFTVS_ARRAY_GLOBALS(SOFTVS_FILL_ARRAY)
+#undef SOFTVS_FILL_ARRAY
     bind_user_globals(g, sources);
     return g;
 }

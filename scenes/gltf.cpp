@@ -1021,25 +1021,40 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
             }
             out.cameras.push_back(c);
         }
-        if (auto it = node.extensions.find("KHR_lights_punctual");
-            it != node.extensions.end() && !out.light) {
+        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end()) {
             const tinygltf::Value& ref = it->second.Get("light");
             const int li = ref.IsNumber() ? ref.GetNumberAsInt() : -1;
-            if (li < 0 || std::size_t(li) >= m.lights.size())
-                check.fail(path + ".extensions.KHR_lights_punctual.light", "light does not exist");
+            const std::string lpath = path + ".extensions.KHR_lights_punctual.light";
+            if (li < 0 || std::size_t(li) >= m.lights.size()) check.fail(lpath, "light does not exist");
             const tinygltf::Light& gl = m.lights[std::size_t(li)];
-            if (gl.type == "directional") {
-                Light l;
-                const double3 d = double3(world * double4(0, 0, -1, 0));  // lights shine along their -Z
-                if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
-                l.direction = glm::normalize(d);
-                const double3 colour =
-                    gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
-                l.diffuse = colour * gl.intensity;
-                out.light = l;
-            } else {
-                out.notes.push_back(source + ": " + path + ": " + excerpt(gl.type) +
-                                    " light ignored: the lesson's programs take one directional light");
+            const std::string gpath = "extensions.KHR_lights_punctual." + at("lights", std::size_t(li));
+            PunctualLight l;
+            l.type = gl.type == "point"  ? LightType::point
+                     : gl.type == "spot" ? LightType::spot
+                                         : LightType::directional;
+            if (gl.type != "point" && gl.type != "spot" && gl.type != "directional")
+                check.fail(gpath + ".type", "\"" + excerpt(gl.type) + "\" is not directional, point or spot");
+            const double3 d = double3(world * double4(0, 0, -1, 0));  // lights shine along their -Z
+            if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
+            l.direction = glm::normalize(d);
+            l.position = double3(world[3]);
+            const double3 colour =
+                gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
+            if (!(gl.intensity >= 0) || !std::isfinite(gl.intensity))
+                check.fail(gpath + ".intensity", "must be a finite number >= 0");
+            l.color = colour * gl.intensity;
+            if (!(gl.range >= 0) || !std::isfinite(gl.range)) check.fail(gpath + ".range", "must be > 0");
+            l.range = gl.range;
+            if (l.type == LightType::spot) {
+                l.inner_cone = gl.spot.innerConeAngle, l.outer_cone = gl.spot.outerConeAngle;
+                if (!(l.inner_cone >= 0 && l.inner_cone < l.outer_cone && l.outer_cone <= 1.5707963267948966))
+                    check.fail(gpath + ".spot", "needs 0 <= innerConeAngle < outerConeAngle <= pi/2");
+            }
+            out.lights.push_back(l);
+            if (l.type == LightType::directional && !out.light) {
+                Light lesson;
+                lesson.direction = l.direction, lesson.diffuse = l.color;
+                out.light = lesson;
             }
         }
         visiting.push_back(index);

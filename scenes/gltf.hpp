@@ -9,12 +9,13 @@
 //   - a node whose world matrix has det < 0 mirrors: the pipeline flips the cull winding for it and
 //     g_WIT keeps its normals outward (the spec's "Instantiation" rule);
 //   - materials: baseColorFactor -> material diffuse and ambient (times COLOR_0 per vertex, when
-//     present), emissiveFactor -> emissive, doubleSided -> no culling and two-sided lighting, KHR_materials_unlit -> the
-//     unlit program; textures are out of scope (one note says so);
+//     present), emissiveFactor -> emissive, doubleSided -> no culling and two-sided lighting,
+//     KHR_materials_unlit -> the unlit program; textures are out of scope (one note says so);
 //   - TRIANGLE_STRIP and TRIANGLE_FAN as triangle lists in the spec's order (each winding kept);
 //     POINTS and the LINE modes are skipped with a note;
 //   - cameras: perspective (infinite when zfar is absent) and orthographic, from camera nodes;
-//   - KHR_lights_punctual directional lights: the first becomes the scene's light;
+//   - KHR_lights_punctual: every light (directional, point, spot; world position and direction from
+//     its node) for the light arrays, and the first directional one as the scene's light;
 //   - animations: every one read and checked (animation.hpp); with GltfOptions::animation, the nodes
 //     are posed by it at GltfOptions::time;
 //   - morph targets: POSITION and NORMAL deltas on the mesh, the weights (animation, node, mesh) on
@@ -54,9 +55,10 @@ struct GltfOptions {
 };
 
 struct GltfContent {
-    std::vector<Object> objects;  // one per primitive instance, world matrices composed in double
-    std::vector<Camera> cameras;  // in node order
-    std::optional<Light> light;   // the first directional KHR_lights_punctual light
+    std::vector<Object> objects;        // one per primitive instance, world matrices composed in double
+    std::vector<Camera> cameras;        // in node order
+    std::optional<Light> light;         // the first directional KHR_lights_punctual light
+    std::vector<PunctualLight> lights;  // every KHR_lights_punctual light, in node order
     std::vector<std::string> notes;
     std::vector<FileId> inputs;                // the model and every buffer and image file it read
     std::vector<AnimationSummary> animations;  // every animation in the file

@@ -16,6 +16,7 @@ ObjectState object_state(const Scene& scene, const Camera& camera, const Object&
     ObjectState s;
     s.world = object.world;
     s.bones = object.bones;
+    s.lights = scene.lights;
     s.view = camera.view;
     s.proj = projection(camera, double(width) / height);
     s.eye = camera.eye;

@@ -195,6 +195,41 @@ Material read_material(const Node& n) {
 
 namespace {
 
+// A direction, normalised after dividing by its largest component (so that neither the square of a
+// 1e-200 nor that of a 1e200 component, both valid directions, leaves double's range).
+double3 read_direction(const Node& d, const char* what) {
+    const double3 v = d.vec3();
+    const double largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+    if (!(largest > 0) || !std::isfinite(largest))
+        d.fail(std::string("the ") + what + " direction must have a non-zero, finite length");
+    return glm::normalize(v / largest);
+}
+
+// A punctual light of "lights" (KHR_lights_punctual's fields, in degrees for the cone).
+PunctualLight read_punctual_light(const Node& n) {
+    n.allow_only({"type", "position", "direction", "color", "intensity", "range", "inner_cone_degrees",
+                  "outer_cone_degrees"});
+    PunctualLight l;
+    const std::string type = n.at("type").one_of({"directional", "point", "spot"});
+    l.type = type == "point" ? LightType::point : type == "spot" ? LightType::spot : LightType::directional;
+    if (l.type != LightType::directional) l.position = n.at("position").vec3();
+    if (l.type != LightType::point) l.direction = read_direction(n.at("direction"), "light");
+    const double intensity = n.get("intensity") ? n.at("intensity").number_in(0, 1e30, "a number >= 0") : 1.0;
+    l.color = (n.get("color") ? n.at("color").colour() : double3(1.0)) * intensity;
+    if (auto r = n.get("range")) l.range = r->number_in(1e-30, 1e30, "a range > 0");
+    if (l.type == LightType::spot) {
+        const double inner =
+            n.get("inner_cone_degrees") ? n.at("inner_cone_degrees").number_in(0, 90, "0..90") : 0;
+        const double outer =
+            n.get("outer_cone_degrees") ? n.at("outer_cone_degrees").number_in(0, 90, "0..90") : 45;
+        if (!(inner < outer)) n.fail("inner_cone_degrees must be less than outer_cone_degrees");
+        l.inner_cone = inner * 3.141592653589793 / 180, l.outer_cone = outer * 3.141592653589793 / 180;
+    } else if (n.get("inner_cone_degrees") || n.get("outer_cone_degrees")) {
+        n.fail("cone angles are for a spot light");
+    }
+    return l;
+}
+
 // A look-at camera (D3DXMatrixLookAtLH/RH with D3DXMatrixPerspectiveFovLH/RH).
 Camera read_camera(const Node& n, const std::string& default_name) {
     n.allow_only({"name", "eye", "target", "up", "fov_y_degrees", "near", "far", "handedness"});
@@ -288,7 +323,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     const Node top(root, "", {}, src);
     Scene s;
     s.source = source;
-    top.allow_only({"image", "camera", "cameras", "light", "cull", "objects", "globals", "comment"});
+    top.allow_only(
+        {"image", "camera", "cameras", "light", "lights", "cull", "objects", "globals", "comment"});
     if (auto g = top.get("globals")) s.globals = read_globals(*g);
 
     if (auto img = top.get("image")) {
@@ -323,17 +359,13 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (auto light = top.get("light")) {
         scene_has_light = true;
         light->allow_only({"direction", "diffuse", "ambient"});
-        if (auto d = light->get("direction")) {
-            // Normalised after dividing by the largest component, so that neither the square of a
-            // 1e-200 nor that of a 1e200 component (both valid directions) leaves double's range.
-            const double3 v = d->vec3();
-            const double largest = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-            if (!(largest > 0) || !std::isfinite(largest))
-                d->fail("the light direction must have a non-zero, finite length");
-            s.light.direction = glm::normalize(v / largest);
-        }
+        if (auto d = light->get("direction")) s.light.direction = read_direction(*d, "light");
         if (auto c = light->get("diffuse")) s.light.diffuse = c->colour();
         if (auto c = light->get("ambient")) s.light.ambient = c->colour();
+    }
+    if (auto lights = top.get("lights")) {
+        const std::size_t n = lights->array(1, 1024);
+        for (std::size_t i = 0; i < n; ++i) s.lights.push_back(read_punctual_light(lights->element(i)));
     }
     if (auto c = top.get("cull")) {
         const std::string v = c->one_of({"back", "front", "none"});
@@ -346,6 +378,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         objects.fail(std::to_string(count) + " objects, more than the limit of " +
                      std::to_string(limits.max_objects) + "; raise it with --max-objects");
     std::optional<Light> gltf_light;
+    std::vector<PunctualLight> gltf_lights;
     for (std::size_t i = 0; i < count; ++i) {
         const Node o = objects.element(i);
         o.allow_only({"name", "mesh", "gltf", "node", "scene", "animation", "time", "transform", "material",
@@ -436,6 +469,11 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             c.eye = double3(transform * hlsl::double4(c.eye, 1.0));
             s.cameras.push_back(std::move(c));
         }
+        for (PunctualLight l : content.lights) {  // placed by the object's transform, as its cameras
+            l.position = double3(transform * hlsl::double4(l.position, 1.0));
+            l.direction = glm::normalize(double3(transform * hlsl::double4(l.direction, 0.0)));
+            gltf_lights.push_back(l);
+        }
         if (content.light && !gltf_light) {
             gltf_light = content.light;
             gltf_light->direction =
@@ -443,6 +481,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
         }
         for (std::string& note : content.notes) s.notes.push_back(std::move(note));
     }
+    s.lights.insert(s.lights.end(), gltf_lights.begin(), gltf_lights.end());
     if (!scene_has_light && gltf_light) {
         gltf_light->ambient = s.light.ambient;
         s.light = *gltf_light;
@@ -462,6 +501,7 @@ Scene scene_from_gltf(const std::filesystem::path& file, const GltfOptions& opti
     s.cameras = std::move(content.cameras);
     s.auto_camera_by_default = true;
     s.light = content.light ? *content.light : default_light();
+    s.lights = std::move(content.lights);
     s.notes = std::move(content.notes);
     s.inputs = std::move(content.inputs);
     s.animations = std::move(content.animations);

@@ -68,6 +68,9 @@ struct Scene {
     bool auto_camera_by_default = false;  // a bare glTF file: its own cameras only with --camera
     hlsl::double3 auto_camera_from = kAutoCameraFrom;  // the direction the automatic camera looks from
     Light light;
+    // Every punctual light, for programs that read the light arrays (lambert_lights): the scene
+    // file's "lights" and its glTF models' KHR_lights_punctual lights. Empty: `light` alone.
+    std::vector<PunctualLight> lights;
     Cull cull = Cull::back;
     std::vector<Object> objects;
     GlobalValues globals;                      // values for user globals, for every object's program

@@ -18,6 +18,7 @@ SCHEMA_CATCHES = [
     "unknown_key.json", "wrong_type.json", "zero_size.json", "no_objects.json",
     "bad_segments.json", "unknown_mesh.json", "matrix_and_scale.json", "negative_colour.json",
     "scene_mesh_and_gltf.json", "scene_camera_and_cameras.json", "bad_quads_order.json",
+    "lights_cone_on_point.json", "lights_spot_without_direction.json",
 ]
 
 src, binary = sys.argv[1], sys.argv[2]

@@ -171,6 +171,10 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/gltf_stride_not_multiple_of_4.gltf -o OUT",
             "bufferViews[0].byteStride: 14 is not a multiple of 4 from 4 to 252"},
         Bad{"BAD/gltf_nan_position.gltf -o OUT", "accessors[0]: POSITION element 1 is not finite"},
+        Bad{"BAD/lights_cone_on_point.json -o OUT",
+            "lights_cone_on_point.json:2:15: lights[0]: cone angles are for a spot light"},
+        Bad{"BAD/lights_spot_without_direction.json -o OUT",
+            "lights_spot_without_direction.json:2:15: lights[0]: missing required key \"direction\""},
         Bad{"BAD/gltf_joint_past_skin.gltf -o OUT",
             "meshes[0].primitives[0].attributes.JOINTS_0: skin influence set 0: vertex 0 names bone 1 of a "
             "palette of 1 (skins[0] has 1 joints)"},

@@ -262,6 +262,17 @@ TEST(GltfFeatures, LightsCamerasAndSkippedModes) {
     EXPECT_NEAR(s.light.direction.y, -1.0, 1e-12);
     EXPECT_NEAR(s.light.direction.z, 0.0, 1e-12);
     EXPECT_EQ(s.light.diffuse, double3(1, 0.5, 0.25));
+    // Every light, for the light arrays: the point light placed by its node, the spot's cone.
+    ASSERT_EQ(s.lights.size(), 3u);
+    EXPECT_EQ(s.lights[0].type, LightType::directional);
+    EXPECT_EQ(s.lights[1].type, LightType::point);
+    EXPECT_EQ(s.lights[1].position, double3(1, 2, 3));
+    EXPECT_EQ(s.lights[1].color, double3(0, 2, 0));
+    EXPECT_EQ(s.lights[1].range, 4);
+    EXPECT_EQ(s.lights[2].type, LightType::spot);
+    EXPECT_EQ(s.lights[2].direction, double3(0, 0, -1));
+    EXPECT_EQ(s.lights[2].inner_cone, 0.2);
+    EXPECT_EQ(s.lights[2].outer_cone, 0.5);
     ASSERT_EQ(s.objects.size(), 1u);
     bool noted = false;
     for (const std::string& n : s.notes) noted = noted || n.find("LINES") != std::string::npos;

@@ -13,10 +13,13 @@
 #include "rasterizer/mesh.hpp"
 #include "rasterizer/normal_matrix.hpp"
 #include "rasterizer/program.hpp"
+#include "scenes/render.hpp"
+#include "scenes/scene.hpp"
 #include "test_util.hpp"  // readable failure messages for glm vectors
 #include "vertex_programs/ambient_emissive.hpp"
 #include "vertex_programs/half_lambert.hpp"
 #include "vertex_programs/half_lambert_clamped.hpp"
+#include "vertex_programs/lambert_lights.hpp"
 #include "vertex_programs/lambert_wit.hpp"
 #include "vertex_programs/lambert_world.hpp"
 #include "vertex_programs/normals.hpp"
@@ -360,6 +363,64 @@ TEST(Globals, FetchVertexWidensPositionToWOne) {
     EXPECT_EQ(in.POSITION, float4(4, 5, 6, 1));
     EXPECT_EQ(in.NORMAL, float3(0, 1, 0));
     EXPECT_EQ(fetch_vertex<AmbientEmissive::In>(m, 0).POSITION, float4(1, 2, 3, 1));
+}
+
+// ---- lambert_lights ---------------------------------------------------------------------------
+
+// With the lesson's light alone, lambert_lights computes what lambert_wit does, to the bit.
+TEST(LambertLights, OneDirectionalLightIsLambertWit) {
+    const scenes::Scene s = scenes::load_scene(test::source_dir() / "scenes/lesson_nonuniform_sphere.json");
+    scenes::RenderOptions o;
+    o.threads = 2, o.program = "lambert_wit";
+    const RenderTarget wit = scenes::render_scene(s, o).target;
+    o.program = "lambert_lights";
+    EXPECT_EQ(scenes::render_scene(s, o).target.color_u8(), wit.color_u8());
+}
+
+// One vertex at the origin facing +Y, white material, no ambient: its colour is the light's times
+// glTF's falloff, computed here in double.
+float4 lit_by(const PunctualLight& light) {
+    using P = programs::LambertLightsOf<>;
+    ObjectState state;
+    state.light_ambient = {0, 0, 0, 1};
+    state.lights = {light};
+    const P::Globals g = make_globals<P::Globals>(state);
+    return P{}(P::In{float4(0, 0, 0, 1), float3(0, 1, 0)}, g).COLOR0;
+}
+
+TEST(LambertLights, PointAndSpotFalloffAreGltfs) {
+    PunctualLight point;
+    point.type = LightType::point, point.color = {0.5, 0.5, 0.5};
+    for (double h : {0.5, 1.0, 2.0}) {  // no range: 1 / d^2, N.L = 1 straight above
+        point.position = {0, h, 0};
+        EXPECT_NEAR(lit_by(point).r, std::min(1.0, 0.5 / (h * h)), 1e-6) << h;
+    }
+    point.position = {0.6, 0.8, 0};  // d = 1, N.L = 0.8
+    EXPECT_NEAR(lit_by(point).r, 0.5 * 0.8, 1e-6);
+    point.range = 2;  // the window: saturate(1 - (d / range)^4)^2
+    EXPECT_NEAR(lit_by(point).r, 0.5 * 0.8 * std::pow(1 - std::pow(0.5, 4), 2), 1e-6);
+    point.range = 0.9;  // past the range: dark
+    EXPECT_EQ(lit_by(point).r, 0.0f);
+
+    PunctualLight spot;
+    spot.type = LightType::spot, spot.color = {1, 1, 1}, spot.position = {0, 1, 0};
+    spot.inner_cone = 0.2, spot.outer_cone = 0.4;
+    const double scale = 1 / (std::cos(0.2) - std::cos(0.4)), offset = -std::cos(0.4) * scale;
+    for (double degrees : {0.0, 5.0, 15.0, 20.0, 30.0}) {  // the spot turned away from the vertex
+        const double a = degrees * 3.141592653589793 / 180;
+        spot.direction = {std::sin(a), -std::cos(a), 0};
+        const double cone = std::clamp(std::cos(a) * scale + offset, 0.0, 1.0);
+        EXPECT_NEAR(lit_by(spot).r, cone * cone, 1e-5) << degrees;
+    }
+}
+
+TEST(LambertLights, NineLightsDoNotFitItsEight) {
+    ObjectState state;
+    state.lights.resize(9);
+    using P = programs::LambertLightsOf<>;
+    EXPECT_THROW((void)make_globals<P::Globals>(state), GlobalsError);
+    state.lights.resize(8);
+    EXPECT_EQ(make_globals<P::Globals>(state).g_LightCount, 8);
 }
 
 }  // namespace

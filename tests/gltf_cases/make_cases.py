@@ -138,14 +138,18 @@ def good_cases():
     def lights_cameras(g):
         s = math.sqrt(0.5)
         g["extensionsUsed"] = ["KHR_lights_punctual"]
-        g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "color": [1, 0.5, 0.25],
-                                                                "intensity": 1}]}}
+        g["extensions"] = {"KHR_lights_punctual": {"lights": [
+            {"type": "directional", "color": [1, 0.5, 0.25], "intensity": 1},
+            {"type": "point", "color": [0, 1, 0], "intensity": 2, "range": 4},
+            {"type": "spot", "intensity": 3, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}}]}}
         g["nodes"] += [
             {"name": "sun", "rotation": [-s, 0, 0, s], "extensions": {"KHR_lights_punctual": {"light": 0}}},
             {"name": "ortho", "camera": 0, "translation": [0.3, 0.3, 2]},
             {"name": "persp", "camera": 1, "translation": [0.3, 0.3, 3]},
+            {"name": "bulb", "translation": [1, 2, 3], "extensions": {"KHR_lights_punctual": {"light": 1}}},
+            {"name": "torch", "translation": [0, 0, 5], "extensions": {"KHR_lights_punctual": {"light": 2}}},
         ]
-        g["scenes"][0]["nodes"] += [1, 2, 3]
+        g["scenes"][0]["nodes"] += [1, 2, 3, 4, 5]
         g["cameras"] = [{"name": "front ortho", "type": "orthographic",
                          "orthographic": {"xmag": 0.8, "ymag": 0.8, "znear": 0.1, "zfar": 10}},
                         {"name": "front persp", "type": "perspective",
