@@ -305,6 +305,18 @@ TEST(Cli, InfoShowsTheQuadsMadeForTheSize) {
         << own.out;
 }
 
+// The punctual lights of a scene file, each as given (the spot's direction normalised).
+TEST(Cli, InfoListsThePunctualLights) {
+    const CliRun info = softvs("info " + scene("punctual_lights.json"));
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("lights     2 (the light arrays)\n"
+                            "  [0] point at (1.5, 0.5, 0), colour x intensity (1, 0.3, 0.2), range 3\n"
+                            "  [1] spot at (-1, 2, -1) travels (0.348155, -0.870388, 0.348155), colour x "
+                            "intensity (1.8, 3.6, 6), cone 15..30 deg\n"),
+              std::string::npos)
+        << info.out;
+}
+
 // Bad bench options: exit 2, a message naming the option (or file), nothing on stdout.
 TEST(Cli, BenchRefusesBadOptions) {
     const std::pair<std::string, std::string> cases[] = {

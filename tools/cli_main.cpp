@@ -140,6 +140,24 @@ int run_info(const cli::Command& c) {
       << scene.light.direction.z << "), diffuse (" << scene.light.diffuse.r << ", " << scene.light.diffuse.g
       << ", " << scene.light.diffuse.b << "), ambient (" << scene.light.ambient.r << ", "
       << scene.light.ambient.g << ", " << scene.light.ambient.b << ")\n";
+    if (!scene.lights.empty()) o << "lights     " << scene.lights.size() << " (the light arrays)\n";
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const PunctualLight& l = scene.lights[i];
+        o << "  [" << i << "] "
+          << (l.type == LightType::point  ? "point"
+              : l.type == LightType::spot ? "spot"
+                                          : "directional");
+        if (l.type != LightType::directional)
+            o << " at (" << l.position.x << ", " << l.position.y << ", " << l.position.z << ")";
+        if (l.type != LightType::point)
+            o << " travels (" << l.direction.x << ", " << l.direction.y << ", " << l.direction.z << ")";
+        o << ", colour x intensity (" << l.color.r << ", " << l.color.g << ", " << l.color.b << ")";
+        if (l.range > 0) o << ", range " << l.range;
+        if (l.type == LightType::spot)
+            o << ", cone " << l.inner_cone * 180 / 3.141592653589793 << ".."
+              << l.outer_cone * 180 / 3.141592653589793 << " deg";
+        o << "\n";
+    }
     std::size_t triangles = 0;
     int warnings = 0;
     const double aspect = double(width) / height;
