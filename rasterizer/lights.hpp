@@ -8,7 +8,8 @@
 //   float4 g_LightColor[N];      // rgb colour x intensity, a = 1
 //   float4 g_LightFalloff[N];    // x = range (0: none), y = spot scale, z = spot offset
 // with glTF's falloff: a point or spot light lights as intensity / d^2 times the range window
-// saturate(1 - (d / range)^4)^2, and a spot's cone as saturate(cos(angle) * scale + offset)^2 with
+// saturate(1 - (d / range)^4) (the extension's recommended form), and a spot's cone as
+// saturate(cos(angle) * scale + offset)^2 with
 // scale = 1 / max(0.001, cos(inner) - cos(outer)) and offset = -cos(outer) * scale (so 1 inside the
 // inner cone, 0 outside the outer one); a point or directional light has scale 0 and offset 1.
 // vertex_programs/lambert_lights.hpp is the program that reads them.

@@ -58,8 +58,8 @@ struct ObjectState {
     hlsl::double4 mat_diffuse{1, 1, 1, 1}, mat_ambient{1, 1, 1, 1}, mat_emissive{0, 0, 0, 0};
     hlsl::double3 eye{0, 0, 0};                                           // camera position in world space
     NormalMatrix normal_method = NormalMatrix::inverse_transpose_double;  // how g_WIT is computed
-    // A skinned object's bones (skinning.hpp), inverseBindMatrix x joint world each; `world` is then
-    // the identity. Empty: not skinned.
+    // A skinned object's bones (skinning.hpp), inverseBindMatrix x joint world each; `world` then only
+    // places the model (the identity for a bare glTF file). Empty: not skinned.
     std::vector<hlsl::double4x4> bones;
     // Every punctual light (lights.hpp), for programs that read the light arrays. Empty: the light
     // above (light_dir, light_diffuse) is the only one, a directional light.

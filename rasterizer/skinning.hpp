@@ -13,8 +13,8 @@
 //                          N += w_k * mul(Normal, (float3x3)g_BonesIT[j_k]);
 // A program that declares BLENDINDICES and BLENDWEIGHT does this itself, with g_Bones and g_BonesIT as
 // its globals. Any other program is given the skinned POSITION and NORMAL by the input assembler, so
-// every program draws skinned meshes unchanged: they arrive in world space, and g_World is the
-// identity (glTF ignores a skinned mesh node's own transform).
+// every program draws skinned meshes unchanged: they arrive in the model's world space, and g_World
+// is the identity, or what places the model (glTF ignores a skinned mesh node's own transform).
 #pragma once
 
 #include <string>
@@ -60,7 +60,8 @@ inline BonePalette make_palette(const std::vector<hlsl::double4x4>& bones, Norma
     return p;
 }
 
-// Vertex i's position and (when `normal` is given) normal, skinned by the palette.
+// Vertex i's position and (when `normal` is given) normal, skinned by the palette. A bone index past
+// the palette adds nothing (draws refuse such meshes first; bounds and views stay in range).
 inline void skin_vertex(const Mesh& m, std::size_t i, const BonePalette& palette, hlsl::float3& position,
                         hlsl::float3* normal) {
     using namespace hlsl;
@@ -70,6 +71,7 @@ inline void skin_vertex(const Mesh& m, std::size_t i, const BonePalette& palette
         for (int k = 0; k < 4; ++k) {
             const float w = set.weights[i][k];
             const unsigned j = set.joints[i][k];
+            if (j >= palette.bones.size()) continue;  // refused by every draw (validate_skin); never read
             P += w * float3(mul(p, palette.bones[j]));
             if (normal) N += w * mul(*normal, float3x3(palette.normals[j]));
         }

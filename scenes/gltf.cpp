@@ -853,16 +853,15 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
         if (skin.joints.empty()) check.fail(spath + ".joints", "is empty");
         std::vector<double> inverse_bind;
         if (skin.inverseBindMatrices >= 0) {
-            const AccessorData d =
-                read_accessor(m, skin.inverseBindMatrices, spath + ".inverseBindMatrices",
-                              {{TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT}}, check);
+            AccessorData d = read_accessor(m, skin.inverseBindMatrices, spath + ".inverseBindMatrices",
+                                           {{TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT}}, check);
             if (d.count < skin.joints.size())
                 check.fail(spath + ".inverseBindMatrices",
                            "has " + std::to_string(d.count) + " matrices for " +
                                std::to_string(skin.joints.size()) + " joints");
             for (double x : d.values)
                 if (!std::isfinite(x)) check.fail(spath + ".inverseBindMatrices", "has a non-finite number");
-            inverse_bind = d.values;
+            inverse_bind = std::move(d.values);
         }
         check.charge(skin.joints.size() * sizeof(double4x4) * 2, spath + ".joints");
         for (std::size_t j = 0; j < skin.joints.size(); ++j) {
@@ -950,11 +949,21 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                         check.fail(ppath + ".attributes", "has no JOINTS_0 and WEIGHTS_0, but node " +
                                                               std::to_string(index) + " skins it");
                     o.bones = bones_of(node.skin, path + ".skin");
+                    check.charge(o.bones.size() * sizeof(double4x4), path + ".skin (the object's bones)");
                     if (const std::string e = validate_skin(*cached, o.bones.size()); !e.empty())
-                        check.fail(ppath + ".attributes.JOINTS_0",
-                                   e + " (" + at("skins", std::size_t(node.skin)) + " has " +
-                                       std::to_string(o.bones.size()) + " joints)");
+                        check.fail(ppath + ".attributes", e + " (" + at("skins", std::size_t(node.skin)) +
+                                                              " has " + std::to_string(o.bones.size()) +
+                                                              " joints)");
                     o.world = double4x4(1.0);
+                    const bool mirrors = std::any_of(o.bones.begin(), o.bones.end(), [](const double4x4& b) {
+                        return glm::determinant(hlsl::double3x3(b)) < 0;
+                    });
+                    if (mirrors && noted_modes.insert(path + " mirrored bones").second)
+                        out.notes.push_back(
+                            source + ": " + path +
+                            ": a bone of its skin mirrors (det < 0); a skinned mesh is "
+                            "culled by its triangles' winding as drawn, which softvs does not "
+                            "flip for mirroring bones");
                 }
                 o.program = options.program;
                 Material mat;
@@ -1035,15 +1044,18 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
             if (gl.type != "point" && gl.type != "spot" && gl.type != "directional")
                 check.fail(gpath + ".type", "\"" + excerpt(gl.type) + "\" is not directional, point or spot");
             const double3 d = double3(world * double4(0, 0, -1, 0));  // lights shine along their -Z
-            if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
-            l.direction = glm::normalize(d);
+            if (l.type != LightType::point) {
+                if (!(glm::length(d) > 0)) check.fail(path, "the light node's world matrix is singular");
+                l.direction = glm::normalize(d);
+            }
             l.position = double3(world[3]);
             const double3 colour =
                 gl.color.size() >= 3 ? double3(gl.color[0], gl.color[1], gl.color[2]) : double3(1.0);
             if (!(gl.intensity >= 0) || !std::isfinite(gl.intensity))
                 check.fail(gpath + ".intensity", "must be a finite number >= 0");
             l.color = colour * gl.intensity;
-            if (!(gl.range >= 0) || !std::isfinite(gl.range)) check.fail(gpath + ".range", "must be > 0");
+            if (!(gl.range >= 0) || !std::isfinite(gl.range))  // (tinygltf reads an absent range as 0)
+                check.fail(gpath + ".range", "must be a finite number > 0");
             l.range = gl.range;
             if (l.type == LightType::spot) {
                 l.inner_cone = gl.spot.innerConeAngle, l.outer_cone = gl.spot.outerConeAngle;

@@ -70,6 +70,8 @@ std::uint64_t mesh_bytes(const Mesh& m) {
                             m.texcoords.size() * sizeof(hlsl::float2);
     for (const MorphTarget& t : m.targets)
         streams += (t.positions.size() + t.normals.size()) * sizeof(hlsl::float3);
+    for (const SkinInfluences& k : m.skin)
+        streams += k.joints.size() * sizeof(hlsl::uint4) + k.weights.size() * sizeof(hlsl::float4);
     const std::uint64_t index_bytes = std::holds_alternative<std::vector<std::uint16_t>>(m.indices)   ? 2
                                       : std::holds_alternative<std::vector<std::uint32_t>>(m.indices) ? 4
                                                                                                       : 0;

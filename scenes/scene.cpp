@@ -447,7 +447,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
             }
             s.inputs.insert(s.inputs.end(), cached->second.inputs.begin(), cached->second.inputs.end());
         }
-        GltfContent content = cached->second;  // objects hold shared meshes: copying them is cheap
+        GltfContent content = cached->second;  // objects share their meshes; bones are copied
         if (o.has("program"))  // else each primitive keeps the file's choice (unlit materials: unlit)
             for (Object& obj : content.objects) obj.program = program;
         if (s.objects.size() + content.objects.size() > limits.max_objects)

@@ -48,8 +48,8 @@ struct Object {
     std::string program;
     bool double_sided = false;         // glTF doubleSided: never culled
     std::vector<float> morph_weights;  // one per morph target of the mesh (glTF weights), or none
-    // A skinned object's bones, inverseBindMatrix x joint world (ObjectState::bones); its world is
-    // then the identity. Empty: not skinned.
+    // A skinned object's bones, inverseBindMatrix x joint world (ObjectState::bones); its world then
+    // only places the model. Empty: not skinned.
     std::vector<hlsl::double4x4> bones;
     GlobalValues globals;  // values for its program's user globals (searched before the scene's)
     std::optional<AspectMesh> for_aspect;  // set when the mesh depends on the image's aspect

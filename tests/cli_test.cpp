@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"BAD/lights_spot_without_direction.json -o OUT",
             "lights_spot_without_direction.json:2:15: lights[0]: missing required key \"direction\""},
         Bad{"BAD/gltf_joint_past_skin.gltf -o OUT",
-            "meshes[0].primitives[0].attributes.JOINTS_0: skin influence set 0: vertex 0 names bone 1 of a "
+            "meshes[0].primitives[0].attributes: skin influence set 0: vertex 0 names bone 1 of a "
             "palette of 1 (skins[0] has 1 joints)"},
         Bad{"BAD/gltf_joints_without_weights.gltf -o OUT",
             "meshes[0].primitives[0].attributes.JOINTS_0: comes without WEIGHTS_0"},

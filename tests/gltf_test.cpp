@@ -270,7 +270,9 @@ TEST(GltfFeatures, LightsCamerasAndSkippedModes) {
     EXPECT_EQ(s.lights[1].color, double3(0, 2, 0));
     EXPECT_EQ(s.lights[1].range, 4);
     EXPECT_EQ(s.lights[2].type, LightType::spot);
-    EXPECT_EQ(s.lights[2].direction, double3(0, 0, -1));
+    EXPECT_EQ(s.lights[2].position, double3(0, 0, 5));
+    EXPECT_NEAR(s.lights[2].direction.y, -1, 1e-12);  // turned like the sun: shining down
+    EXPECT_NEAR(s.lights[2].direction.z, 0, 1e-12);
     EXPECT_EQ(s.lights[2].inner_cone, 0.2);
     EXPECT_EQ(s.lights[2].outer_cone, 0.5);
     ASSERT_EQ(s.objects.size(), 1u);

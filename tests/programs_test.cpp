@@ -397,8 +397,8 @@ TEST(LambertLights, PointAndSpotFalloffAreGltfs) {
     }
     point.position = {0.6, 0.8, 0};  // d = 1, N.L = 0.8
     EXPECT_NEAR(lit_by(point).r, 0.5 * 0.8, 1e-6);
-    point.range = 2;  // the window: saturate(1 - (d / range)^4)^2
-    EXPECT_NEAR(lit_by(point).r, 0.5 * 0.8 * std::pow(1 - std::pow(0.5, 4), 2), 1e-6);
+    point.range = 2;  // the window: saturate(1 - (d / range)^4)
+    EXPECT_NEAR(lit_by(point).r, 0.5 * 0.8 * (1 - std::pow(0.5, 4)), 1e-6);
     point.range = 0.9;  // past the range: dark
     EXPECT_EQ(lit_by(point).r, 0.0f);
 

@@ -129,6 +129,9 @@ void add_variant(Frame& frame, const DrawInput& in) {
     const auto globals = make_globals<typename P::Globals>(in.object, in.globals);
     BonePalette palette;
     const DrawState state = with_palette(in, palette);
+    if constexpr (skins_itself<typename P::In>)  // g_Bones past the object's bones is zero: refused
+        if (std::string e = validate_skin(in.mesh, in.object.bones.size()); !e.empty())
+            throw std::invalid_argument(e);
     using programs::PerPixel, programs::WithVertexColor;
     if (state.shading == Shading::per_pixel) {
         if constexpr (skins_itself<typename P::In>)

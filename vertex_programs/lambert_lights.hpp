@@ -18,13 +18,14 @@
 //               float window = range > 0 ? saturate(1 - square(d2 / (range * range))) : 1;
 //               float cone = saturate(dot(g_LightDirection[i].xyz, -L) * g_LightFalloff[i].y
 //                                     + g_LightFalloff[i].z);
-//               attenuation = window * window / d2 * cone * cone;
+//               attenuation = window / d2 * cone * cone;
 //           }
 //           color += g_LightColor[i] * g_MatDiffuse * (attenuation * max(0, dot(N, L)));
 //       }
 //       Out.Diffuse = saturate(color);
 //   }
-// With only a directional light it computes what lambert_wit does, operation for operation.
+// With only a directional light it computes what lambert_wit does, operation for operation. A vertex
+// exactly at a point or spot light divides by d^2 = 0, as the shader would: its colour is NaN.
 #pragma once
 
 #include "rasterizer/hlsl.hpp"
@@ -75,7 +76,7 @@ struct LambertLightsOf {
                     range > 0 ? saturate(1 - (d2 / (range * range)) * (d2 / (range * range))) : real(1);
                 real cone = saturate(dot(float3(g.g_LightDirection[i]), -L) * g.g_LightFalloff[i].y +
                                      g.g_LightFalloff[i].z);
-                attenuation = window * window / d2 * (cone * cone);
+                attenuation = window / d2 * (cone * cone);
                 observe("attenuation", attenuation);
             }
             color = color + g.g_LightColor[i] * g.g_MatDiffuse * (attenuation * max(0, dot(N, L)));

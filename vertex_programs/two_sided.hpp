@@ -5,9 +5,12 @@
 // TwoSided<P> runs P on the vertex as it is (COLOR0, the front face's) and again with NORMAL negated
 // (BCOLOR0, the back face's). Setup picks one per triangle by the same exact facing test that culls
 // (stage3_setup.hpp): a triangle of the draw's back-face winding (DrawState::back_faces) takes
-// BCOLOR0's values as its COLOR0. The span kernel interpolates COLOR0 alone, so the second colour
-// costs a second program call per vertex and nothing per pixel.
+// BCOLOR0's values as its COLOR0. The span kernel interpolates COLOR0 alone, so there the second
+// colour costs a second program call per vertex, four more floats per vertex and set-up triangle,
+// and nothing per pixel (the scalar path of other pixel states interpolates it too).
 #pragma once
+
+#include <utility>
 
 #include "rasterizer/program.hpp"
 
@@ -29,10 +32,12 @@ struct TwoSided {
     static constexpr const char* name = P::name;
     using In = typename P::In;
     using Globals = typename P::Globals;
+    using Position = decltype(std::declval<typename P::Out>().SV_Position);
+    using Color = decltype(std::declval<typename P::Out>().COLOR0);  // with its interpolation qualifier
     struct Out {
-        hlsl::float4 SV_Position;
-        hlsl::float4 COLOR0;   // lit from the front
-        hlsl::float4 BCOLOR0;  // lit from behind: the normal reversed
+        Position SV_Position;
+        Color COLOR0;   // lit from the front
+        Color BCOLOR0;  // lit from behind: the normal reversed
         static constexpr std::size_t back_face_floats = 4;
     };
 
@@ -41,8 +46,7 @@ struct TwoSided {
         const auto front = program(in, g);
         In reversed = in;
         reversed.NORMAL = -in.NORMAL;
-        const auto back = program(reversed, g);
-        return {hlsl::float4(front.SV_Position), hlsl::float4(front.COLOR0), hlsl::float4(back.COLOR0)};
+        return {front.SV_Position, front.COLOR0, program(reversed, g).COLOR0};
     }
 };
 

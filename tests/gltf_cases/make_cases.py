@@ -147,7 +147,8 @@ def good_cases():
             {"name": "ortho", "camera": 0, "translation": [0.3, 0.3, 2]},
             {"name": "persp", "camera": 1, "translation": [0.3, 0.3, 3]},
             {"name": "bulb", "translation": [1, 2, 3], "extensions": {"KHR_lights_punctual": {"light": 1}}},
-            {"name": "torch", "translation": [0, 0, 5], "extensions": {"KHR_lights_punctual": {"light": 2}}},
+            {"name": "torch", "translation": [0, 0, 5], "rotation": [-s, 0, 0, s],
+             "extensions": {"KHR_lights_punctual": {"light": 2}}},
         ]
         g["scenes"][0]["nodes"] += [1, 2, 3, 4, 5]
         g["cameras"] = [{"name": "front ortho", "type": "orthographic",
