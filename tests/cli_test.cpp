@@ -17,12 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 
 // Runs `softvs ARGS` through the shell, capturing stdout and stderr.
-// A command prefix for a process that writes through OpenImageIO's module: under the sanitizers,
-// LeakSanitizer's tracer crashes at exit in some of them ("Tracer caught signal 11" on a garbage
-// entry of the dynamic-TLS vector of OpenImageIO's ~260-library closure) while AddressSanitizer
-// finds nothing, so leak checking is off for them. Without the sanitizers it changes nothing.
-constexpr const char* kNoLeakTracer = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
-
 CliRun softvs(const std::string& args) { return run_softvs(args, "cli"); }
 
 std::string scene(const char* name) { return (source_dir() / "scenes" / name).string(); }

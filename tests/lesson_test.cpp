@@ -18,12 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A command prefix for a process that writes through OpenImageIO's module: under the sanitizers,
-// LeakSanitizer's tracer crashes at exit in some of them ("Tracer caught signal 11" on a garbage
-// entry of the dynamic-TLS vector of OpenImageIO's ~260-library closure) while AddressSanitizer
-// finds nothing, so leak checking is off for them. Without the sanitizers it changes nothing.
-constexpr const char* kNoLeakTracer = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
-
 std::string read_text(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
@@ -54,7 +48,7 @@ const fs::path& small_gallery() {
     static const fs::path dir = [] {
         const fs::path d = output_dir() / ("lesson_" + std::to_string(::getpid()));
         fs::remove_all(d);
-        const CliRun r = run_softvs("lesson --threads 2 --size 160x120 --out " + d.string(), "lesson");
+        const CliRun r = run_softvs("lesson --threads 2 --size 160x120 --out " + d.string(), "lesson", true);
         EXPECT_EQ(r.exit_code, 0) << r.err;
         return d;
     }();
@@ -210,7 +204,7 @@ TEST_P(Walkthrough, PicturesAreWhatTheLessonMakesToday) {
     static const fs::path fresh = [] {
         const fs::path d = output_dir() / ("lesson_default_" + std::to_string(::getpid()));
         fs::remove_all(d);
-        const CliRun r = run_softvs("lesson --threads 2 --out " + d.string(), "lesson");
+        const CliRun r = run_softvs("lesson --threads 2 --out " + d.string(), "lesson", true);
         EXPECT_EQ(r.exit_code, 0) << r.err;
         return d;
     }();

@@ -206,14 +206,22 @@ inline std::filesystem::path source_dir() { return SOFTVS_SOURCE_DIR; }
 inline std::filesystem::path shared_dir() { return SOFTVS_SHARED_DIR; }
 inline std::filesystem::path output_dir() { return SOFTVS_TEST_OUTPUT_DIR; }
 
+// A command prefix for a process that writes through OpenImageIO's module (text, EXR, TIFF, JPEG,
+// contact sheets): under the sanitizers, LeakSanitizer's tracer crashes at exit in some of them
+// ("Tracer caught signal 11" on a garbage entry of the dynamic-TLS vector of OpenImageIO's
+// ~260-library closure) while AddressSanitizer finds nothing, so leak checking is off for them.
+// Without the sanitizers it changes nothing.
+constexpr const char* kNoLeakTracer = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+
 #ifdef SOFTVS_BINARY
 // Runs `softvs ARGS` (the built binary) through the shell, capturing stdout and stderr in files
-// named after `tag`, the process and a counter.
-inline CliRun run_softvs(const std::string& args, const std::string& tag) {
+// named after `tag`, the process and a counter; `module` says it writes through OpenImageIO's
+// module (kNoLeakTracer).
+inline CliRun run_softvs(const std::string& args, const std::string& tag, bool module = false) {
     static int counter = 0;
     const std::filesystem::path base =
         output_dir() / (tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    return run_captured(std::string(SOFTVS_BINARY) + " " + args, base.string());
+    return run_captured(std::string(module ? kNoLeakTracer : "") + SOFTVS_BINARY + " " + args, base.string());
 }
 #endif
 

@@ -429,13 +429,13 @@ TEST(GwitError, IsTheAngleBetweenTheTwoNormals) {
 TEST(ViewCommand, WritesTheViewWithItsLegendAndRefusesWhatItCannotShow) {
     const std::string out = (output_dir() / "view_depth.png").string();
     const std::string scene = (source_dir() / "scenes/lesson_nonuniform_sphere.json").string();
-    const CliRun ok = run_softvs("render " + scene + " --view depth --size 160x90 -o " + out, "view");
+    const CliRun ok = run_softvs("render " + scene + " --view depth --size 160x90 -o " + out, "view", true);
     ASSERT_EQ(ok.exit_code, 0) << ok.err;
     const ImageFile image = read_image(out);
     EXPECT_EQ(image.width, 160);
     EXPECT_EQ(image.height, 90 + 36);  // the legend strip
     const CliRun overlay =
-        run_softvs("render " + scene + " --wireframe-overlay --size 160x90 -o " + out, "view");
+        run_softvs("render " + scene + " --wireframe-overlay --size 160x90 -o " + out, "view", true);
     EXPECT_EQ(overlay.exit_code, 0) << overlay.err;
     for (const std::string& args :
          {std::string("--view sideways"), std::string("--view depth --depth-out d.exr"),
@@ -451,7 +451,7 @@ TEST(CompareCommand, PastesEachRenderAndItsDifferenceUnderTheirLabels) {
     const std::string scene = (source_dir() / "scenes/lesson_nonuniform_sphere.json").string();
     const CliRun run = run_softvs(
         "compare " + scene + " --programs lambert_world,lambert_wit --size 64x36 --gain 8 -o " + out,
-        "compare");
+        "compare", true);
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const ImageFile sheet = read_image(out);
     const int w = 64, h = 36, columns = compare::sheet_columns(2);
