@@ -504,8 +504,9 @@ TEST(Skins, AProgramThatSkinsItselfDrawsWhatTheInputAssemblerDoes) {
         (void)make_globals<TooFewBones>(state, {nullptr, nullptr, "object \"x\"", "too_few"});
         ADD_FAILURE() << "no error";
     } catch (const GlobalsError& e) {
-        EXPECT_NE(std::string(e.what()).find("declares float4x4[1] g_Bones but there are 2 bones in the skin"),
-                  std::string::npos)
+        EXPECT_NE(
+            std::string(e.what()).find("declares float4x4[1] g_Bones but there are 2 bones in the skin"),
+            std::string::npos)
             << e.what();
     }
 }
