@@ -66,7 +66,8 @@ struct ObjectState {
     std::vector<PunctualLight> lights;
 };
 
-// The lights a program's light arrays hold.
+// The lights a program's light arrays hold, and how many (without making them).
+inline std::size_t light_count(const ObjectState& s) { return s.lights.empty() ? 1 : s.lights.size(); }
 inline std::vector<PunctualLight> lights_of(const ObjectState& s) {
     if (!s.lights.empty()) return s.lights;
     PunctualLight l;
@@ -91,7 +92,7 @@ inline std::vector<PunctualLight> lights_of(const ObjectState& s) {
     X(g_MatAmbient, s.mat_ambient)                          \
     X(g_MatEmissive, s.mat_emissive)                        \
     X(g_EyePos, s.eye)                                      \
-    X(g_LightCount, lights_of(s).size())
+    X(g_LightCount, light_count(s))
 
 // The array globals, of a size the program chooses (float4x4 g_Bones[64], float4 g_LightColor[8]):
 // element k from the object's bones (skinning.hpp) or lights (lights.hpp), rounded once; the
@@ -208,6 +209,16 @@ inline void deformed_vertex(const Mesh& m, std::size_t i, const VertexDeform& de
     position = morphed(m, m.positions, i, deform.morph_weights, false);
     if (normal) *normal = morphed(m, m.normals, i, deform.morph_weights, true);
     if (skin && deform.bones && !m.skin.empty()) skin_vertex(m, i, *deform.bones, position, normal);
+}
+
+// `deform` with a palette made of `bones` (in `palette`, which must outlive it) unless it has one
+// already or there are no bones: how a skinned object's ObjectState::bones reach the input assembler.
+inline VertexDeform with_bones(VertexDeform deform, const std::vector<hlsl::double4x4>& bones,
+                               NormalMatrix method, BonePalette& palette) {
+    if (bones.empty() || deform.bones) return deform;
+    palette = make_palette(bones, method);
+    deform.bones = &palette;
+    return deform;
 }
 
 // Input assembly for vertex i. POSITION may be float3 or float4 (w = 1, as D3D9 fills it). The

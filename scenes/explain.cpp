@@ -100,10 +100,9 @@ VertexExplanation explain_vertex(const Scene& scene, const RenderOptions& option
     e.wvp = hlsl::mul(hlsl::mul(d.state.world, d.state.view), d.state.proj);
     e.trace = d.program->trace_vertex({d.state, d.globals, *d.mesh, d.raster}, vertex);
     if (!d.mesh->normals.empty()) {
-        const BonePalette palette = make_palette(d.state.bones, d.state.normal_method);
-        VertexDeform deform = d.raster.deform;
-        if (!d.state.bones.empty()) deform.bones = &palette;
-        compare_normals(*d.mesh, vertex, deform, e);
+        BonePalette palette;
+        compare_normals(*d.mesh, vertex,
+                        with_bones(d.raster.deform, d.state.bones, d.state.normal_method, palette), e);
     }
 
     // What the vertex stage computes of its output for setup (draw.hpp), with the same functions.

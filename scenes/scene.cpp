@@ -570,10 +570,10 @@ std::shared_ptr<const Mesh> mesh_for(const Object& object, double aspect) {
 Bounds object_bounds(const Object& o, double aspect) {
     Bounds b;
     const std::shared_ptr<const Mesh> mesh = aspect > 0 ? mesh_for(o, aspect) : o.mesh;
-    const BonePalette palette = make_palette(o.bones, NormalMatrix::inverse_transpose_double);
-    VertexDeform deform;
-    if (!o.morph_weights.empty()) deform.morph_weights = &o.morph_weights;
-    if (!o.bones.empty()) deform.bones = &palette;
+    VertexDeform morphs;
+    if (!o.morph_weights.empty()) morphs.morph_weights = &o.morph_weights;
+    BonePalette palette;
+    const VertexDeform deform = with_bones(morphs, o.bones, NormalMatrix::inverse_transpose_double, palette);
     for (std::size_t i = 0; i < mesh->positions.size(); ++i) {  // as the program gets them
         hlsl::float3 p;
         deformed_vertex(*mesh, i, deform, true, p, nullptr);

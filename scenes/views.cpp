@@ -213,9 +213,9 @@ std::vector<Pass> gwit_error_passes(const Scene& scene, const std::vector<SceneD
             throw SceneError(scene.source + ": the gwit-error view compares normals, and object \"" +
                              scene.objects[o].name + "\" has none");
         const Mesh& mesh = *draws[o].mesh;
-        const BonePalette palette = make_palette(draws[o].state.bones, draws[o].state.normal_method);
-        VertexDeform deform = draws[o].raster.deform;
-        if (!draws[o].state.bones.empty()) deform.bones = &palette;
+        BonePalette palette;
+        const VertexDeform deform =
+            with_bones(draws[o].raster.deform, draws[o].state.bones, draws[o].state.normal_method, palette);
         for (std::size_t i = 0; i < mesh.normals.size(); ++i) {  // the normals as the program gets them
             float3 position, normal;
             deformed_vertex(mesh, i, deform, true, position, &normal);

@@ -98,10 +98,7 @@ std::vector<std::string> describe_outputs() {
 // input assembler, when the object is skinned and the state has none of its own.
 inline DrawState with_palette(const DrawInput& in, BonePalette& palette) {
     DrawState state = in.state;
-    if (!in.object.bones.empty() && !state.deform.bones) {
-        palette = make_palette(in.object.bones, in.object.normal_method);
-        state.deform.bones = &palette;
-    }
+    state.deform = with_bones(state.deform, in.object.bones, in.object.normal_method, palette);
     return state;
 }
 
@@ -182,12 +179,14 @@ VertexTrace trace_with(const V& program, const DrawInput& in, std::size_t index,
                                     std::to_string(in.mesh.vertex_count()) + " vertices)");
     BonePalette palette;
     const DrawState state = with_palette(in, palette);
+    // The bones the mesh's indices name: g_Bones's (the object's) or the input assembler's palette.
+    const bool skinned = skins_itself<typename V::In> || state.deform.bones;
     const std::size_t bones = skins_itself<typename V::In> ? in.object.bones.size()
-                              : state.deform.bones         ? state.deform.bones->bones.size()
+                              : skinned                    ? state.deform.bones->bones.size()
                                                            : 0;
     for (const std::string& e :
          {validate_streams(in.mesh), validate_morph_weights(in.mesh, state.deform.morph_weights),
-          bones || skins_itself<typename V::In> ? validate_skin(in.mesh, bones) : std::string()})
+          skinned ? validate_skin(in.mesh, bones) : std::string()})
         if (!e.empty()) throw std::invalid_argument(e);
     check_inputs<typename V::In>(in.mesh);
     const auto globals = make_globals<typename V::Globals>(in.object, in.globals);
