@@ -67,6 +67,7 @@ add_library(softvs_rasterizer
   rasterizer/span_dispatch.cpp
   ${SOFTVS_SPAN_OBJECTS}
   rasterizer/target.cpp
+  rasterizer/texture.cpp
   rasterizer/thread_pool.cpp)
 target_include_directories(softvs_rasterizer PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                    $<INSTALL_INTERFACE:include/softvs/internal>)
@@ -140,6 +141,7 @@ add_library(softvs_scenes
   scenes/gltf_container.cpp
   scenes/animation.cpp
   scenes/gltf.cpp
+  scenes/gltf_textures.cpp
   scenes/scene.cpp
   scenes/supersampling.cpp
   scenes/render.cpp

@@ -216,10 +216,12 @@ class Frame {
         }
         if (is_default_pixel_state(state)) {
             if (target_.format() == ColorFormat::rgba8)
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state, vp);
-            else
-                add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state, vp);
-            return;
+                return add<P>(program, globals, DefaultPixels<ColorFormat::rgba8>{}, mesh, state, vp);
+            // Into a float target, the default state's constants are compiled in only where the span
+            // kernel runs, for which they matter most: any other program (a pixel stage of its own,
+            // more varyings) runs under AnyPixels there, one compiled rasterizer fewer.
+            if constexpr (detail::span_kernel_runs<P, DefaultPixels<ColorFormat::rgba32f>>())
+                return add<P>(program, globals, DefaultPixels<ColorFormat::rgba32f>{}, mesh, state, vp);
         }
         const AnyPixels any{state.depth_test, state.depth_write, state.blend, state.raster.affine,
                             target_.format()};

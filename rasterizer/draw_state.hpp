@@ -12,8 +12,9 @@
 
 namespace softvs {
 
-struct PixelTrace;   // pixel_trace.hpp
-struct BonePalette;  // skinning.hpp
+struct PixelTrace;     // pixel_trace.hpp
+struct BonePalette;    // skinning.hpp
+struct TextureStages;  // texture.hpp
 
 // What the input assembler does to each vertex before the program runs: morph targets blended with
 // these weights (program.hpp), then skinning by this palette (skinning.hpp). Null: not done.
@@ -78,6 +79,9 @@ struct DrawState {
     double sample_dx = 0, sample_dy = 0;  // sample position relative to the pixel centre (supersampling)
     PixelTrace* trace = nullptr;          // set: `softvs explain --pixel` records one pixel (pixel_trace.hpp)
     VertexDeform deform;                  // morphing and skinning before the program
+    // The material's texture stages (vertex_programs/textured.hpp), which must outlive the frame;
+    // null: untextured.
+    const TextureStages* textures = nullptr;
     constexpr bool operator==(const DrawState&) const = default;
 };
 

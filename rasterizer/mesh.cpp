@@ -10,8 +10,9 @@ std::string validate_streams(const Mesh& mesh) {
                    std::to_string(n);
         return {};
     };
-    for (std::string e : {stream(mesh.normals.size(), "NORMAL"), stream(mesh.colors.size(), "COLOR0"),
-                          stream(mesh.texcoords.size(), "TEXCOORD0")})
+    for (std::string e :
+         {stream(mesh.normals.size(), "NORMAL"), stream(mesh.colors.size(), "COLOR0"),
+          stream(mesh.texcoords.size(), "TEXCOORD0"), stream(mesh.texcoords1.size(), "TEXCOORD1")})
         if (!e.empty()) return e;
     for (std::size_t t = 0; t < mesh.targets.size(); ++t) {
         const std::string target = "morph target " + std::to_string(t) + " ";

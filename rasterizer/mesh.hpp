@@ -1,7 +1,7 @@
 // mesh.hpp — what a draw reads: vertex streams by semantic, and an optional index buffer.
 //
 // Streams are named after the HLSL input semantics a program's In struct uses (POSITION, NORMAL,
-// COLOR0, TEXCOORD0). A stream is either empty (absent) or holds one element per vertex.
+// COLOR0, TEXCOORD0, TEXCOORD1). A stream is either empty (absent) or holds one element per vertex.
 #pragma once
 
 #include <cstddef>
@@ -32,10 +32,11 @@ struct SkinInfluences {
 };
 
 struct Mesh {
-    std::vector<hlsl::float3> positions;  // POSITION
-    std::vector<hlsl::float3> normals;    // NORMAL
-    std::vector<hlsl::float4> colors;     // COLOR0
-    std::vector<hlsl::float2> texcoords;  // TEXCOORD0
+    std::vector<hlsl::float3> positions;   // POSITION
+    std::vector<hlsl::float3> normals;     // NORMAL
+    std::vector<hlsl::float4> colors;      // COLOR0
+    std::vector<hlsl::float2> texcoords;   // TEXCOORD0
+    std::vector<hlsl::float2> texcoords1;  // TEXCOORD1
     std::vector<MorphTarget> targets;
     std::vector<SkinInfluences> skin;  // BLENDINDICES and BLENDWEIGHT, empty when not skinned
     IndexBuffer indices;

@@ -32,7 +32,9 @@ namespace softvs {
 
 // COLOR0 is what reaches the colour buffer: as in D3D9's fixed-function pixel stage with no texture,
 // the interpolated diffuse colour is the pixel's colour. A program may instead have a pixel stage,
-// `float4 pixel(const Out&, const Globals&) const`, run on the interpolated outputs (PerPixel<P>).
+// `float4 pixel(const Out&, const Globals&) const`, run on the interpolated outputs (PerPixel<P>),
+// or `float4 pixel(const Out& frag, const Out& ddx, const Out& ddy, const Globals&) const`, which also
+// gets the outputs' derivatives across the pixel's 2x2 quad (stage5_scanline.hpp; Textured<P>).
 // clang-format off
 template <typename P>
 concept VertexProgram =
@@ -45,6 +47,9 @@ concept VertexProgram =
     (requires(typename P::Out& out) { hlsl::float4(out.COLOR0); } ||
      requires(const P& p, const typename P::Out& out, const typename P::Globals& g) {
          { p.pixel(out, g) } -> std::convertible_to<hlsl::float4>;
+     } ||
+     requires(const P& p, const typename P::Out& out, const typename P::Globals& g) {
+         { p.pixel(out, out, out, g) } -> std::convertible_to<hlsl::float4>;
      });
 // clang-format on
 
@@ -151,6 +156,7 @@ std::vector<std::string> declared_inputs() {
     if constexpr (requires(In in) { in.NORMAL; }) names.push_back("NORMAL");
     if constexpr (requires(In in) { in.COLOR0; }) names.push_back("COLOR0");
     if constexpr (requires(In in) { in.TEXCOORD0; }) names.push_back("TEXCOORD0");
+    if constexpr (requires(In in) { in.TEXCOORD1; }) names.push_back("TEXCOORD1");
     if constexpr (requires(In in) { in.BLENDINDICES; }) names.push_back("BLENDINDICES");
     if constexpr (requires(In in) { in.BLENDWEIGHT; }) names.push_back("BLENDWEIGHT");
     return names;
@@ -167,6 +173,7 @@ void check_inputs(const Mesh& m) {
     if constexpr (requires(In in) { in.NORMAL; }) need(!m.normals.empty(), "NORMAL");
     if constexpr (requires(In in) { in.COLOR0; }) need(!m.colors.empty(), "COLOR0");
     if constexpr (requires(In in) { in.TEXCOORD0; }) need(!m.texcoords.empty(), "TEXCOORD0");
+    if constexpr (requires(In in) { in.TEXCOORD1; }) need(!m.texcoords1.empty(), "TEXCOORD1");
     static_assert(
         requires(In in) { in.BLENDINDICES; } == requires(In in) { in.BLENDWEIGHT; },
         "a program that skins declares both BLENDINDICES and BLENDWEIGHT");
@@ -238,6 +245,7 @@ In fetch_vertex(const Mesh& m, std::size_t i, const VertexDeform& deform = {}) {
     if constexpr (reads_normal) in.NORMAL = decltype(in.NORMAL)(normal);
     if constexpr (requires { in.COLOR0; }) in.COLOR0 = decltype(in.COLOR0)(m.colors[i]);
     if constexpr (requires { in.TEXCOORD0; }) in.TEXCOORD0 = decltype(in.TEXCOORD0)(m.texcoords[i]);
+    if constexpr (requires { in.TEXCOORD1; }) in.TEXCOORD1 = decltype(in.TEXCOORD1)(m.texcoords1[i]);
     if constexpr (skins_itself<In>) {
         in.BLENDINDICES = decltype(in.BLENDINDICES)(m.skin[0].joints[i]);
         in.BLENDWEIGHT = decltype(in.BLENDWEIGHT)(m.skin[0].weights[i]);

@@ -60,6 +60,16 @@ struct EdgeWalker {
     }
 };
 
+// A pixel stage that reads derivatives: `float4 pixel(const Out& frag, const Out& ddx, const Out& ddy,
+// const Globals&)`, as a texture lookup does (textured.hpp). ddx and ddy are the differences of every
+// output across the fragment's 2x2 quad (D3D's coarse ddx/ddy): the interpolated outputs at the quad's
+// top-left pixel centre, at its right neighbour and at the one below it, covered or not (GPUs' helper
+// pixels), from the triangle's exact edge functions there.
+template <typename P>
+concept QuadPixelStage = requires(const P& p, const typename P::Out& o, const typename P::Globals& g) {
+    { p.pixel(o, o, o, g) } -> std::convertible_to<hlsl::float4>;
+};
+
 // The colour a fragment writes: the program's pixel stage when it has one (PerPixel<P>), else the
 // interpolated COLOR0, as D3D9's fixed-function pixel stage passes the diffuse colour through.
 template <typename P>
@@ -79,7 +89,8 @@ template <typename P, typename S>
 consteval bool span_kernel_runs() {
     using Out = typename P::Out;
     using Layout = OutputLayout<Out>;
-    if constexpr (requires(const P& p, const Out& o, const typename P::Globals& g) { p.pixel(o, g); })
+    if constexpr (requires(const P& p, const Out& o, const typename P::Globals& g) { p.pixel(o, g); } ||
+                  QuadPixelStage<P>)
         return false;
     else if constexpr (!requires(Out o) {
                            { o.COLOR0 } -> std::convertible_to<hlsl::float4>;
@@ -284,31 +295,17 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
     std::uint64_t tested = 0, written = 0;
     bool colors_deferred = false;  // by the band (band_target.hpp): counted when they are resolved
 
-    // One covered sample: e0, e1, e2 are the three edge functions there (each twice the area of the
-    // sub-triangle opposite its vertex, so e_i / area2 is vertex i's screen-linear weight).
-    auto fragment = [&](int row, std::int64_t x, float* depth, float e0, float e1, float e2) {
-        ++tested;
-        // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
+    // The outputs at a point of the triangle with edge functions e0, e1, e2 there (each twice the area
+    // of the sub-triangle opposite its vertex, so e_i / area2 is vertex i's screen-linear weight), as
+    // floats: SV_Position as a pixel shader would see it (w: unused), then the varyings.
+    using Floats = std::array<float, 4 + V>;
+    auto outputs_at = [&](std::int64_t x, int row, float e0, float e1, float e2, Floats& o,
+                          float* weights = nullptr) {
         const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
-        const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
-        const bool passes = depth_passes(state, z, depth[x]);
-        [[maybe_unused]] PixelEvent* seen = nullptr;  // explain --pixel: this fragment is the traced one
-        if constexpr (observes_pixels<S>())
-            if (row == state.trace->y && x == state.trace->x && !state.trace->events.empty()) {
-                seen = &state.trace->events.back();
-                seen->fragment = true, seen->z = z, seen->stored_depth = depth[x],
-                seen->depth_passed = passes;
-                seen->screen[0] = e0 * t.inv_area2, seen->screen[1] = s1, seen->screen[2] = s2;
-            }
-        if (!passes) return;
-        if (state.depth_write) depth[x] = z;
-        ++written;
-
         // Perspective-correct weights: e_i / w_i, renormalised (kw_i = w_min / w_i).
         const float p0 = e0 * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
         const float inv_p = 1.0f / (p0 + p1 + p2);
         const float q1 = p1 * inv_p, q2 = p2 * inv_p;
-        std::array<float, 4 + V> o;
         for (std::size_t k = 0; k < V; ++k) {
             // Affine (a knob): perspective varyings interpolated as if noperspective.
             const Interpolation declared = Layout::interpolation[4 + k];
@@ -327,12 +324,55 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
                     break;
             }
         }
-        o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = z, o[3] = 1.0f;  // SV_Position as
-        const Out frag = Layout::from_floats(o);  // a pixel shader would see it (w: unused)
-        const hlsl::float4 color = fragment_color(program, frag, globals);
+        o[0] = float(x) + 0.5f, o[1] = float(row) + 0.5f, o[2] = t.z0 + s1 * t.dz1 + s2 * t.dz2, o[3] = 1.0f;
+        if (weights) weights[0] = p0 * inv_p, weights[1] = q1, weights[2] = q2;
+    };
+
+    // One covered sample at (x, row) with edge functions e0, e1, e2; edges_at(x, row) gives them
+    // anywhere (for a quad's derivatives).
+    auto fragment = [&](int row, std::int64_t x, float* depth, float e0, float e1, float e2,
+                        const auto& edges_at) {
+        ++tested;
+        // Screen-linear weights l_i = e_i / area2; depth is screen-linear (D3D).
+        const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
+        const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
+        const bool passes = depth_passes(state, z, depth[x]);
+        [[maybe_unused]] PixelEvent* seen = nullptr;  // explain --pixel: this fragment is the traced one
+        if constexpr (observes_pixels<S>())
+            if (row == state.trace->y && x == state.trace->x && !state.trace->events.empty()) {
+                seen = &state.trace->events.back();
+                seen->fragment = true, seen->z = z, seen->stored_depth = depth[x],
+                seen->depth_passed = passes;
+                seen->screen[0] = e0 * t.inv_area2, seen->screen[1] = s1, seen->screen[2] = s2;
+            }
+        if (!passes) return;
+        if (state.depth_write) depth[x] = z;
+        ++written;
+
+        Floats o;
+        float perspective[3];
+        outputs_at(x, row, e0, e1, e2, o, perspective);
+        const Out frag = Layout::from_floats(o);
+        hlsl::float4 color;
+        if constexpr (QuadPixelStage<P>) {
+            const std::int64_t qx = x & ~std::int64_t(1);
+            const int qy = row & ~1;
+            Floats corner, right, below, dx, dy;
+            auto at = [&](std::int64_t px, int py, Floats& out) {
+                const std::array<float, 3> e = edges_at(px, py);
+                outputs_at(px, py, e[0], e[1], e[2], out);
+            };
+            at(qx, qy, corner), at(qx + 1, qy, right), at(qx, qy + 1, below);
+            for (std::size_t k = 0; k < corner.size(); ++k)
+                dx[k] = right[k] - corner[k], dy[k] = below[k] - corner[k];
+            color =
+                hlsl::float4(program.pixel(frag, Layout::from_floats(dx), Layout::from_floats(dy), globals));
+        } else {
+            color = fragment_color(program, frag, globals);
+        }
         if constexpr (observes_pixels<S>())
             if (seen) {
-                seen->perspective[0] = p0 * inv_p, seen->perspective[1] = q1, seen->perspective[2] = q2;
+                std::copy(perspective, perspective + 3, seen->perspective);
                 seen->varyings.assign(o.begin() + 4, o.end()), seen->color = color;
             }
         write_color(state, target, row, x, color);
@@ -360,6 +400,15 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             const int lo = ey[i] > 0 ? a : b, hi = ey[i] > 0 ? b : a;
             edges[n_edges++] = {X[lo], Y[lo], (X[hi] - X[lo]) / (Y[hi] - Y[lo]), ey[i] < 0};
         }
+        auto float_edges_at = [&](std::int64_t x, int row) {
+            const float px = float(x) + 0.5f, py = float(row) + 0.5f;
+            std::array<float, 3> e;
+            for (int i = 0; i < 3; ++i) {
+                const int a = (i + 1) % 3;
+                e[std::size_t(i)] = ex[i] * (py - Y[a]) - ey[i] * (px - X[a]);
+            }
+            return e;
+        };
         for (int row = row_begin; row < row_end; ++row) {
             const float py = float(row) + 0.5f;
             float x_begin = 0, x_end = float(width);
@@ -376,13 +425,8 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
             if (x_begin < x_end) touch(target, row, std::int64_t(x_begin), std::int64_t(x_end));
             float* depth = target.depth_row(row);
             for (auto x = std::int64_t(x_begin); x < std::int64_t(x_end); ++x) {
-                const float px = float(x) + 0.5f;
-                float e[3];
-                for (int i = 0; i < 3; ++i) {
-                    const int a = (i + 1) % 3;
-                    e[i] = ex[i] * (py - Y[a]) - ey[i] * (px - X[a]);
-                }
-                fragment(row, x, depth, e[0], e[1], e[2]);
+                const std::array<float, 3> e = float_edges_at(x, row);
+                fragment(row, x, depth, e[0], e[1], e[2], float_edges_at);
             }
         }
     } else {
@@ -391,19 +435,24 @@ void rasterize_rows(const P& program, const typename P::Globals& globals, const 
         const FixedEdges edges(t.X.fixed, t.Y.fixed);
         if constexpr (observes_pixels<S>())
             observe_coverage(*state.trace, edges, grid, t, row_begin, row_end, width);
+        auto edges_at = [&](std::int64_t x, int row) {
+            return std::array<float, 3>{float(edges.at(0, grid, x, row)), float(edges.at(1, grid, x, row)),
+                                        float(edges.at(2, grid, x, row))};
+        };
         auto scalar_span = [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                                const std::int64_t(&step)[3]) {
             touch(target, row, x_begin, x_end);
             float* depth = target.depth_row(row);
             for (std::int64_t x = x_begin; x < x_end; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
-                fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]));
+                fragment(row, x, depth, float(e[0]), float(e[1]), float(e[2]), edges_at);
         };
         if (small_triangle(edges, grid, row_begin, row_end)) {
             cover_small(edges, grid, row_begin, row_end, width,
                         [&](int row, std::int64_t x, const std::int64_t(&e)[3]) {
                             const std::uint64_t before = written;
                             touch(target, row, x, x + 1);
-                            fragment(row, x, target.depth_row(row), float(e[0]), float(e[1]), float(e[2]));
+                            fragment(row, x, target.depth_row(row), float(e[0]), float(e[1]), float(e[2]),
+                                     edges_at);
                             if constexpr (DeferringTarget<Target>)  // this pixel's colour is written: final
                                 if (written != before && target.deferring())
                                     target.id_row(row)[x] = BandTarget::kNoTriangle;

@@ -9,7 +9,9 @@
 #include <map>
 #include <set>
 
+#include "gltf_check.hpp"
 #include "gltf_container.hpp"
+#include "gltf_textures.hpp"
 #include "json_locate.hpp"
 
 #include <sys/stat.h>
@@ -26,28 +28,6 @@ namespace fs = std::filesystem;
 using hlsl::double3;
 using hlsl::double4;
 using hlsl::double4x4;
-
-// Every check names the file and the JSON path of what is wrong.
-// Every allocation sized by the file is charged to the budget first, under its JSON path.
-class Checker {
-  public:
-    Checker(std::string file, MemoryBudget& budget) : file_(std::move(file)), budget_(budget) {}
-    [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-        throw SceneError(file_ + ": " + path + ": " + what);
-    }
-    void charge(std::uint64_t bytes, const std::string& path) const {
-        budget_.charge(bytes, file_ + ": " + path);
-    }
-    const std::string& file() const { return file_; }
-
-  private:
-    std::string file_;
-    MemoryBudget& budget_;
-};
-
-std::string at(const char* array, std::size_t i) {
-    return std::string(array) + "[" + std::to_string(i) + "]";
-}
 
 int component_size(int component_type) {
     switch (component_type) {
@@ -311,8 +291,10 @@ std::vector<std::uint32_t> triangle_list(const std::vector<std::uint32_t>& v, in
 // Without NORMAL, the triangles are split apart and each gets its flat normal,
 // normalize((b - a) x (c - a)) in double (the spec: "client implementations MUST calculate flat
 // normals"); a degenerate triangle gets (0, 0, 0), which lights as unlit.
+// `textured`: its material is, so TEXCOORD1 is filled (from TEXCOORD_1, else TEXCOORD_0's copy) for
+// the textured draw's input signature (vertex_programs/textured.hpp).
 Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, const std::string& path,
-                    const Checker& check) {
+                    const Checker& check, bool textured) {
     const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
     const auto pos = prim.attributes.find("POSITION");
     if (pos == prim.attributes.end()) check.fail(path + ".attributes", "has no POSITION");
@@ -326,9 +308,10 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}};
     const AccessorData p = read_accessor(m, pos->second, attr_path + "POSITION", float3_only, check);
     const std::size_t n = p.count;
-    // The mesh itself: at most position, normal, colour and texture coordinate per vertex.
-    check.charge(std::uint64_t(n) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
-                 attr_path + "POSITION");
+    // The mesh itself: at most position, normal, colour and two texture coordinates per vertex.
+    check.charge(
+        std::uint64_t(n) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + 2 * sizeof(hlsl::float2)),
+        attr_path + "POSITION");
     Mesh mesh;
     mesh.positions.resize(n);
     for (std::size_t e = 0; e < n; ++e)
@@ -363,6 +346,13 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
         mesh.texcoords.resize(n);
         for (std::size_t e = 0; e < n; ++e)
             for (int c = 0; c < 2; ++c) mesh.texcoords[e][c] = float(d->at(e, c));
+    }
+    if (const auto d = textured ? attribute("TEXCOORD_1", texcoord_like) : std::nullopt) {
+        mesh.texcoords1.resize(n);
+        for (std::size_t e = 0; e < n; ++e)
+            for (int c = 0; c < 2; ++c) mesh.texcoords1[e][c] = float(d->at(e, c));
+    } else if (textured) {
+        mesh.texcoords1 = mesh.texcoords;
     }
 
     // Skin influences, set by set while JOINTS_n is there: joints as unsigned integers, weights as
@@ -468,9 +458,9 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
         const std::size_t corners = indices.empty() ? n : indices.size();
         check.charge(std::uint64_t(corners) * mesh.targets.size() * sizeof(hlsl::float3),
                      path + " (flat normals: morph targets)");
-        check.charge(
-            std::uint64_t(corners) * (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + sizeof(hlsl::float2)),
-            path + " (flat normals)");
+        check.charge(std::uint64_t(corners) *
+                         (sizeof(hlsl::float3) * 2 + sizeof(hlsl::float4) + 2 * sizeof(hlsl::float2)),
+                     path + " (flat normals)");
         for (std::size_t k = 0; k < corners; k += 3) {
             std::uint32_t v[3];
             for (int j = 0; j < 3; ++j) v[j] = indices.empty() ? std::uint32_t(k + j) : indices[k + j];
@@ -483,6 +473,7 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
                 flat.normals.push_back(normal);
                 if (!mesh.colors.empty()) flat.colors.push_back(mesh.colors[i]);
                 if (!mesh.texcoords.empty()) flat.texcoords.push_back(mesh.texcoords[i]);
+                if (!mesh.texcoords1.empty()) flat.texcoords1.push_back(mesh.texcoords1[i]);
                 for (std::size_t t = 0; t < mesh.targets.size(); ++t)
                     if (!mesh.targets[t].positions.empty())
                         flat.targets[t].positions.push_back(mesh.targets[t].positions[i]);
@@ -657,13 +648,6 @@ const Animation& chosen_animation(const std::vector<Animation>& animations, cons
                               (animations.empty() ? " (it has none)" : "; it has " + names));
 }
 
-// tinygltf decodes images by default; softvs does not texture, so it only counts them.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                void* user) {
-    ++*static_cast<int*>(user);
-    return true;
-}
-
 // The files a glTF file refers to (buffers, images) are read as the model itself is: regular files
 // only, within the size limit, charged to the budget, recorded as inputs.
 struct FileAccess {
@@ -765,8 +749,8 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
     }
 
     tinygltf::TinyGLTF loader;
-    int images = 0;
-    loader.SetImageLoader(skip_image, &images);
+    GltfImageBytes images{{}, &check};  // kept encoded; decoded when a material uses them
+    loader.SetImageLoader(keep_image, &images);
     const std::string dir = base_dir.string();
     FileAccess access{dir, options.limits, check, out.inputs};
     loader.SetFsCallbacks({file_exists, resolve_path, read_referenced_file, refuse_write, &access});
@@ -783,12 +767,17 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
     if (!warn.empty()) out.notes.push_back(source + ": tinygltf: " + short_lines(warn));
     const std::string file_name = fs::path(source).filename().string();
     for (const std::string& required : m.extensionsRequired)
-        if (required != "KHR_lights_punctual" && required != "KHR_materials_unlit")
+        if (required != "KHR_lights_punctual" && required != "KHR_materials_unlit" &&
+            required != "KHR_texture_transform")
             check.fail("extensionsRequired",
                        "softvs does not support the required extension " + excerpt(required));
-    if (images > 0 || !m.textures.empty())
-        out.notes.push_back(source + ": " + std::to_string(m.images.size()) +
-                            " image(s) not applied: textures are out of scope, materials use their factors");
+    GltfTextures textures(m, images, check);
+    if (std::any_of(m.materials.begin(), m.materials.end(), [](const tinygltf::Material& gm) {
+            return gm.normalTexture.index >= 0 || gm.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0;
+        }))
+        out.notes.push_back(source +
+                            ": normal and metallic-roughness textures not applied: they are PBR inputs, "
+                            "and softvs's programs light by the lesson's Lambert");
 
     std::vector<Animation> animations;
     for (std::size_t a = 0; a < m.animations.size(); ++a) {
@@ -932,7 +921,9 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                     continue;
                 }
                 auto& cached = meshes[{node.mesh, int(p)}];
-                if (!cached) cached = std::make_shared<const Mesh>(read_primitive(m, prim, ppath, check));
+                if (!cached)
+                    cached = std::make_shared<const Mesh>(
+                        read_primitive(m, prim, ppath, check, textures.textured(prim.material)));
                 Object o;
                 o.name = file_name + " " + node_name + " " + ppath;
                 o.mesh = cached;
@@ -979,6 +970,8 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                         mat.emissive =
                             double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
                     o.double_sided = gm.doubleSided;
+                    o.textures = textures.material(prim.material, !cached->texcoords.empty(),
+                                                   prim.attributes.count("TEXCOORD_1") > 0, ppath, out.notes);
                     if (gm.extensions.count("KHR_materials_unlit")) o.program = "unlit";
                 }
                 o.material = mat;

@@ -57,6 +57,9 @@ std::vector<Knob> make_table() {
                "run the program per vertex (Gouraud, the lesson), or per pixel on its interpolated inputs"),
         choice("depth", &Quality::reversed_z, {"forward", "reversed"}, {false, true},
                "float depth: forward (LESS, 0 at near) or reversed-Z"),
+        choice("srgb", &Quality::srgb, {"off", "on"}, {false, true},
+               "sRGB: colour textures decoded to linear when sampled and the 8-bit image encoded "
+               "(D3D9's SRGBTEXTURE, SRGBWRITEENABLE), or no conversion (the lesson's)"),
     };
 }
 

@@ -185,7 +185,15 @@ std::vector<SceneDraw> scene_draws(const Scene& scene, const RenderOptions& opti
         if (q.reversed_z) state.proj = hlsl::mul(state.proj, kReverseZ);
         const GlobalSources globals{&object.globals, &scene.globals, "object \"" + object.name + "\"",
                                     program->name};
-        draws.push_back({program, state, globals, raster, mesh_for(object, double(width) / height)});
+        std::shared_ptr<const TextureStages> textures;
+        if (object.textures) {
+            auto stages = std::make_shared<TextureStages>(object.textures->stages);
+            stages->base.sampler.srgb = stages->emissive.sampler.srgb = q.srgb;  // colour textures only
+            raster.textures = stages.get();
+            textures = std::move(stages);
+        }
+        draws.push_back(
+            {program, state, globals, raster, mesh_for(object, double(width) / height), textures});
     }
     check_globals(scene, draws);
     return draws;
@@ -217,7 +225,9 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     // The raster knobs are compiled for float targets only, so they draw into one too and are
     // rounded to 8 bits at the end (once: the same as an 8-bit target would store).
     std::optional<RenderTarget> sample_target;
-    if (samples.size() > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f))
+    // sRGB encoding is done there too, from the float colour (8-bit linear would band).
+    if (samples.size() > 1 ||
+        ((q.raster != kDefaultRaster || q.srgb) && options.format != ColorFormat::rgba32f))
         sample_target.emplace(width, height, ColorFormat::rgba32f, options.keep_depth);
     RenderTarget& drawn = sample_target ? *sample_target : result.target;
     Frame frame(drawn, pool);  // all objects are rasterized together, band by band
@@ -236,7 +246,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
             if (sample_target)
                 for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += drawn.color_f32()[i];
         }
-        if (sample_target) resolve_box(sum, int(samples.size()), *sample_target, result.target);
+        if (sample_target) resolve_box(sum, int(samples.size()), *sample_target, result.target, q.srgb);
         result.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }

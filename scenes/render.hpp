@@ -21,6 +21,9 @@ struct Quality {
     int samples = 1;  // 1, 4, 16 or 64 samples per pixel, resolved with a box filter
     SamplePattern pattern = SamplePattern::ordered;
     bool reversed_z = false;  // depth 1 at near, 0 at far, test GREATER, cleared to 0
+    // sRGB colour textures decoded to linear when sampled, and the 8-bit image encoded to sRGB when
+    // it is written (D3D9's SRGBTEXTURE and SRGBWRITEENABLE); off: no conversion, the lesson's.
+    bool srgb = false;
     bool operator==(const Quality&) const = default;
 };
 
@@ -63,8 +66,9 @@ struct SceneDraw {
     const Program* program;
     ObjectState state;
     GlobalSources globals;
-    DrawState raster;
+    DrawState raster;  // its `textures` point into `textures`
     std::shared_ptr<const Mesh> mesh;
+    std::shared_ptr<const TextureStages> textures;  // the material's, with the sRGB knob's samplers
 };
 // Every object's draw, in order. Throws SceneError for an unknown program, GlobalsError for a user
 // global missing, misshapen or given to no program.

@@ -15,6 +15,7 @@
 #include "input_file.hpp"
 #include "limits.hpp"
 #include "rasterizer/draw.hpp"
+#include "rasterizer/texture.hpp"
 #include "scene_error.hpp"
 
 namespace softvs::scenes {
@@ -26,6 +27,12 @@ struct Light {
 
 struct Material {
     hlsl::double3 ambient{0.8, 0.8, 0.8}, diffuse{0.8, 0.8, 0.8}, emissive{0, 0, 0};
+};
+
+// A material's texture stages (vertex_programs/textured.hpp) and the textures they point to.
+struct MaterialTextures {
+    TextureStages stages;
+    std::vector<std::shared_ptr<const Texture>> textures;
 };
 
 // A mesh made for one image aspect (width / height), as the "quads" fill test is: `remake` makes it for
@@ -45,6 +52,7 @@ struct Object {
     // row vectors) is `world`; each with how it was given. Empty for a matrix or a glTF node's world.
     std::vector<std::pair<std::string, hlsl::double4x4>> world_from;
     Material material;
+    std::shared_ptr<const MaterialTextures> textures;  // null: untextured
     std::string program;
     bool double_sided = false;         // glTF doubleSided: never culled
     std::vector<float> morph_weights;  // one per morph target of the mesh (glTF weights), or none

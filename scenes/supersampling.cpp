@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "rasterizer/texture.hpp"
+
 namespace softvs::scenes {
 
 std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern) {
@@ -42,7 +44,8 @@ std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern
 // The sum is kept in double: up to 64 float samples of one magnitude add exactly (24 + 6 bits < 53),
 // so a pixel whose samples all agree resolves to exactly that value, and the mean is rounded to
 // float once.
-void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out) {
+void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out,
+                 bool srgb) {
     const int w = out.width();
     for (int y = 0; y < out.height(); ++y) {
         const double* src = sum.data() + std::size_t(y) * w * 4;
@@ -51,7 +54,10 @@ void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& 
             for (int i = 0; i < w * 4; ++i) dst[i] = float(src[i] / count);
         } else {
             std::uint8_t* dst = out.color_u8_row(y);
-            for (int i = 0; i < w * 4; ++i) dst[i] = to_unorm8(float(src[i] / count));
+            for (int i = 0; i < w * 4; ++i) {
+                const float c = float(src[i] / count);
+                dst[i] = to_unorm8(srgb && i % 4 != 3 ? linear_to_srgb(hlsl::saturate(c)) : c);
+            }
         }
     }
     if (out.keeps_depth()) std::copy(last.depth().begin(), last.depth().end(), out.depth_row(0));

@@ -16,7 +16,8 @@ enum class SamplePattern { ordered, rotated };
 std::vector<std::pair<double, double>> sample_offsets(int samples, SamplePattern pattern);
 
 // The box filter: the mean of `count` samples summed in `sum` (RGBA, double), into `out` in its
-// format; depth from the last sample's target.
-void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out);
+// format (an 8-bit one encoded to sRGB when `srgb`); depth from the last sample's target.
+void resolve_box(const std::vector<double>& sum, int count, const RenderTarget& last, RenderTarget& out,
+                 bool srgb = false);
 
 }  // namespace softvs::scenes

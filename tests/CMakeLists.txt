@@ -35,6 +35,7 @@ softvs_test(views_test)
 target_link_libraries(views_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>
 softvs_test(explain_test)
 target_link_libraries(explain_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>
+softvs_test(texture_test)
 softvs_test(span_kernel_test)
 # The kernel-against-scalar tests once more under each instruction set's kernels.
 foreach(isa IN LISTS SOFTVS_SPAN_ISAS)

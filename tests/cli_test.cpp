@@ -428,7 +428,6 @@ TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
     ASSERT_EQ(m.exit_code, 0) << m.err;
     EXPECT_NE(m.out.find("mirrors: cull winding flipped"), std::string::npos) << m.out;
     EXPECT_NE(m.out.find("program   normals"), std::string::npos) << m.out;
-    EXPECT_NE(m.err.find("note: "), std::string::npos) << "the texture note should be on stderr";
 }
 
 // A glTF model needs no scene file; notes go to stderr unless --quiet; --verbose names the camera.
@@ -439,7 +438,6 @@ TEST(Cli, RenderGltfDirectlyWithQuietAndVerbose) {
     const CliRun v = softvs("render " + duck + " -o " + png.string() + " --verbose");
     ASSERT_EQ(v.exit_code, 0) << v.err;
     EXPECT_NE(v.err.find("camera \"auto\""), std::string::npos) << v.err;
-    EXPECT_NE(v.err.find("textures are out of scope"), std::string::npos) << v.err;
     EXPECT_EQ(read_image(png).width, 640);
     const CliRun q = softvs("render " + duck + " -o " + png.string() + " --quiet --camera 0");
     ASSERT_EQ(q.exit_code, 0) << q.err;

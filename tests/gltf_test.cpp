@@ -1,7 +1,7 @@
-// gltf_test — glTF 2.0 models: the 38 shared models that need nothing softvs lacks render (the 39th
-// requires KHR_texture_transform and is refused), the spec's rules hold (flat normals, mirrored nodes,
-// hierarchies, interleaving, sparse accessors, vertex colours, strips and fans, unlit materials,
-// cameras, lights), and scene files place glTF content with paths relative to themselves.
+// gltf_test — glTF 2.0 models: the 39 shared models render, the spec's rules hold (flat normals,
+// mirrored nodes, hierarchies, interleaving, sparse accessors, vertex colours, strips and fans, unlit
+// materials, cameras, lights, textures and their samplers and transforms), and scene files place glTF
+// content with paths relative to themselves.
 #include <cmath>
 
 #include "scenes/gltf.hpp"
@@ -67,7 +67,8 @@ INSTANTIATE_TEST_SUITE_P(
         "Avocado/Avocado.gltf", "Box/Box.gltf", "BoxInterleaved/BoxInterleaved.gltf",
         "BoxTextured/BoxTextured.gltf", "BoxVertexColors/BoxVertexColors.gltf", "Cameras/Cameras.gltf",
         "CesiumMan/CesiumMan.gltf", "CesiumMilkTruck/CesiumMilkTruck.gltf", "Duck/Duck.gltf", "Fox/Fox.gltf",
-        "InterpolationTest/InterpolationTest.gltf", "MeshPrimitiveModes/MeshPrimitiveModes.gltf",
+        "GlamVelvetSofa/GlamVelvetSofa.glb", "InterpolationTest/InterpolationTest.gltf",
+        "MeshPrimitiveModes/MeshPrimitiveModes.gltf",
         "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
         "MorphPrimitivesTest/MorphPrimitivesTest.gltf", "MorphStressTest/MorphStressTest.glb",
         "MultiUVTest/MultiUVTest.gltf", "MultipleScenes/MultipleScenes.gltf",
@@ -330,17 +331,6 @@ TEST(GltfFeatures, StripsAndFansAreTheSpecsTriangles) {
     EXPECT_EQ(r.stats.triangles_drawn, 16u);  // 6 + 4 + 6: none culled, none lost
 }
 
-TEST(GltfFeatures, ARequiredExtensionSoftvsLacksIsRefusedByName) {
-    REQUIRE_SHARED_MODELS();
-    try {
-        scenes::load_scene(model("GlamVelvetSofa/GlamVelvetSofa.glb"));
-        ADD_FAILURE() << "GlamVelvetSofa requires KHR_texture_transform";
-    } catch (const scenes::SceneError& e) {
-        EXPECT_NE(std::string(e.what()).find("extensionsRequired"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("KHR_texture_transform"), std::string::npos) << e.what();
-    }
-}
-
 // UnlitTest requires KHR_materials_unlit: it loads, its primitives are drawn by `unlit`, and each
 // pixel is the material's base colour, as no light changes it.
 TEST(GltfFeatures, UnlitMaterialsShowTheirBaseColour) {
@@ -397,6 +387,149 @@ TEST(SceneErrors, LineAndColumnOfTheOffendingKey) {
                   std::string::npos)
             << e.what();
     }
+}
+
+// ---- textures ------------------------------------------------------------------------------------
+
+// The pixels of a rendered image by a colour class: how many, and their mean position.
+struct ColourRegion {
+    long count = 0;
+    double x = 0, y = 0;
+};
+template <typename Is>
+ColourRegion region(const RenderTarget& t, Is&& is, int y_end = -1) {
+    ColourRegion r;
+    for (int y = 0; y < (y_end < 0 ? t.height() : y_end); ++y)
+        for (int x = 0; x < t.width(); ++x)
+            if (is(t.pixel(x, y))) ++r.count, r.x += x, r.y += y;
+    if (r.count) r.x /= double(r.count), r.y /= double(r.count);
+    return r;
+}
+bool yellow(float4 c) { return c.r > 0.5f && c.g > 0.4f && c.b < 0.25f; }
+bool red(float4 c) { return c.r > 0.5f && c.g < 0.3f && c.b < 0.3f; }
+bool green(float4 c) { return c.g > 0.4f && c.r < 0.3f && c.b < 0.3f; }
+bool blue(float4 c) { return c.b > 0.4f && c.r < 0.3f && c.g < 0.3f; }
+
+// The scene with every material's textures taken away: what the features' tests must tell apart.
+scenes::Scene untextured(scenes::Scene s) {
+    for (scenes::Object& o : s.objects) o.textures = nullptr;
+    return s;
+}
+
+// The Duck's base colour texture makes it yellow; its factor alone leaves it white.
+TEST(GltfTextures, TheDuckIsYellow) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("Duck/Duck.gltf"));
+    ASSERT_TRUE(s.objects.at(0).textures);
+    bool sane = false;
+    const RenderTarget t = render_float(s).target;
+    const long covered = covered_pixels(s, t, sane);
+    EXPECT_GT(region(t, yellow).count, covered / 2) << "of " << covered;
+    EXPECT_LT(region(render_float(untextured(s)).target, yellow).count, covered / 100);
+}
+
+// TextureCoordinateTest: four squares coloured by their factors (yellow top left, red top right, blue
+// bottom left, green bottom right), each textured with the image's quadrant it names, whose black
+// label and checker marks sit in its outer corner: the black pixels of each square lie toward its
+// outer corner. (The marks are symmetric: that (0, 0) is the image's top left and not its bottom left
+// is TextureStages' and DecodeImage's test.)
+TEST(GltfTextures, TexCoordZeroIsTheImagesTopLeft) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("TextureCoordinateTest/TextureCoordinateTest.gltf"));
+    auto quadrants_right = [](const RenderTarget& t) {
+        // The black pixels within the box of one colour's pixels lie toward (sx, sy) of their centre.
+        auto marks_toward = [&](bool (*is)(float4), int sx, int sy) {
+            int x0 = t.width(), x1 = 0, y0 = t.height(), y1 = 0;
+            for (int y = 0; y < t.height(); ++y)
+                for (int x = 0; x < t.width(); ++x)
+                    if (is(t.pixel(x, y)))
+                        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y),
+                        y1 = std::max(y1, y);
+            const ColourRegion square = region(t, is);
+            ColourRegion black;
+            for (int y = y0; y <= y1; ++y)
+                for (int x = x0; x <= x1; ++x)
+                    if (const float4 c = t.pixel(x, y); std::max({c.r, c.g, c.b}) < 0.02f)
+                        ++black.count, black.x += x, black.y += y;
+            if (square.count < 2000 || black.count < 50) return false;
+            black.x /= double(black.count), black.y /= double(black.count);
+            return (black.x - square.x) * sx > 0 && (black.y - square.y) * sy > 0;
+        };
+        return marks_toward(yellow, -1, -1) && marks_toward(red, 1, -1) && marks_toward(blue, -1, 1) &&
+               marks_toward(green, 1, 1);
+    };
+    EXPECT_TRUE(quadrants_right(render_float(s, "", "auto").target));
+    EXPECT_FALSE(quadrants_right(render_float(untextured(s), "", "auto").target));
+}
+
+// TextureSettingsTest: with REPEAT, CLAMP_TO_EDGE and MIRRORED_REPEAT as its samplers declare them
+// (and doubleSided respected), every test box is a green tick or a green box: no red cross shows.
+// Each wrong mode shows red somewhere.
+TEST(GltfTextures, WrapModesShowNoRedCross) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("TextureSettingsTest/TextureSettingsTest.gltf"));
+    const RenderTarget t = render_float(s, "", "auto").target;
+    EXPECT_EQ(region(t, red).count, 0);
+    EXPECT_GT(region(t, green).count, 3000);
+    for (Wrap wrong : {Wrap::repeat, Wrap::clamp_to_edge, Wrap::mirrored_repeat}) {
+        scenes::Scene one_mode = s;
+        std::vector<std::shared_ptr<scenes::MaterialTextures>> kept;
+        for (scenes::Object& o : one_mode.objects)
+            if (o.textures) {
+                auto m = std::make_shared<scenes::MaterialTextures>(*o.textures);
+                m->stages.base.sampler.wrap_s = m->stages.base.sampler.wrap_t = wrong;
+                o.textures = m;
+            }
+        EXPECT_GT(region(render_float(one_mode, "", "auto").target, red).count, 50) << int(wrong);
+    }
+}
+
+// TextureTransformTest: the top row's offsets applied (a yellow square shows where one is not: the
+// check fails with the offsets taken out), and
+// the rotation's matrix as the extension composes it, T * R * S with R's columns (cos, -sin), (sin, cos).
+TEST(GltfTextures, TextureTransformIsTheStagesMatrix) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("TextureTransformTest/TextureTransformTest.gltf"));
+    const RenderTarget t = render_float(s, "", "auto").target;
+    int top = t.height(), bottom = 0;  // the model's rows
+    for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x)
+            if (t.pixel(x, y) != float4(s.background)) top = std::min(top, y), bottom = std::max(bottom, y);
+    const int middle = (top + bottom) / 2;
+    EXPECT_EQ(region(t, yellow, middle).count, 0);
+    EXPECT_GT(region(t, green, middle).count + region(t, blue, middle).count, 3000);
+    scenes::Scene no_offset = s;
+    for (scenes::Object& o : no_offset.objects)
+        if (o.textures && o.name.find("Offset") != std::string::npos) {
+            auto m = std::make_shared<scenes::MaterialTextures>(*o.textures);
+            m->stages.base.transform = float3x3(1.0f);
+            o.textures = m;
+        }
+    EXPECT_GT(region(render_float(no_offset, "", "auto").target, yellow, middle).count, 1000);
+    const double r = 0.39269908169872414;
+    for (const scenes::Object& o : s.objects)
+        if (o.name.find("\"Rotation\"") != std::string::npos) {
+            ASSERT_TRUE(o.textures);
+            const float3x3& m = o.textures->stages.base.transform;
+            EXPECT_FLOAT_EQ(m[0][0], float(std::cos(r)));
+            EXPECT_FLOAT_EQ(m[0][1], float(-std::sin(r)));
+            EXPECT_FLOAT_EQ(m[1][0], float(std::sin(r)));
+            EXPECT_EQ(m[2], float3(0, 0, 1));
+        }
+}
+
+// MultiUVTest: the emissive texture reads TEXCOORD_1, the base colour TEXCOORD_0.
+TEST(GltfTextures, EachStageReadsItsOwnCoordinateSet) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("MultiUVTest/MultiUVTest.gltf"));
+    ASSERT_TRUE(s.objects.at(0).textures);
+    const TextureStages& st = s.objects[0].textures->stages;
+    ASSERT_TRUE(st.base.texture && st.emissive.texture);
+    EXPECT_EQ(st.base.texcoord, 0);
+    EXPECT_EQ(st.emissive.texcoord, 1);
+    const Mesh& m = *s.objects[0].mesh;
+    ASSERT_EQ(m.texcoords1.size(), m.texcoords.size());
+    EXPECT_NE(m.texcoords1, m.texcoords) << "TEXCOORD_1 is read, not TEXCOORD_0 copied";
 }
 
 }  // namespace

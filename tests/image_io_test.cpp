@@ -175,6 +175,51 @@ TEST(PngReader, BadFilesAreErrorsNamingThem) {
     expect_error(write_file("cut.png", bytes.substr(0, bytes.size() / 2)), ": cannot read: ");
 }
 
+// A texture's image: decoded from memory, top row first, alpha straight (OpenImageIO's read_image
+// multiplies it into the colour, which a texture must not), every PNG kind; other formats through
+// the module. softvs writes the PNG: row 0 red, the rest blue, alpha 51 at pixel 1.
+TEST(DecodeImage, TopRowFirstWithStraightAlpha) {
+    RenderTarget t(2, 3, ColorFormat::rgba8);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 2; ++x) {
+            std::uint8_t* p = t.color_u8_row(y) + 4 * x;
+            p[0] = y == 0 ? 255 : 0, p[1] = 0, p[2] = y == 0 ? 0 : 255, p[3] = x == 1 ? 51 : 255;
+        }
+    const std::string png_bytes = encode_color("t.png", t);
+    const ImageFile img = decode_image(png_bytes, "t.png", "image/png", 1000);
+    ASSERT_EQ(img.width, 2);
+    ASSERT_EQ(img.height, 3);
+    ASSERT_EQ(img.channels, 4);
+    EXPECT_EQ(img.pixels[0], 1.0f);                      // top left: red
+    EXPECT_EQ(img.pixels[4 * 4 + 2], 1.0f);              // row 2: blue
+    EXPECT_EQ(img.pixels[4 + 0], 1.0f);                  // pixel 1: red at full strength ...
+    EXPECT_EQ(img.pixels[4 + 3], 51.0f * (1.0f / 255));  // ... with alpha 0.2 beside it
+    // The same through the module (TIFF keeps alpha as written: straight there too).
+    const std::string tif = encode_color("t.tif", t);
+    const ImageFile via_oiio = decode_image(tif, "t.tif", "", 1000);
+    EXPECT_EQ(via_oiio.pixels, img.pixels);
+    // A PNG OpenImageIO alone reads otherwise (16-bit, gAMA): its samples, v / 65535.
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = 2, image.height = 1, image.format = PNG_FORMAT_LINEAR_RGB_ALPHA;
+    const std::uint16_t px[8] = {0, 65535, 13107, 65535, 65535, 0, 0, 32768};
+    std::vector<unsigned char> mem(1024);
+    png_alloc_size_t size = mem.size();
+    ASSERT_TRUE(png_image_write_to_memory(&image, mem.data(), &size, 0, px, 0, nullptr)) << image.message;
+    const ImageFile wide = decode_image(std::string(mem.begin(), mem.begin() + long(size)), "w.png", "", 10);
+    ASSERT_EQ(wide.pixels.size(), 8u);
+    EXPECT_EQ(wide.pixels[2], 13107.0f / 65535.0f);
+    EXPECT_EQ(wide.pixels[7], 32768.0f / 65535.0f);
+    EXPECT_THROW(decode_image(png_bytes, "big.png", "", 5), ImageError) << "6 texels, 5 allowed";
+    EXPECT_THROW(decode_image(tif, "big.tif", "", 5), ImageError);
+    try {
+        decode_image("not an image", "junk.jpg", "image/jpeg", 1000);
+        ADD_FAILURE() << "no error";
+    } catch (const ImageError& e) {
+        EXPECT_NE(std::string(e.what()).find("junk.jpg"), std::string::npos) << e.what();
+    }
+}
+
 TEST(OiioModule, IsLookedForBesideTheExecutableFirst) {
     ::unsetenv("SOFTVS_OIIO_MODULE");
     const std::vector<std::string> paths = oiio::module_candidates();
@@ -251,7 +296,7 @@ TEST(OiioModule, ABrokenModuleIsAClearError) {
     const CliRun z =
         softvs_with_module("libz.so.1", "render " + sphere() + " --size 64x48 -o " + out.string());
     EXPECT_EQ(z.exit_code, 1);
-    EXPECT_NE(z.err.find("libz.so.1: undefined symbol: softvs_oiio_module_v2"), std::string::npos) << z.err;
+    EXPECT_NE(z.err.find("libz.so.1: undefined symbol: softvs_oiio_module_v3"), std::string::npos) << z.err;
     EXPECT_FALSE(fs::exists(out));
 }
 

@@ -100,4 +100,15 @@ ImageFile read_image(const fs::path& file) {
     return oiio::read(file);
 }
 
+ImageFile decode_image(const std::string& bytes, const std::string& name, const std::string& mime_type,
+                       std::uint64_t max_texels) {
+    static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() >= 8 && std::equal(kPng, kPng + 8, reinterpret_cast<const unsigned char*>(bytes.data())))
+        return png::decode_texture(bytes, name, max_texels);
+    // OpenImageIO picks the reader by the name's extension first.
+    std::string as = name;
+    if (mime_type == "image/jpeg" && fs::path(name).extension().empty()) as += ".jpg";
+    return oiio::decode(as, bytes, max_texels);
+}
+
 }  // namespace softvs

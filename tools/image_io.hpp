@@ -5,6 +5,7 @@
 // half-written or clobbered file, never an input overwritten.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -42,5 +43,11 @@ struct ImageFile {  // a decoded image file
 };
 // Any format OpenImageIO reads, as its read_image gives it (a plain 8-bit PNG without loading it).
 ImageFile read_image(const std::filesystem::path& file);
+// An image file's bytes in memory, as a texture reads them: alpha straight, no gamma applied. PNG
+// with libpng; any other format through OpenImageIO's module, `name`'s extension (or `mime_type`,
+// image/jpeg or image/png) telling the format when the bytes do not. Throws ImageError naming `name`.
+// An image of more than `max_texels` is refused before its pixels are decoded.
+ImageFile decode_image(const std::string& bytes, const std::string& name, const std::string& mime_type,
+                       std::uint64_t max_texels);
 
 }  // namespace softvs

@@ -141,6 +141,17 @@ ImageFile read(const fs::path& file) {
     return img;
 }
 
+ImageFile decode(const std::string& name, const std::string& bytes, std::uint64_t max_texels) {
+    const softvs_oiio_module& m = module(name + ": decoding it");
+    Sink<std::vector<float>> sink;
+    ImageFile img;
+    if (!m.decode(name.c_str(), bytes.data(), bytes.size(), max_texels, &img.width, &img.height,
+                  &img.channels, &sink.c))
+        throw ImageError(name + ": " + sink.error);
+    img.pixels = std::move(sink.buffer);
+    return img;
+}
+
 softvs_oiio_errors compare(const float* a, const float* b, int width, int height, float threshold) {
     const softvs_oiio_module& m = module("comparing images");
     Sink<std::string> sink;

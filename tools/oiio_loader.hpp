@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -32,6 +33,8 @@ std::vector<std::string> module_candidates();
 // The image as the bytes of `file`'s format (abi.hpp: encode). Throws ImageError naming `file`.
 std::string encode(const std::filesystem::path& file, const softvs_oiio_pixels& image);
 ImageFile read(const std::filesystem::path& file);
+// An image file's bytes (abi.hpp: decode), alpha straight. Throws ImageError naming `name`.
+ImageFile decode(const std::string& name, const std::string& bytes, std::uint64_t max_texels);
 // ImageBufAlgo::compare on RGB of two float RGBA images of the same size.
 softvs_oiio_errors compare(const float* a, const float* b, int width, int height, float threshold);
 // ImageBufAlgo::absdiff times `gain` on RGB of two float RGBA images of the same size: RGB floats.

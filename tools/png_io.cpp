@@ -138,6 +138,34 @@ Decoded decode(png_structp png, png_infop info, Source& source, ImageFile& img,
     return Decoded::ok;
 }
 
+// Any PNG as straight RGBA-like samples: palettes, low-bit grey and transparent colours expanded,
+// interlacing undone; 8 or 16 bits per sample, as stored (no gamma applied). `raw` is the caller's.
+// not_plain here: more than max_texels.
+Decoded decode_any(png_structp png, png_infop info, Source& source, ImageFile& img,
+                   std::vector<std::uint8_t>& raw, int& depth, std::uint64_t max_texels) {
+    if (setjmp(png_jmpbuf(png))) return Decoded::failed;
+    png_set_read_fn(png, &source, take);
+    png_read_info(png, info);
+    const int type = png_get_color_type(png, info);
+    if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+    if (type == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8) png_set_expand_gray_1_2_4_to_8(png);
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    const int passes = png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    img.width = int(png_get_image_width(png, info)), img.height = int(png_get_image_height(png, info));
+    img.channels = png_get_channels(png, info);
+    depth = png_get_bit_depth(png, info);
+    if (std::uint64_t(img.width) * std::uint64_t(img.height) > max_texels)
+        return Decoded::not_plain;  // too large
+    const std::size_t row_bytes = png_get_rowbytes(png, info);
+    raw.resize(row_bytes * std::size_t(img.height));
+    for (int pass = 0; pass < passes; ++pass)
+        for (int y = 0; y < img.height; ++y)
+            png_read_row(png, raw.data() + row_bytes * std::size_t(y), nullptr);
+    png_read_end(png, nullptr);
+    return Decoded::ok;
+}
+
 // The file's first `at_most` bytes.
 std::string read_file(const std::filesystem::path& file, std::size_t at_most) {
     std::ifstream in(file, std::ios::binary | std::ios::ate);
@@ -193,6 +221,40 @@ std::optional<ImageFile> read_plain(const std::filesystem::path& file) {
     png_destroy_read_struct(&png, &info, nullptr);
     if (d == Decoded::failed) throw ImageError(file.string() + ": cannot read: " + failure.message);
     if (d == Decoded::not_plain) return std::nullopt;
+    return img;
+}
+
+ImageFile decode_texture(const std::string& bytes, const std::string& name, std::uint64_t max_texels) {
+    Failure failure;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &failure, on_error, on_warning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!info) {
+        png_destroy_read_struct(&png, nullptr, nullptr);
+        throw ImageError(name + ": cannot decode: out of memory");
+    }
+    Source source{bytes};
+    ImageFile img;
+    std::vector<std::uint8_t> raw;
+    int depth = 8;
+    Decoded d = Decoded::failed;
+    try {
+        d = decode_any(png, info, source, img, raw, depth, max_texels);
+    } catch (...) {  // std::bad_alloc from the rows' allocation
+        png_destroy_read_struct(&png, &info, nullptr);
+        throw;
+    }
+    png_destroy_read_struct(&png, &info, nullptr);
+    if (d == Decoded::not_plain)
+        throw ImageError(name + ": an image of " + std::to_string(img.width) + " x " +
+                         std::to_string(img.height) + " texels is larger than softvs decodes");
+    if (d != Decoded::ok) throw ImageError(name + ": cannot decode the PNG: " + failure.message);
+    const std::size_t samples = std::size_t(img.width) * std::size_t(img.height) * std::size_t(img.channels);
+    img.pixels.resize(samples);
+    if (depth == 16)  // big-endian samples
+        for (std::size_t i = 0; i < samples; ++i)
+            img.pixels[i] = float(unsigned(raw[2 * i]) << 8 | raw[2 * i + 1]) * (1.0f / 65535);
+    else
+        for (std::size_t i = 0; i < samples; ++i) img.pixels[i] = float(raw[i]) * (1.0f / 255);
     return img;
 }
 

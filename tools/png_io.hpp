@@ -25,4 +25,9 @@ std::string encode_rgba8(const std::filesystem::path& file, std::span<const std:
 // cannot decode.
 std::optional<ImageFile> read_plain(const std::filesystem::path& file);
 
+// Any PNG in memory (a texture's image), as its samples say: alpha straight (not multiplied into the
+// colour), no gamma applied, v / 255 or v / 65535 per sample; palettes and transparent colours
+// expanded. Throws ImageError naming `name`.
+ImageFile decode_texture(const std::string& bytes, const std::string& name, std::uint64_t max_texels);
+
 }  // namespace softvs::png

@@ -18,6 +18,7 @@
 #include "per_pixel.hpp"
 #include "rasterizer/draw.hpp"
 #include "rasterizer/observe.hpp"
+#include "textured.hpp"
 #include "two_sided.hpp"
 #include "vertex_color.hpp"
 
@@ -102,11 +103,21 @@ inline DrawState with_palette(const DrawInput& in, BonePalette& palette) {
     return state;
 }
 
-// V per vertex, lit from both sides when the state asks for it and V can be (TwoSided), else from the
-// front only.
+// V per vertex, textured when the state has texture stages and V can be (Textured), lit from both
+// sides when the state asks for it and V can be (TwoSided), else from the front only.
 template <VertexProgram V>
 void draw_per_vertex(Frame& frame, const typename V::Globals& globals, const Mesh& mesh,
                      const DrawState& state) {
+    if (state.textures) {
+        if constexpr (programs::Texturable<V>) {
+            if constexpr (requires(typename V::In in) { in.NORMAL; })
+                if (state.back_faces != CullMode::none)
+                    return frame.draw(programs::Textured<V, true>{V{}, state.textures}, globals, mesh, state);
+            DrawState one_sided = state;
+            one_sided.back_faces = CullMode::none;
+            return frame.draw(programs::Textured<V>{V{}, state.textures}, globals, mesh, one_sided);
+        }
+    }
     if (state.back_faces != CullMode::none) {
         if constexpr (programs::TwoSidedLightable<V>) {
             frame.draw(programs::TwoSided<V>{}, globals, mesh, state);

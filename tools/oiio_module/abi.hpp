@@ -15,7 +15,7 @@ extern "C" {
 
 // The one symbol the module exports: a function returning its table. A new ABI gets a new name, so
 // a stale module fails to load with a message naming the symbol instead of misbehaving.
-#define SOFTVS_OIIO_ENTRY "softvs_oiio_module_v2"
+#define SOFTVS_OIIO_ENTRY "softvs_oiio_module_v3"
 
 struct softvs_oiio_sink {
     void* context;
@@ -74,6 +74,11 @@ struct softvs_oiio_module {
     // |a - b| * gain on RGB of two float RGBA images of the same size, into `rgb` (width * height * 3).
     int (*difference)(const float* a, const float* b, int width, int height, float gain, float* rgb,
                       softvs_oiio_sink* sink);
+    // An image file's bytes in memory (a texture), every channel of its first subimage as floats, top
+    // row first, alpha straight (not multiplied into the colour); `name`'s extension says the format
+    // when the bytes do not. An image of more than `max_texels` fails before its pixels are read.
+    int (*decode)(const char* name, const void* bytes, std::size_t size, unsigned long long max_texels,
+                  int* width, int* height, int* channels, softvs_oiio_sink* sink);
 };
 
 typedef const softvs_oiio_module* (*softvs_oiio_entry)(void);

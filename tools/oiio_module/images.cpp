@@ -54,6 +54,33 @@ int read(const char* file_name, int* width, int* height, int* channels, softvs_o
     });
 }
 
+int decode(const char* name, const void* bytes, std::size_t size, unsigned long long max_texels, int* width,
+           int* height, int* channels, softvs_oiio_sink* sink) noexcept {
+    return guarded(sink, [&] {
+        OIIO::Filesystem::IOMemReader memory(bytes, size);
+        ImageSpec config;
+        config.attribute("oiio:UnassociatedAlpha", 1);
+        void* proxy = &memory;
+        config.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
+        auto in = OIIO::ImageInput::create(name, false, &config, &memory);
+        if (in && !in->open(name, const_cast<ImageSpec&>(in->spec()), config)) in.reset();
+        if (!in) return fail(sink, "cannot decode: " + OIIO::geterror());
+        const ImageSpec& spec = in->spec();
+        if (spec.width <= 0 || spec.height <= 0 ||
+            static_cast<unsigned long long>(spec.width) * static_cast<unsigned long long>(spec.height) >
+                max_texels)
+            return fail(sink, "an image of " + std::to_string(spec.width) + " x " +
+                                  std::to_string(spec.height) + " texels is larger than softvs decodes");
+        const std::size_t floats = std::size_t(spec.width) * spec.height * spec.nchannels;
+        void* pixels = sink->buffer(sink->context, floats * sizeof(float));
+        if (!pixels) return fail(sink, "out of memory");
+        if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, pixels))
+            return fail(sink, "cannot decode: " + in->geterror());
+        *width = spec.width, *height = spec.height, *channels = spec.nchannels;
+        return 1;
+    });
+}
+
 OIIO::ImageBuf float_rgba(const float* pixels, int width, int height) {
     const ImageSpec spec(width, height, 4, TypeDesc::FLOAT);
     OIIO::ImageBuf b(spec);
@@ -90,13 +117,13 @@ int difference(const float* a, const float* b, int width, int height, float gain
     });
 }
 
-constexpr softvs_oiio_module kModule = {encode,         read,        compare,      canvas_create,
-                                        canvas_destroy, canvas_line, canvas_box,   canvas_text,
-                                        canvas_pixels,  text_size,   canvas_paste, difference};
+constexpr softvs_oiio_module kModule = {encode,       read,       compare,     canvas_create, canvas_destroy,
+                                        canvas_line,  canvas_box, canvas_text, canvas_pixels, text_size,
+                                        canvas_paste, difference, decode};
 
 }  // namespace
 }  // namespace softvs::oiio_module
 
-extern "C" __attribute__((visibility("default"))) const softvs_oiio_module* softvs_oiio_module_v2() {
+extern "C" __attribute__((visibility("default"))) const softvs_oiio_module* softvs_oiio_module_v3() {
     return &softvs::oiio_module::kModule;
 }

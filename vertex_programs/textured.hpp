@@ -1,0 +1,152 @@
+// textured.hpp — a material's textures for any program, without changing a line of it: D3D9's
+// texture stages after the vertex shader.
+//
+// A glTF material modulates the lit colour by its base-colour texture, adds its emissive colour
+// scaled by an emissive texture, and scales the ambient light by its occlusion texture. In D3D9
+// terms, with the lesson's programs as the vertex shader:
+//   vertex stage  P as it is, but with the emissive colour taken out (g_MatEmissive = 0: it is added
+//                 after the texture, not modulated by it); with an occlusion texture, P twice more
+//                 exactly split: without the ambient light (COLOR0) and with the lights off (COLOR1,
+//                 the ambient part). Each stage's texture coordinate set through its transform
+//                 (D3DTS_TEXTUREn, KHR_texture_transform) becomes TEXCOORD0..2.
+//   pixel stage   (D3DTOP_MODULATE, then D3DTOP_ADD)
+//                   lit   = saturate(COLOR0 + COLOR1 * occlusion)     occlusion = 1 + strength * (ao.r - 1)
+//                   color = saturate(lit * base.rgb + g_MatEmissive * emissive.rgb)
+//                 alpha: COLOR0's times the base texture's.
+// Without an occlusion texture COLOR0 is P's colour and COLOR1 zero; a stage that is off reads as
+// white. The textures are sampled with the derivatives of a 2x2 quad (texture.hpp).
+//
+// Textured<P, true> lights both sides as TwoSided<P> does (two_sided.hpp): the back face's colours
+// from the normal reversed, chosen per triangle by setup.
+#pragma once
+
+#include <utility>
+
+#include "rasterizer/program.hpp"
+#include "rasterizer/texture.hpp"
+
+namespace softvs::programs {
+
+// What texturing needs of a program: a material colour to modulate and one colour varying to carry
+// it (a program with more varyings, or a pixel stage of its own, is drawn untextured).
+template <typename P>
+concept Texturable = VertexProgram<P> && requires(typename P::Out out) {
+    hlsl::float4(out.COLOR0);
+} &&(
+    requires(typename P::Globals g) { g.g_MatDiffuse; } ||
+    requires(typename P::Globals g) { g.g_MatAmbient; }) &&
+    OutputLayout<typename P::Out>::varying_floats == 4 &&
+    !requires(const P& p, const typename P::Out& o, const typename P::Globals& g) {
+    p.pixel(o, g);
+};
+
+// The globals with the emissive colour, the ambient light, or every light taken out (each a zero
+// added: the other terms keep their bits).
+template <typename G>
+G without_emissive(G g) {
+    if constexpr (requires { g.g_MatEmissive; }) g.g_MatEmissive = decltype(g.g_MatEmissive)(0);
+    return g;
+}
+template <typename G>
+G without_ambient(G g) {
+    if constexpr (requires { g.g_LightAmbient; }) g.g_LightAmbient = decltype(g.g_LightAmbient)(0);
+    return g;
+}
+template <typename G>
+G without_lights(G g) {
+    if constexpr (requires { g.g_LightDiffuse; }) g.g_LightDiffuse = decltype(g.g_LightDiffuse)(0);
+    if constexpr (requires { g.g_LightCount; }) g.g_LightCount = 0;
+    return g;
+}
+// Whether the ambient term can be told apart: the program has an ambient light, and its other lights
+// are ones softvs can turn off (or it has none: ambient_emissive's colour is all ambient).
+template <typename G>
+inline constexpr bool splits_ambient = requires(G g) {
+    g.g_LightAmbient;
+}
+&&(
+    requires(G g) { g.g_LightDiffuse; } || requires(G g) { g.g_LightCount; } ||
+    !requires(G g) { g.g_LightDir; });
+
+template <Texturable P, bool kTwoSided = false>
+struct Textured {
+    static constexpr const char* name = P::name;
+    struct In : P::In {
+        hlsl::float2 TEXCOORD0, TEXCOORD1;
+    };
+    using Globals = typename P::Globals;
+    using Position = decltype(std::declval<typename P::Out>().SV_Position);
+    using Color = decltype(std::declval<typename P::Out>().COLOR0);  // with its interpolation qualifier
+    using Coord = glm::vec<2, typename Position::value_type>;        // float2 (double2 in double arithmetic)
+    struct OneSided {
+        Position SV_Position;
+        Color COLOR0, COLOR1;  // lit without the ambient, the ambient (see the top of this file)
+        Coord TEXCOORD0, TEXCOORD1, TEXCOORD2;  // base colour, emissive, occlusion
+    };
+    struct TwoSided {
+        Position SV_Position;
+        Color COLOR0, COLOR1, BCOLOR0, BCOLOR1;  // the back face's from the normal reversed
+        Coord TEXCOORD0, TEXCOORD1, TEXCOORD2;
+        static constexpr std::size_t back_face_floats = 8;
+    };
+    using Out = std::conditional_t<kTwoSided, TwoSided, OneSided>;
+
+    P program;
+    const TextureStages* stages = nullptr;  // the draw's (DrawState::textures)
+
+    Out operator()(const In& in, const Globals& g) const {
+        Out out{};
+        const Globals lit = without_emissive(g);
+        const bool split = splits_ambient<Globals> && stages->occlusion.texture;
+        // One side's colours; returns the position.
+        auto shade = [&](const typename P::In& v, Color& direct, Color& ambient) {
+            const auto o = program(v, split ? without_ambient(lit) : lit);
+            direct = o.COLOR0;
+            ambient = o.COLOR0;
+            if (split)
+                ambient = program(v, without_lights(lit)).COLOR0;
+            else
+                for (int k = 0; k < 4; ++k) ambient[k] = 0;
+            return o.SV_Position;
+        };
+        const typename P::In& front = in;
+        out.SV_Position = shade(front, out.COLOR0, out.COLOR1);
+        if constexpr (kTwoSided) {
+            typename P::In reversed = front;
+            reversed.NORMAL = -front.NORMAL;
+            shade(reversed, out.BCOLOR0, out.BCOLOR1);
+        }
+        out.TEXCOORD0 = Coord(coordinate(stages->base, in));
+        out.TEXCOORD1 = Coord(coordinate(stages->emissive, in));
+        out.TEXCOORD2 = Coord(coordinate(stages->occlusion, in));
+        return out;
+    }
+
+    hlsl::float4 pixel(const Out& f, const Out& ddx, const Out& ddy, const Globals& g) const {
+        const auto texel = [&](const TextureStage& s, const Coord& st, const Coord& dx, const Coord& dy) {
+            if (!s.texture) return hlsl::float4(1);
+            return softvs::sample(*s.texture, s.sampler, hlsl::float2(st), hlsl::float2(dx),
+                                  hlsl::float2(dy));
+        };
+        hlsl::float4 lit = hlsl::float4(f.COLOR0);
+        if (stages->occlusion.texture) {
+            const float ao = texel(stages->occlusion, f.TEXCOORD2, ddx.TEXCOORD2, ddy.TEXCOORD2).r;
+            const float occlusion = 1 + stages->occlusion_strength * (ao - 1);
+            lit = hlsl::saturate(lit + hlsl::float4(f.COLOR1) * occlusion);
+        }
+        const hlsl::float4 base = texel(stages->base, f.TEXCOORD0, ddx.TEXCOORD0, ddy.TEXCOORD0);
+        hlsl::float3 color = hlsl::float3(lit) * hlsl::float3(base);
+        if constexpr (requires { g.g_MatEmissive; })
+            color = color + hlsl::float3(g.g_MatEmissive) * hlsl::float3(texel(stages->emissive, f.TEXCOORD1,
+                                                                               ddx.TEXCOORD1, ddy.TEXCOORD1));
+        return hlsl::float4(hlsl::saturate(color), lit.a * base.a);
+    }
+
+  private:
+    static hlsl::float2 coordinate(const TextureStage& s, const In& in) {
+        const hlsl::float2 uv = s.texcoord == 1 ? in.TEXCOORD1 : in.TEXCOORD0;
+        return hlsl::float2(hlsl::mul(hlsl::float3(uv, 1.0f), s.transform));
+    }
+};
+
+}  // namespace softvs::programs
