@@ -196,8 +196,9 @@ if(BUILD_TESTING AND NOT SOFTVS_FUZZ AND PROJECT_IS_TOP_LEVEL)
   add_subdirectory(tests)
 endif()
 
-# ---- benchmarks (Google Benchmark; not part of ctest) ----------------------------------------------
-if(NOT SOFTVS_FUZZ AND PROJECT_IS_TOP_LEVEL)
+# ---- benchmarks (Google Benchmark; not part of ctest; not in the sanitizer builds, where their
+# timings mean nothing and their pipeline instantiations cost CI minutes) --------------------------
+if(NOT SOFTVS_FUZZ AND NOT SOFTVS_SANITIZE AND PROJECT_IS_TOP_LEVEL)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
 endif()

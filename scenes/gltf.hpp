@@ -3,14 +3,15 @@
 // What is read, and how:
 //   - the default scene (or `scene`), its whole node hierarchy with TRS and `matrix` nodes, every mesh
 //     and primitive;
-//   - POSITION, NORMAL, COLOR_0, TEXCOORD_0 (float, or normalized u8/u16 where the spec allows),
+//   - POSITION, NORMAL, COLOR_0, TEXCOORD_0, TEXCOORD_1 (float, or normalized u8/u16 where the spec allows),
 //     u8/u16/u32 indices or none, interleaved buffer views (byteStride), sparse accessors;
 //   - normals absent: flat normals, one per triangle, as the spec requires;
 //   - a node whose world matrix has det < 0 mirrors: the pipeline flips the cull winding for it and
 //     g_WIT keeps its normals outward (the spec's "Instantiation" rule);
 //   - materials: baseColorFactor -> material diffuse and ambient (times COLOR_0 per vertex, when
 //     present), emissiveFactor -> emissive, doubleSided -> no culling and two-sided lighting,
-//     KHR_materials_unlit -> the unlit program; textures are out of scope (one note says so);
+//     KHR_materials_unlit -> the unlit program; the base colour, emissive and occlusion textures ->
+//     the object's texture stages (gltf_textures.hpp), normal and metallic-roughness ones not (a note);
 //   - TRIANGLE_STRIP and TRIANGLE_FAN as triangle lists in the spec's order (each winding kept);
 //     POINTS and the LINE modes are skipped with a note;
 //   - cameras: perspective (infinite when zfar is absent) and orthographic, from camera nodes;

@@ -67,7 +67,7 @@ std::uint64_t binned_bytes_per_triangle(const Program::DrawBytes& b) {
 std::uint64_t mesh_bytes(const Mesh& m) {
     std::uint64_t streams = m.positions.size() * sizeof(hlsl::float3) +
                             m.normals.size() * sizeof(hlsl::float3) + m.colors.size() * sizeof(hlsl::float4) +
-                            m.texcoords.size() * sizeof(hlsl::float2);
+                            (m.texcoords.size() + m.texcoords1.size()) * sizeof(hlsl::float2);
     for (const MorphTarget& t : m.targets)
         streams += (t.positions.size() + t.normals.size()) * sizeof(hlsl::float3);
     for (const SkinInfluences& k : m.skin)
@@ -112,7 +112,7 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
             seen.push_back(&m), e.meshes = saturating_add(e.meshes, mesh_bytes(m));
         const Program* p = program_for(o, options);
         if (!p) continue;  // render() refuses it
-        const Program::DrawBytes& bytes = p->bytes_for(q.shading, !m.colors.empty());
+        const Program::DrawBytes& bytes = p->bytes_for(q.shading, !m.colors.empty(), o.textures != nullptr);
         const std::uint64_t vertex_bytes = saturating_mul(m.vertex_count(), bytes.shaded_vertex);
         auto same = std::find_if(shaded.begin(), shaded.end(),
                                  [&](const auto& s) { return s.first == bytes.shaded_vertex; });

@@ -428,6 +428,13 @@ TEST(Cli, InfoShowsObjectsMatricesGlobalsAndMirrors) {
     ASSERT_EQ(m.exit_code, 0) << m.err;
     EXPECT_NE(m.out.find("mirrors: cull winding flipped"), std::string::npos) << m.out;
     EXPECT_NE(m.out.find("program   normals"), std::string::npos) << m.out;
+    const CliRun d = softvs("info " + (shared_dir() / "models/Duck/Duck.gltf").string());
+    ASSERT_EQ(d.exit_code, 0) << d.err;
+    EXPECT_NE(
+        d.out.find("texture   base colour DuckCM.png 512 x 512, TEXCOORD0, NEAREST_MIPMAP_LINEAR / LINEAR, "
+                   "REPEAT x REPEAT"),
+        std::string::npos)
+        << d.out;
 }
 
 // A glTF model needs no scene file; notes go to stderr unless --quiet; --verbose names the camera.

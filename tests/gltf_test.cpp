@@ -532,5 +532,34 @@ TEST(GltfTextures, EachStageReadsItsOwnCoordinateSet) {
     EXPECT_NE(m.texcoords1, m.texcoords) << "TEXCOORD_1 is read, not TEXCOORD_0 copied";
 }
 
+// The sRGB knob: colour textures are decoded before filtering (the float image darkens where the
+// texture is neither 0 nor 1), and an 8-bit image is the float one encoded to sRGB, pixel for pixel.
+TEST(GltfTextures, TheSrgbKnobDecodesTexturesAndEncodesTheImage) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("Duck/Duck.gltf"));
+    scenes::RenderOptions opt;
+    opt.format = ColorFormat::rgba32f;
+    const RenderTarget plain = scenes::render_scene(s, opt).target;
+    opt.quality.srgb = true;
+    const RenderTarget linear = scenes::render_scene(s, opt).target;
+    opt.format = ColorFormat::rgba8;
+    const RenderTarget encoded = scenes::render_scene(s, opt).target;
+    long darker = 0, lighter = 0, mismatched = 0;
+    for (int y = 0; y < 480; ++y)
+        for (int x = 0; x < 640; ++x) {
+            const float4 a = plain.pixel(x, y), b = linear.pixel(x, y);
+            darker += b.g<a.g - 0.01f, lighter += b.g> a.g;
+            for (int c = 0; c < 4; ++c) {
+                const float want = c == 3 ? b[c] : linear_to_srgb(hlsl::saturate(b[c]));
+                mismatched +=
+                    encoded.color_u8()[(std::size_t(y) * 640 + std::size_t(x)) * 4 + std::size_t(c)] !=
+                    to_unorm8(want);
+            }
+        }
+    EXPECT_GT(darker, 20000);
+    EXPECT_EQ(lighter, 0);
+    EXPECT_EQ(mismatched, 0);
+}
+
 }  // namespace
 }  // namespace softvs::test

@@ -215,7 +215,7 @@ ObjectState white() {
 }
 RenderTarget textured_quad(const TextureStages& stages,
                            const Program& program = make_program<programs::UnlitOf>(),
-                           const ObjectState& o = white()) {
+                           const ObjectState& o = white(), Shading shading = Shading::per_vertex) {
     Mesh m;
     for (auto [x, y] : {std::pair{-1.0f, 1.0f}, {1.0f, 1.0f}, {1.0f, -1.0f}, {-1.0f, -1.0f}}) {
         m.positions.emplace_back(x, y, 0.5f);
@@ -227,6 +227,7 @@ RenderTarget textured_quad(const TextureStages& stages,
     DrawState s;
     s.cull = CullMode::none;
     s.textures = &stages;
+    s.shading = shading;
     RenderTarget t(8, 8, ColorFormat::rgba32f);
     ThreadPool pool(1);
     program.draw(o, m, s, t, pool);
@@ -246,6 +247,9 @@ TEST(TextureStages, SampleTheirSetThroughTheirTransformAndModulate) {
     EXPECT_EQ(a.pixel(1, 1), float4(1, 0, 0, 1));  // top left: texel (0, 0)
     EXPECT_EQ(a.pixel(6, 1), float4(0, 1, 0, 1));
     EXPECT_EQ(a.pixel(1, 6), float4(0, 0, 1, 1));
+    // Per-pixel shading textures the same way (the lit colour is the same everywhere here).
+    const RenderTarget pp = textured_quad(st, make_program<programs::UnlitOf>(), white(), Shading::per_pixel);
+    EXPECT_EQ(image_hash(pp), image_hash(a));
     st.base.texcoord = 1;  // the mirrored set
     EXPECT_EQ(textured_quad(st).pixel(1, 1), float4(0, 1, 0, 1));
     st.base.texcoord = 0;
@@ -278,6 +282,9 @@ TEST(TextureStages, OcclusionScalesTheAmbientAndEmissiveIsAddedAfterTheBase) {
     EXPECT_NEAR(p.r, lit * 0.5f + 0.2f, 1e-6);
     EXPECT_NEAR(p.g, lit * 0.5f + 0.1f, 1e-6);
     EXPECT_NEAR(p.b, lit * 0.5f, 1e-6);
+    const float4 pp = textured_quad(st, lambert, o, Shading::per_pixel).pixel(3, 3);  // the same split
+    EXPECT_NEAR(pp.r, lit * 0.5f + 0.2f, 1e-6);
+    EXPECT_NEAR(pp.b, lit * 0.5f, 1e-6);
     // A program whose only light is the ambient one: all of its colour is occluded.
     st = {}, st.occlusion.texture = &ao;
     EXPECT_NEAR(textured_quad(st, make_program<programs::AmbientEmissiveOf>(), o).pixel(3, 3).r,

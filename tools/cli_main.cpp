@@ -62,6 +62,23 @@ std::string format_matrix_rows(const hlsl::double4x4& m, const std::string& inde
     return s.str();
 }
 
+// An object's texture stages, one line each ("" when untextured).
+std::string texture_lines(const scenes::Object& ob) {
+    if (!ob.textures) return "";
+    std::string s;
+    auto one = [&](const char* what, const TextureStage& st) {
+        if (!st.texture) return;
+        const TextureLevel& l = st.texture->levels.front();
+        s += std::string("      texture   ") + what + " " + st.texture->name + " " + std::to_string(l.width) +
+             " x " + std::to_string(l.height) + ", TEXCOORD" + std::to_string(st.texcoord) + ", " +
+             to_string(st.sampler) + (st.transform != hlsl::float3x3(1.0f) ? ", transformed" : "") + "\n";
+    };
+    one("base colour", ob.textures->stages.base);
+    one("emissive", ob.textures->stages.emissive);
+    one("occlusion", ob.textures->stages.occlusion);
+    return s;
+}
+
 int run_render(const cli::Command& c) {
     const cli::SceneArgs& sa = c.scene;
     const cli::RenderArgs& a = c.render;
@@ -194,8 +211,8 @@ int run_info(const cli::Command& c) {
               : cull == CullMode::clockwise ? "clockwise"
                                             : "counter-clockwise")
           << (ob.double_sided ? " (double-sided)" : "") << "\n"
-          << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z << ") .. (" << b.max.x
-          << ", " << b.max.y << ", " << b.max.z << ")\n";
+          << texture_lines(ob) << "      bounds    (" << b.min.x << ", " << b.min.y << ", " << b.min.z
+          << ") .. (" << b.max.x << ", " << b.max.y << ", " << b.max.z << ")\n";
         // How far from singular, independent of a uniform scale: |det| against the cube of the longest
         // axis (1 for a rotation times a uniform scale, 1e-30 for a 1 : 1e-30 squash, 0 when flat).
         // (Computed on the matrix divided by its longest axis, so that nothing overflows. The axes

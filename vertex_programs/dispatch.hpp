@@ -50,13 +50,17 @@ struct Program {
     std::vector<std::string> outputs;       // SV_Position and its varyings, with interpolation
     bool any_arithmetic = false;            // written over an arithmetic: runs in all three
     // What one shaded vertex and one set-up triangle of a draw take, by shading and by whether the
-    // mesh has vertex colours (bytes[per_pixel][colours]): what memory estimates multiply the mesh by.
+    // mesh has vertex colours (bytes[per_pixel][colours]), and of a textured draw by shading (at most:
+    // with colours, two-sided): what memory estimates multiply the mesh by.
     struct DrawBytes {
         std::size_t shaded_vertex = 0, set_up_triangle = 0;
     };
     DrawBytes bytes[2][2] = {};
-    const DrawBytes& bytes_for(Shading shading, bool colours) const {
-        return bytes[shading == Shading::per_pixel][colours];
+    DrawBytes textured_bytes[2] = {};
+    const DrawBytes& bytes_for(Shading shading, bool colours, bool textured = false) const {
+        const bool per_pixel = shading == Shading::per_pixel;
+        return textured && textured_bytes[per_pixel].shaded_vertex ? textured_bytes[per_pixel]
+                                                                   : bytes[per_pixel][colours];
     }
     // Stages 1-4 of a draw (5 at Frame::finish). Throws GlobalsError for a user global missing or
     // misshapen, std::invalid_argument for a mesh it cannot read or an arithmetic it is not written for.
@@ -146,10 +150,19 @@ void add_variant(Frame& frame, const DrawInput& in) {
             throw std::invalid_argument(std::string("the program ") + P::name +
                                         " skins the vertex itself (it reads BLENDINDICES), so its inputs "
                                         "cannot be interpolated for per-pixel shading");
-        else if (modulate)
-            frame.draw(PerPixel<P, true>{}, globals, in.mesh, state);
-        else
-            frame.draw(PerPixel<P>{}, globals, in.mesh, state);
+        else {
+            if constexpr (programs::Texturable<P>)
+                if (state.textures) {
+                    if (modulate)
+                        return frame.draw(programs::TexturedPerPixel<P, true>{state.textures}, globals,
+                                          in.mesh, state);
+                    return frame.draw(programs::TexturedPerPixel<P>{state.textures}, globals, in.mesh, state);
+                }
+            if (modulate)
+                frame.draw(PerPixel<P, true>{}, globals, in.mesh, state);
+            else
+                frame.draw(PerPixel<P>{}, globals, in.mesh, state);
+        }
     } else {
         if (modulate)
             draw_per_vertex<WithVertexColor<P>>(frame, globals, in.mesh, state);
@@ -260,6 +273,10 @@ Program describe() {
     if constexpr (!skins_itself<typename P::In>) {  // per-pixel shading interpolates the inputs
         p.bytes[1][0] = draw_bytes<PerPixel<P>>();
         p.bytes[1][1] = reads_color ? draw_bytes<PerPixel<P>>() : draw_bytes<PerPixel<P, true>>();
+    }
+    if constexpr (programs::Texturable<P> && !skins_itself<typename P::In>) {
+        p.textured_bytes[0] = draw_bytes<programs::Textured<P, true>>();
+        p.textured_bytes[1] = draw_bytes<programs::TexturedPerPixel<P, true>>();
     }
     return p;
 }

@@ -17,11 +17,14 @@
 // white. The textures are sampled with the derivatives of a 2x2 quad (texture.hpp).
 //
 // Textured<P, true> lights both sides as TwoSided<P> does (two_sided.hpp): the back face's colours
-// from the normal reversed, chosen per triangle by setup.
+// from the normal reversed, chosen per triangle by setup. TexturedPerPixel<P> is the same for
+// per-pixel shading (per_pixel.hpp).
 #pragma once
 
+#include <array>
 #include <utility>
 
+#include "per_pixel.hpp"
 #include "rasterizer/program.hpp"
 #include "rasterizer/texture.hpp"
 
@@ -67,6 +70,37 @@ inline constexpr bool splits_ambient = requires(G g) {
 &&(
     requires(G g) { g.g_LightDiffuse; } || requires(G g) { g.g_LightCount; } ||
     !requires(G g) { g.g_LightDir; });
+
+// A stage's coordinate for a vertex: its set through its transform.
+template <typename In>
+hlsl::float2 stage_coordinate(const TextureStage& s, const In& in) {
+    const hlsl::float2 uv = s.texcoord == 1 ? in.TEXCOORD1 : in.TEXCOORD0;
+    return hlsl::float2(hlsl::mul(hlsl::float3(uv, 1.0f), s.transform));
+}
+
+// The pixel stage's combination (see the top of this file) of the lit colour without its ambient
+// part (`direct`) and that part (`ambient`, zero without an occlusion texture), at the stages'
+// coordinates (base, emissive, occlusion) with their quad derivatives.
+using StageCoords = std::array<hlsl::float2, 3>;
+template <typename Globals>
+hlsl::float4 combine_stages(const TextureStages& stages, hlsl::float4 direct, hlsl::float4 ambient,
+                            const StageCoords& st, const StageCoords& dx, const StageCoords& dy,
+                            const Globals& g) {
+    const auto texel = [&](const TextureStage& s, std::size_t k) {
+        if (!s.texture) return hlsl::float4(1);
+        return softvs::sample(*s.texture, s.sampler, st[k], dx[k], dy[k]);
+    };
+    hlsl::float4 lit = direct;
+    if (stages.occlusion.texture) {
+        const float occlusion = 1 + stages.occlusion_strength * (texel(stages.occlusion, 2).r - 1);
+        lit = hlsl::saturate(lit + ambient * occlusion);
+    }
+    const hlsl::float4 base = texel(stages.base, 0);
+    hlsl::float3 color = hlsl::float3(lit) * hlsl::float3(base);
+    if constexpr (requires { g.g_MatEmissive; })
+        color = color + hlsl::float3(g.g_MatEmissive) * hlsl::float3(texel(stages.emissive, 1));
+    return hlsl::float4(hlsl::saturate(color), lit.a * base.a);
+}
 
 template <Texturable P, bool kTwoSided = false>
 struct Textured {
@@ -123,29 +157,49 @@ struct Textured {
     }
 
     hlsl::float4 pixel(const Out& f, const Out& ddx, const Out& ddy, const Globals& g) const {
-        const auto texel = [&](const TextureStage& s, const Coord& st, const Coord& dx, const Coord& dy) {
-            if (!s.texture) return hlsl::float4(1);
-            return softvs::sample(*s.texture, s.sampler, hlsl::float2(st), hlsl::float2(dx),
-                                  hlsl::float2(dy));
+        const auto coords = [](const Out& o) {
+            return StageCoords{hlsl::float2(o.TEXCOORD0), hlsl::float2(o.TEXCOORD1),
+                               hlsl::float2(o.TEXCOORD2)};
         };
-        hlsl::float4 lit = hlsl::float4(f.COLOR0);
-        if (stages->occlusion.texture) {
-            const float ao = texel(stages->occlusion, f.TEXCOORD2, ddx.TEXCOORD2, ddy.TEXCOORD2).r;
-            const float occlusion = 1 + stages->occlusion_strength * (ao - 1);
-            lit = hlsl::saturate(lit + hlsl::float4(f.COLOR1) * occlusion);
-        }
-        const hlsl::float4 base = texel(stages->base, f.TEXCOORD0, ddx.TEXCOORD0, ddy.TEXCOORD0);
-        hlsl::float3 color = hlsl::float3(lit) * hlsl::float3(base);
-        if constexpr (requires { g.g_MatEmissive; })
-            color = color + hlsl::float3(g.g_MatEmissive) * hlsl::float3(texel(stages->emissive, f.TEXCOORD1,
-                                                                               ddx.TEXCOORD1, ddy.TEXCOORD1));
-        return hlsl::float4(hlsl::saturate(color), lit.a * base.a);
+        return combine_stages(*stages, hlsl::float4(f.COLOR0), hlsl::float4(f.COLOR1), coords(f), coords(ddx),
+                              coords(ddy), g);
     }
 
   private:
-    static hlsl::float2 coordinate(const TextureStage& s, const In& in) {
-        const hlsl::float2 uv = s.texcoord == 1 ? in.TEXCOORD1 : in.TEXCOORD0;
-        return hlsl::float2(hlsl::mul(hlsl::float3(uv, 1.0f), s.transform));
+    Coord coordinate(const TextureStage& s, const In& in) const { return Coord(stage_coordinate(s, in)); }
+};
+
+// Textured<P> for per-pixel shading: PerPixel<P>'s interpolated inputs and the stages' coordinates
+// are the varyings, and the pixel stage runs P (split as above) before the texture stages.
+template <VertexProgram P, bool kVertexColor = false>
+struct TexturedPerPixel {
+    using Inner = PerPixel<P, kVertexColor>;
+    static constexpr const char* name = P::name;
+    struct In : Inner::In {
+        hlsl::float2 TEXCOORD0, TEXCOORD1;
+    };
+    using Globals = typename P::Globals;
+    struct Out {
+        hlsl::float4 SV_Position;
+        decltype(std::declval<typename Inner::Out>().INPUTS) INPUTS;
+        hlsl::float2 TEXCOORD0, TEXCOORD1, TEXCOORD2;
+    };
+
+    const TextureStages* stages = nullptr;
+
+    Out operator()(const In& in, const Globals& g) const {
+        const typename Inner::Out o = Inner{}(in, g);
+        return {o.SV_Position, o.INPUTS, stage_coordinate(stages->base, in),
+                stage_coordinate(stages->emissive, in), stage_coordinate(stages->occlusion, in)};
+    }
+    hlsl::float4 pixel(const Out& f, const Out& ddx, const Out& ddy, const Globals& g) const {
+        const typename Inner::Out frag{f.SV_Position, f.INPUTS};
+        const Globals lit = without_emissive(g);
+        const bool split = splits_ambient<Globals> && stages->occlusion.texture;
+        const hlsl::float4 direct = Inner{}.pixel(frag, split ? without_ambient(lit) : lit);
+        const hlsl::float4 ambient = split ? Inner{}.pixel(frag, without_lights(lit)) : hlsl::float4(0);
+        const auto coords = [](const Out& o) { return StageCoords{o.TEXCOORD0, o.TEXCOORD1, o.TEXCOORD2}; };
+        return combine_stages(*stages, direct, ambient, coords(f), coords(ddx), coords(ddy), g);
     }
 };
 
