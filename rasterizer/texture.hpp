@@ -4,7 +4,8 @@
 // A Texture is its image and its mip chain, built once when it is loaded: each level half the size of
 // the one before (rounded down, at least 1), each texel the mean of the 2x2 texels above it (an odd
 // row or column of the finer level is dropped: a box filter, the simplest). Texels are float RGBA, as
-// the image decoded them (sRGB decoded first with the --srgb knob, so the mips average light).
+// the image stores them; the sampler decodes sRGB per fetched texel when asked (Sampler::srgb), so
+// the mips average the stored values, as D3D9's did.
 //
 // The level of detail is the GL one, from the derivatives of the texture coordinate in pixels:
 //   rho = max(length(d(u,v)/dx), length(d(u,v)/dy)),  (u, v) = (s * width, t * height)
@@ -14,8 +15,10 @@
 // below (covered or not), so the four pixels of a quad share one LOD and the image depends on nothing
 // but the triangle (stage5_scanline.hpp). lambda <= c magnifies (c = 0.5 for a LINEAR magnification
 // with a NEAREST_MIPMAP_* minification, else 0), otherwise the minification filter and its mip filter
-// choose and blend levels. Every operation is a plain IEEE float operation in a fixed order (sqrt and
-// log2 included), so sampling is as deterministic as the rest of the pipeline.
+// choose and blend levels. Every operation is a plain IEEE float operation in a fixed order (sqrt
+// included), so sampling is as deterministic as the rest of the pipeline; log2 and pow (sRGB) are
+// glibc's, the same bits on every run, thread count and compiler (another libm may round them
+// differently).
 //
 // (s, t) = (0, 0) is the top-left of the image's first row, glTF's convention.
 #pragma once

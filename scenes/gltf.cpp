@@ -354,6 +354,7 @@ Mesh read_primitive(const tinygltf::Model& m, const tinygltf::Primitive& prim, c
     } else if (textured) {
         mesh.texcoords1 = mesh.texcoords;
     }
+    if (textured && mesh.texcoords.empty()) mesh.texcoords = mesh.texcoords1;  // TEXCOORD_1 alone
 
     // Skin influences, set by set while JOINTS_n is there: joints as unsigned integers, weights as
     // floats or normalized integers (glTF 2.0 §3.7.3.3).
@@ -970,7 +971,7 @@ GltfContent load_gltf_bytes(std::string_view bytes, const std::string& source, c
                         mat.emissive =
                             double3(gm.emissiveFactor[0], gm.emissiveFactor[1], gm.emissiveFactor[2]);
                     o.double_sided = gm.doubleSided;
-                    o.textures = textures.material(prim.material, !cached->texcoords.empty(),
+                    o.textures = textures.material(prim.material, prim.attributes.count("TEXCOORD_0") > 0,
                                                    prim.attributes.count("TEXCOORD_1") > 0, ppath, out.notes);
                     if (gm.extensions.count("KHR_materials_unlit")) o.program = "unlit";
                 }

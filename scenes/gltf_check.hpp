@@ -20,6 +20,9 @@ class Checker {
         budget_.charge(bytes, file_ + ": " + path);
     }
     const std::string& file() const { return file_; }
+    std::uint64_t remaining() const {
+        return budget_.limit() > budget_.used() ? budget_.limit() - budget_.used() : 0;
+    }
 
   private:
     std::string file_;

@@ -1,5 +1,6 @@
 #include "gltf_textures.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tools/image_io.hpp"
@@ -7,9 +8,11 @@
 namespace softvs::scenes {
 namespace {
 
-// The largest image softvs decodes: 16384 x 16384 texels (4 GiB of float texels with its mips is
-// the memory budget's business; this bounds what one file may ask for before anything is allocated).
+// The largest image softvs decodes: 16384 x 16384 texels. Within it, the memory budget decides, before
+// the pixels are decoded: each texel takes up to 4 decoded floats, then a float4, and its mips at
+// most as much again (a third more for a square image, nearly all for a 1-texel-wide one).
 constexpr std::uint64_t kMaxTexels = std::uint64_t(16384) * 16384;
+constexpr std::uint64_t kBytesPerTexel = 4 * sizeof(float) + 2 * sizeof(hlsl::float4);
 
 Filter filter_of(int gl, Filter absent) {
     switch (gl) {
@@ -132,19 +135,26 @@ std::shared_ptr<const Texture> GltfTextures::texture_of_image(int image, const s
     const std::string ipath = at("images", std::size_t(image));
     if (std::size_t(image) >= images_.bytes.size() || images_.bytes[std::size_t(image)].empty())
         check_.fail(ipath, "has no image data (no uri or bufferView that could be read)");
-    const std::string name =
-        gi.uri.empty() || gi.uri.rfind("data:", 0) == 0 ? check_.file() + " " + ipath : gi.uri;
+    // A file's name, or what holds the bytes (for messages, and the texture's name in `softvs info`).
+    // (tinygltf keeps no uri for a data URI's image: a bufferView says which of the two it was.)
+    const bool embedded = gi.uri.empty() || gi.uri.rfind("data:", 0) == 0;
+    const std::string name = !embedded ? gi.uri : gi.bufferView >= 0 ? "its buffer view" : "its data URI";
     ImageFile img;
+    const std::uint64_t affordable = std::min(kMaxTexels, check_.remaining() / kBytesPerTexel);
     try {
-        img = decode_image(images_.bytes[std::size_t(image)], name, gi.mimeType, kMaxTexels);
+        img = decode_image(images_.bytes[std::size_t(image)], name, gi.mimeType, affordable);
+    } catch (const ImageTooLarge& e) {
+        const std::uint64_t texels = std::uint64_t(e.width) * std::uint64_t(e.height);
+        if (texels <= kMaxTexels) check_.charge(texels * kBytesPerTexel, ipath + " (its texels)");  // throws
+        check_.fail(ipath, e.what());
     } catch (const ImageError& e) {
         check_.fail(ipath, e.what());
     }
-    // The texels and their mips (a third more), in floats.
-    check_.charge(std::uint64_t(img.width) * std::uint64_t(img.height) * sizeof(hlsl::float4) * 4 / 3 + 64,
+    check_.charge(std::uint64_t(img.width) * std::uint64_t(img.height) * kBytesPerTexel,
                   ipath + " (its texels)");
     images_.bytes[std::size_t(image)] = {};  // decoded once: the bytes are not needed again
-    auto t = std::make_shared<const Texture>(make_texture(name, img.width, img.height, texels_of(img)));
+    auto t = std::make_shared<const Texture>(make_texture(
+        embedded ? ipath + " (" + name.substr(4) + ")" : name, img.width, img.height, texels_of(img)));
     decoded_[image] = t;
     return t;
 }
@@ -193,10 +203,13 @@ std::shared_ptr<const MaterialTextures> GltfTextures::material(int material, boo
                    TextureStage& into) {
         if (index < 0) return;
         into = stage(index, texcoord, ext, mpath + "." + path, out->textures);
-        if (into.texcoord < 0 || into.texcoord > 1)
-            check_.fail(mpath + "." + path + ".texCoord",
-                        std::to_string(into.texcoord) + ": softvs reads TEXCOORD_0 and TEXCOORD_1");
-        if (!(into.texcoord == 0 ? has_set0 : has_set1)) {
+        if (into.texcoord < 0) check_.fail(mpath + "." + path + ".texCoord", "is negative");
+        if (into.texcoord > 1) {
+            notes.push_back(check_.file() + ": " + primitive_path + ": drawn untextured: " + mpath + "." +
+                            path + " reads TEXCOORD_" + std::to_string(into.texcoord) +
+                            "; softvs reads TEXCOORD_0 and TEXCOORD_1");
+            drawable = false;
+        } else if (!(into.texcoord == 0 ? has_set0 : has_set1)) {
             notes.push_back(check_.file() + ": " + primitive_path + ": drawn untextured: " + mpath + "." +
                             path + " reads TEXCOORD_" + std::to_string(into.texcoord) +
                             ", which the primitive has not");

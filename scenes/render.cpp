@@ -64,6 +64,13 @@ std::uint64_t binned_bytes_per_triangle(const Program::DrawBytes& b) {
     return 2 * b.set_up_triangle + 2 * sizeof(std::uint32_t);
 }
 
+// Whether a render draws into a float target of its own and resolves it into the image: for more
+// than one sample, for the raster knobs (compiled for float targets only), and for sRGB encoding
+// (from the float colour: 8-bit linear would band), unless the image is float itself.
+bool draws_into_float_target(const Quality& q, ColorFormat format) {
+    return q.samples > 1 || ((q.raster != kDefaultRaster || q.srgb) && format != ColorFormat::rgba32f);
+}
+
 std::uint64_t mesh_bytes(const Mesh& m) {
     std::uint64_t streams = m.positions.size() * sizeof(hlsl::float3) +
                             m.normals.size() * sizeof(hlsl::float3) + m.colors.size() * sizeof(hlsl::float4) +
@@ -99,9 +106,8 @@ MemoryEstimate estimate_memory(const Scene& scene, const RenderOptions& options)
     // The workers' band buffers (band_target.hpp): a band of colour and depth each.
     const std::uint64_t threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
     e.targets += std::max<std::uint64_t>(1, threads) * kBandRows * width * (16 + sizeof(float));
-    const bool sampled =
-        q.samples > 1 || (q.raster != kDefaultRaster && options.format != ColorFormat::rgba32f);
-    if (sampled) e.targets += pixels * (16 + sizeof(float) + 4 * sizeof(double));  // float target + sum
+    if (draws_into_float_target(q, options.format))
+        e.targets += pixels * (16 + sizeof(float) + 4 * sizeof(double));  // float target + sum
     std::vector<const Mesh*> seen;
     // The vertex stage's output lives only until the draw's setup: a frame reuses one buffer per
     // size of shaded vertex (draw.hpp), as large as the largest draw of that size.
@@ -226,8 +232,7 @@ RenderResult render_scene(const Scene& scene, const RenderOptions& options) {
     // rounded to 8 bits at the end (once: the same as an 8-bit target would store).
     std::optional<RenderTarget> sample_target;
     // sRGB encoding is done there too, from the float colour (8-bit linear would band).
-    if (samples.size() > 1 ||
-        ((q.raster != kDefaultRaster || q.srgb) && options.format != ColorFormat::rgba32f))
+    if (draws_into_float_target(q, options.format))
         sample_target.emplace(width, height, ColorFormat::rgba32f, options.keep_depth);
     RenderTarget& drawn = sample_target ? *sample_target : result.target;
     Frame frame(drawn, pool);  // all objects are rasterized together, band by band

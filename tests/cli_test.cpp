@@ -186,6 +186,8 @@ INSTANTIATE_TEST_SUITE_P(
             "attributes.NORMAL: accessor 1 has 2 elements but POSITION has 3"},
         Bad{"BAD/gltf_indices_not_multiple_of_3.gltf -o OUT", "accessors[2].count: 4 is not a multiple of 3"},
         Bad{"BAD/gltf_bad_camera.gltf -o OUT", "cameras[0].perspective: yfov and znear must be > 0"},
+        Bad{"BAD/gltf_image_not_decodable.gltf -o OUT",
+            "gltf_image_not_decodable.gltf: images[0]: its data URI: cannot decode the PNG"},
         Bad{"BAD/gltf_required_extension.gltf -o OUT",
             "extensionsRequired: softvs does not support the required extension KHR_draco"},
         Bad{"BAD/gltf_zero_quaternion.gltf -o OUT", "nodes[0].rotation: is a zero quaternion"},

@@ -518,6 +518,78 @@ TEST(GltfTextures, TextureTransformIsTheStagesMatrix) {
         }
 }
 
+// tests/gltf_cases/textured_quad.gltf: a 2 x 2 image in a data URI (red, green / blue, white) on a
+// quad whose coordinates run to 2, NEAREST and REPEAT: drawn `unlit`, every pixel of the quad is one
+// of the four texels exactly, each in a quarter of it (two tiles of each colour in each direction).
+// With CLAMP_TO_EDGE, white (the last texel in s and t) would take most of it.
+TEST(GltfTextures, ADataUriImageRepeatsNearest) {
+    const scenes::Scene s = scenes::load_scene(gltf_case("textured_quad.gltf"));
+    ASSERT_TRUE(s.objects.at(0).textures);
+    const TextureStage& base = s.objects[0].textures->stages.base;
+    ASSERT_TRUE(base.texture);
+    EXPECT_EQ(base.texture->name, "images[0] (data URI)");
+    EXPECT_EQ(base.sampler.mag, Filter::nearest);
+    EXPECT_EQ(base.sampler.mip, MipFilter::none);
+    const RenderTarget t = render_float(s, "unlit", "auto").target;
+    const float4 texels[] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}};
+    long count[4] = {}, other = 0, quad = 0;
+    for (int y = 0; y < t.height(); ++y)
+        for (int x = 0; x < t.width(); ++x) {
+            const float4 c = t.pixel(x, y);
+            if (c == float4(s.background)) continue;
+            ++quad;
+            const auto k = std::find(std::begin(texels), std::end(texels), c) - std::begin(texels);
+            if (k < 4)
+                ++count[k];
+            else
+                ++other;
+        }
+    EXPECT_EQ(other, 0);
+    for (long n : count) {
+        EXPECT_GT(n, quad / 6) << "of " << quad;
+        EXPECT_LT(n, quad / 3) << "of " << quad;
+    }
+}
+
+// A texture's texels are charged to the memory limit before they are decoded: the Duck's 512 x 512
+// image does not fit in 5 MiB, and the error names the image and the flag.
+TEST(GltfTextures, TexelsAreChargedBeforeTheyAreDecoded) {
+    REQUIRE_SHARED_MODELS();
+    scenes::Limits limits;
+    limits.max_memory = 5 << 20;
+    try {
+        scenes::load_scene(model("Duck/Duck.gltf"), -1, limits);
+        ADD_FAILURE() << "no error";
+    } catch (const scenes::LimitError& e) {
+        EXPECT_NE(std::string(e.what()).find("images[0] (its texels)"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("--max-memory"), std::string::npos) << e.what();
+    }
+}
+
+// The same quad with its coordinates in TEXCOORD_1 alone (and texCoord 1): the same image.
+TEST(GltfTextures, ASecondCoordinateSetAloneIsEnough) {
+    const scenes::Scene a = scenes::load_scene(gltf_case("textured_quad.gltf"));
+    const scenes::Scene b = scenes::load_scene(gltf_case("textured_quad_set1.gltf"));
+    ASSERT_TRUE(b.objects.at(0).textures);
+    EXPECT_EQ(b.objects[0].textures->stages.base.texcoord, 1);
+    EXPECT_EQ(image_hash(render_float(a, "unlit", "auto").target),
+              image_hash(render_float(b, "unlit", "auto").target));
+}
+
+// GlamVelvetSofa (.glb) keeps its occlusion texture in a buffer view.
+TEST(GltfTextures, AGlbBufferViewImageIsDecoded) {
+    REQUIRE_SHARED_MODELS();
+    const scenes::Scene s = scenes::load_scene(model("GlamVelvetSofa/GlamVelvetSofa.glb"));
+    ASSERT_FALSE(s.objects.empty());
+    for (const scenes::Object& o : s.objects) {
+        ASSERT_TRUE(o.textures) << o.name;
+        const TextureStage& ao = o.textures->stages.occlusion;
+        ASSERT_TRUE(ao.texture) << o.name;
+        EXPECT_EQ(ao.texture->name, "images[0] (buffer view)");
+        EXPECT_GT(ao.texture->levels.size(), 8u) << "a mip chain";
+    }
+}
+
 // MultiUVTest: the emissive texture reads TEXCOORD_1, the base colour TEXCOORD_0.
 TEST(GltfTextures, EachStageReadsItsOwnCoordinateSet) {
     REQUIRE_SHARED_MODELS();

@@ -210,8 +210,8 @@ TEST(DecodeImage, TopRowFirstWithStraightAlpha) {
     ASSERT_EQ(wide.pixels.size(), 8u);
     EXPECT_EQ(wide.pixels[2], 13107.0f / 65535.0f);
     EXPECT_EQ(wide.pixels[7], 32768.0f / 65535.0f);
-    EXPECT_THROW(decode_image(png_bytes, "big.png", "", 5), ImageError) << "6 texels, 5 allowed";
-    EXPECT_THROW(decode_image(tif, "big.tif", "", 5), ImageError);
+    EXPECT_THROW(decode_image(png_bytes, "big.png", "", 5), ImageTooLarge) << "6 texels, 5 allowed";
+    EXPECT_THROW(decode_image(tif, "big.tif", "", 5), ImageTooLarge);
     try {
         decode_image("not an image", "junk.jpg", "image/jpeg", 1000);
         ADD_FAILURE() << "no error";

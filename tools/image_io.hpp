@@ -19,6 +19,11 @@ namespace softvs {
 struct ImageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
+// An image larger than a decoder was allowed to decode (its size, from the file's header).
+struct ImageTooLarge : ImageError {
+    ImageTooLarge(const std::string& what, int w, int h) : ImageError(what), width(w), height(h) {}
+    int width, height;
+};
 
 // What an output file name asks for: 8-bit formats get an RGBA8 colour buffer, EXR a float one.
 // Throws ImageError for an extension softvs does not write.
@@ -46,7 +51,7 @@ ImageFile read_image(const std::filesystem::path& file);
 // An image file's bytes in memory, as a texture reads them: alpha straight, no gamma applied. PNG
 // with libpng; any other format through OpenImageIO's module, `name`'s extension (or `mime_type`,
 // image/jpeg or image/png) telling the format when the bytes do not. Throws ImageError naming `name`.
-// An image of more than `max_texels` is refused before its pixels are decoded.
+// An image of more than `max_texels` is refused (ImageTooLarge) before its pixels are decoded.
 ImageFile decode_image(const std::string& bytes, const std::string& name, const std::string& mime_type,
                        std::uint64_t max_texels);
 

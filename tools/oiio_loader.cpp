@@ -146,8 +146,12 @@ ImageFile decode(const std::string& name, const std::string& bytes, std::uint64_
     Sink<std::vector<float>> sink;
     ImageFile img;
     if (!m.decode(name.c_str(), bytes.data(), bytes.size(), max_texels, &img.width, &img.height,
-                  &img.channels, &sink.c))
+                  &img.channels, &sink.c)) {
+        if (img.width > 0 && img.height > 0 &&
+            std::uint64_t(img.width) * std::uint64_t(img.height) > max_texels)
+            throw ImageTooLarge(name + ": " + sink.error, img.width, img.height);
         throw ImageError(name + ": " + sink.error);
+    }
     img.pixels = std::move(sink.buffer);
     return img;
 }

@@ -245,8 +245,9 @@ ImageFile decode_texture(const std::string& bytes, const std::string& name, std:
     }
     png_destroy_read_struct(&png, &info, nullptr);
     if (d == Decoded::not_plain)
-        throw ImageError(name + ": an image of " + std::to_string(img.width) + " x " +
-                         std::to_string(img.height) + " texels is larger than softvs decodes");
+        throw ImageTooLarge(name + ": an image of " + std::to_string(img.width) + " x " +
+                                std::to_string(img.height) + " texels is larger than may be decoded",
+                            img.width, img.height);
     if (d != Decoded::ok) throw ImageError(name + ": cannot decode the PNG: " + failure.message);
     const std::size_t samples = std::size_t(img.width) * std::size_t(img.height) * std::size_t(img.channels);
     img.pixels.resize(samples);

@@ -12,7 +12,8 @@
 //   pixel stage   (D3DTOP_MODULATE, then D3DTOP_ADD)
 //                   lit   = saturate(COLOR0 + COLOR1 * occlusion)     occlusion = 1 + strength * (ao.r - 1)
 //                   color = saturate(lit * base.rgb + g_MatEmissive * emissive.rgb)
-//                 alpha: COLOR0's times the base texture's.
+//                 alpha: the program's, saturate(COLOR0.a + COLOR1.a) (glTF's OPAQUE mode: the
+//                 texture's alpha is not used).
 // Without an occlusion texture COLOR0 is P's colour and COLOR1 zero; a stage that is off reads as
 // white. The textures are sampled with the derivatives of a 2x2 quad (texture.hpp).
 //
@@ -90,16 +91,17 @@ hlsl::float4 combine_stages(const TextureStages& stages, hlsl::float4 direct, hl
         if (!s.texture) return hlsl::float4(1);
         return softvs::sample(*s.texture, s.sampler, st[k], dx[k], dy[k]);
     };
-    hlsl::float4 lit = direct;
+    hlsl::float3 lit = hlsl::float3(direct);
     if (stages.occlusion.texture) {
         const float occlusion = 1 + stages.occlusion_strength * (texel(stages.occlusion, 2).r - 1);
-        lit = hlsl::saturate(lit + ambient * occlusion);
+        lit = hlsl::saturate(lit + hlsl::float3(ambient) * occlusion);
     }
-    const hlsl::float4 base = texel(stages.base, 0);
-    hlsl::float3 color = hlsl::float3(lit) * hlsl::float3(base);
+    hlsl::float3 color = lit * hlsl::float3(texel(stages.base, 0));
     if constexpr (requires { g.g_MatEmissive; })
         color = color + hlsl::float3(g.g_MatEmissive) * hlsl::float3(texel(stages.emissive, 1));
-    return hlsl::float4(hlsl::saturate(color), lit.a * base.a);
+    // Alpha is the program's (occlusion darkens colour, not coverage); every material is drawn
+    // opaque, as glTF's OPAQUE mode ignores the base colour's alpha.
+    return hlsl::float4(hlsl::saturate(color), hlsl::saturate(direct.a + ambient.a));
 }
 
 template <Texturable P, bool kTwoSided = false>

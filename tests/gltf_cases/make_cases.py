@@ -9,6 +9,7 @@ import json
 import math
 import os
 import struct
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BAD = os.path.join(HERE, "..", "bad_input")
@@ -69,6 +70,45 @@ def triangle_gltf(positions=TRI_POS, normals=TRI_NRM, indices=(0, 1, 2), index_t
     if extra:
         extra(g)
     return g
+
+
+def png_rgba(width, height, texels):
+    """An 8-bit RGBA PNG of width x height texels (rows top first), as bytes."""
+    raw = b"".join(b"\0" + bytes(c for t in texels[y * width:(y + 1) * width] for c in t) for y in range(height))
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def textured_quad(image_uri, texcoord=0):
+    """A unit quad in the XY plane facing +Z, TEXCOORD_0 from (0, 0) at its top left to (2, 2), its
+    material's base colour texture the image at `image_uri`, sampled NEAREST with REPEAT; the
+    coordinates are TEXCOORD_`texcoord`, the only set."""
+    pos = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
+    uv = [(0, 2), (2, 2), (2, 0), (0, 0)]
+    blob = pack("fff", pos) + pack("fff", [(0, 0, 1)] * 4) + pack("ff", uv) + pack("H", [0, 1, 2, 0, 2, 3])
+    return {
+        "asset": {"version": "2.0", "generator": "softvs tests/gltf_cases/make_cases.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_%d" % texcoord: 2},
+                                    "indices": 3, "material": 0}]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": texcoord}}}],
+        "textures": [{"sampler": 0, "source": 0}],
+        "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 10497}],
+        "images": [{"uri": image_uri}],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+            {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 96, "byteLength": 32}, {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
+        "buffers": [{"byteLength": len(blob), "uri": data_uri(blob)}],
+    }
 
 
 def write(path, g):
@@ -132,6 +172,12 @@ def good_cases():
         g["materials"] = [{"doubleSided": True}]
         g["meshes"][0]["primitives"][0]["material"] = 0
     write(os.path.join(HERE, "double_sided_triangle.gltf"), triangle_gltf(extra=double_sided))
+
+    # The textured quad, its image a 2 x 2 PNG in a data URI: red, green / blue, white.
+    quadrants = png_rgba(2, 2, [(255, 0, 0, 255), (0, 255, 0, 255), (0, 0, 255, 255), (255, 255, 255, 255)])
+    quadrants_uri = "data:image/png;base64," + base64.b64encode(quadrants).decode()
+    write(os.path.join(HERE, "textured_quad.gltf"), textured_quad(quadrants_uri))
+    write(os.path.join(HERE, "textured_quad_set1.gltf"), textured_quad(quadrants_uri, texcoord=1))
 
     # A directional KHR light travelling along -Y (node rotated -90 degrees about X), an orthographic
     # and a perspective camera, and a LINES primitive that must be skipped with a note.
@@ -268,6 +314,8 @@ def bad_cases():
     g = skinned_sphere()
     del g["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"]
     write(os.path.join(BAD, "gltf_joints_without_weights.gltf"), g)
+    write(os.path.join(BAD, "gltf_image_not_decodable.gltf"),
+          textured_quad("data:image/png;base64," + base64.b64encode(b"\x89PNG\r\n\x1a\nnot a png").decode()))
     with open(os.path.join(BAD, "gltf_truncated.gltf"), "w") as f:
         f.write(json.dumps(triangle_gltf(), indent=1)[:300])
     with open(os.path.join(BAD, "gltf_garbage.glb"), "wb") as f:

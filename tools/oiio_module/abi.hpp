@@ -76,7 +76,8 @@ struct softvs_oiio_module {
                       softvs_oiio_sink* sink);
     // An image file's bytes in memory (a texture), every channel of its first subimage as floats, top
     // row first, alpha straight (not multiplied into the colour); `name`'s extension says the format
-    // when the bytes do not. An image of more than `max_texels` fails before its pixels are read.
+    // when the bytes do not. An image of more than `max_texels` fails before its pixels are read, with
+    // its width and height set.
     int (*decode)(const char* name, const void* bytes, std::size_t size, unsigned long long max_texels,
                   int* width, int* height, int* channels, softvs_oiio_sink* sink);
 };

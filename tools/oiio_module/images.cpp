@@ -39,18 +39,24 @@ int encode(const char* file_name, const softvs_oiio_pixels* px, softvs_oiio_sink
     });
 }
 
+// Every channel of an opened input's first subimage as floats (to sink->buffer); `verb` for messages.
+int read_floats(OIIO::ImageInput& in, const char* verb, int* width, int* height, int* channels,
+                softvs_oiio_sink* sink) {
+    const ImageSpec& spec = in.spec();
+    const std::size_t floats = std::size_t(spec.width) * spec.height * spec.nchannels;
+    void* pixels = sink->buffer(sink->context, floats * sizeof(float));
+    if (!pixels) return fail(sink, "out of memory");
+    if (!in.read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, pixels))
+        return fail(sink, std::string(verb) + ": " + in.geterror());
+    *width = spec.width, *height = spec.height, *channels = spec.nchannels;
+    return 1;
+}
+
 int read(const char* file_name, int* width, int* height, int* channels, softvs_oiio_sink* sink) noexcept {
     return guarded(sink, [&] {
         auto in = OIIO::ImageInput::open(file_name);
         if (!in) return fail(sink, "cannot read: " + OIIO::geterror());
-        const ImageSpec& spec = in->spec();
-        const std::size_t floats = std::size_t(spec.width) * spec.height * spec.nchannels;
-        void* pixels = sink->buffer(sink->context, floats * sizeof(float));
-        if (!pixels) return fail(sink, "out of memory");
-        if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, pixels))
-            return fail(sink, "cannot read: " + in->geterror());
-        *width = spec.width, *height = spec.height, *channels = spec.nchannels;
-        return 1;
+        return read_floats(*in, "cannot read", width, height, channels, sink);
     });
 }
 
@@ -63,21 +69,17 @@ int decode(const char* name, const void* bytes, std::size_t size, unsigned long 
         void* proxy = &memory;
         config.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
         auto in = OIIO::ImageInput::create(name, false, &config, &memory);
-        if (in && !in->open(name, const_cast<ImageSpec&>(in->spec()), config)) in.reset();
+        ImageSpec opened;
+        if (in && !in->open(name, opened, config)) in.reset();
         if (!in) return fail(sink, "cannot decode: " + OIIO::geterror());
         const ImageSpec& spec = in->spec();
+        *width = spec.width, *height = spec.height;  // also when it is too large: the caller says so
         if (spec.width <= 0 || spec.height <= 0 ||
             static_cast<unsigned long long>(spec.width) * static_cast<unsigned long long>(spec.height) >
                 max_texels)
             return fail(sink, "an image of " + std::to_string(spec.width) + " x " +
-                                  std::to_string(spec.height) + " texels is larger than softvs decodes");
-        const std::size_t floats = std::size_t(spec.width) * spec.height * spec.nchannels;
-        void* pixels = sink->buffer(sink->context, floats * sizeof(float));
-        if (!pixels) return fail(sink, "out of memory");
-        if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, pixels))
-            return fail(sink, "cannot decode: " + in->geterror());
-        *width = spec.width, *height = spec.height, *channels = spec.nchannels;
-        return 1;
+                                  std::to_string(spec.height) + " texels is larger than may be decoded");
+        return read_floats(*in, "cannot decode", width, height, channels, sink);
     });
 }
 
