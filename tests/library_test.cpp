@@ -9,6 +9,7 @@
 #include <softvs/oiio.hpp>
 #include <softvs/softvs.hpp>
 
+#include "rasterizer/texture.hpp"
 #include "test_util.hpp"
 #include "tools/image_io.hpp"
 #include "user_programs.hpp"
@@ -221,12 +222,14 @@ std::vector<Knob> knobs() {
                          k.samples = 4, k.pattern = scenes::SamplePattern::rotated;
                      })}},
         {"depth", {q([](Quality& k) { k.reversed_z = true; })}},
+        {"srgb", {q([](Quality& k) { k.srgb = true; })}},
         {"program", {[](RenderOptions& o) { o.program = "half_lambert"; }}},
     };
 }
 
 // A combination renders, is the same for 1 and 3 threads, and its 8-bit image is its float image
-// rounded (the colour buffer's format is independent of every other knob).
+// rounded (the colour buffer's format is independent of every other knob), encoded to sRGB first
+// with the sRGB knob.
 void expect_renders(const Scene& scene, RenderOptions o, const std::string& what) {
     o.width = 40, o.height = 30;
     o.format = ColorFormat::rgba32f, o.threads = 1;
@@ -239,7 +242,9 @@ void expect_renders(const Scene& scene, RenderOptions o, const std::string& what
     int lit = 0;
     for (std::size_t i = 0; i < f.color_f32().size(); ++i) {
         ASSERT_FALSE(std::isnan(f.color_f32()[i])) << what;
-        ASSERT_EQ(u.color_u8()[i], to_unorm8(f.color_f32()[i])) << what << " at float " << i;
+        const float c = f.color_f32()[i];
+        const float stored = o.quality.srgb && i % 4 != 3 ? linear_to_srgb(hlsl::saturate(c)) : c;
+        ASSERT_EQ(u.color_u8()[i], to_unorm8(stored)) << what << " at float " << i;
         lit += f.color_f32()[i] > 0.05f;
     }
     EXPECT_GT(lit, 100) << what;
