@@ -2,9 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One gtest executable per area; every TEST becomes its own ctest test (gtest_discover_tests).
-# softvs_test(name [LABEL extra_label]): the executable's name is always a label too.
+# softvs_test(name [LABEL extra_label] [ENVIRONMENT VAR=value]): the executable's name is always a
+# label too.
 function(softvs_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;ENVIRONMENT" "" ${ARGN})
   add_executable(${name} ${name}.cpp ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE softvs_scenes GTest::gtest_main ZLIB::ZLIB)
   target_compile_definitions(${name} PRIVATE
@@ -12,7 +13,11 @@ function(softvs_test name)
     SOFTVS_SHARED_DIR="${SOFTVS_SHARED_DIR}"
     SOFTVS_BINARY="$<TARGET_FILE:softvs>"
     SOFTVS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name};${ARG_LABEL}")
+  set(properties LABELS "${name};${ARG_LABEL}")
+  if(ARG_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
@@ -23,7 +28,11 @@ softvs_test(raster_rules_test)
 softvs_test(pipeline_test)
 softvs_test(golden_test)
 softvs_test(llvmpipe_parity_test)
-softvs_test(gltf_test)
+# The shared models' JPEG textures load OpenImageIO's module into gltf_test itself; with its closure
+# mapped, LeakSanitizer's exit-time tracer crashes (after every test has passed). So gltf_test runs as
+# the subprocesses that write through the module do (kNoLeakTracer, test_util.hpp): ASan still checks
+# every access, leaks are not looked for.
+softvs_test(gltf_test ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 softvs_test(cli_test)
 softvs_test(knobs_test)
 softvs_test(reliability_test)
