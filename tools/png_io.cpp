@@ -116,7 +116,7 @@ void to_float(const std::uint8_t* row, int width, int channels, bool alpha, floa
         }
 }
 
-enum class Decoded { ok, not_plain, failed };
+enum class Decoded { ok, not_plain, too_large, failed };
 
 Decoded decode(png_structp png, png_infop info, Source& source, ImageFile& img,
                std::vector<std::uint8_t>& row) {
@@ -140,7 +140,6 @@ Decoded decode(png_structp png, png_infop info, Source& source, ImageFile& img,
 
 // Any PNG as straight RGBA-like samples: palettes, low-bit grey and transparent colours expanded,
 // interlacing undone; 8 or 16 bits per sample, as stored (no gamma applied). `raw` is the caller's.
-// not_plain here: more than max_texels.
 Decoded decode_any(png_structp png, png_infop info, Source& source, ImageFile& img,
                    std::vector<std::uint8_t>& raw, int& depth, std::uint64_t max_texels) {
     if (setjmp(png_jmpbuf(png))) return Decoded::failed;
@@ -155,8 +154,7 @@ Decoded decode_any(png_structp png, png_infop info, Source& source, ImageFile& i
     img.width = int(png_get_image_width(png, info)), img.height = int(png_get_image_height(png, info));
     img.channels = png_get_channels(png, info);
     depth = png_get_bit_depth(png, info);
-    if (std::uint64_t(img.width) * std::uint64_t(img.height) > max_texels)
-        return Decoded::not_plain;  // too large
+    if (std::uint64_t(img.width) * std::uint64_t(img.height) > max_texels) return Decoded::too_large;
     const std::size_t row_bytes = png_get_rowbytes(png, info);
     raw.resize(row_bytes * std::size_t(img.height));
     for (int pass = 0; pass < passes; ++pass)
@@ -244,7 +242,7 @@ ImageFile decode_texture(const std::string& bytes, const std::string& name, std:
         throw;
     }
     png_destroy_read_struct(&png, &info, nullptr);
-    if (d == Decoded::not_plain)
+    if (d == Decoded::too_large)
         throw ImageTooLarge(name + ": an image of " + std::to_string(img.width) + " x " +
                                 std::to_string(img.height) + " texels is larger than may be decoded",
                             img.width, img.height);
