@@ -80,14 +80,17 @@ inline void store_where(T* p, i32v m, V v) {
 inline f32v max(f32v a, f32v b) { return _mm_max_ps(a, b); }
 inline f32v min(f32v a, f32v b) { return _mm_min_ps(a, b); }
 inline i32v round_to_int(f32v a) { return i32v(_mm_cvtps_epi32(a)); }
+inline bool any(i32v m) { return _mm_movemask_ps(__m128(m)) != 0; }
 #elif SOFTVS_SPAN_LANES == 8
 inline f32v max(f32v a, f32v b) { return _mm256_max_ps(a, b); }
 inline f32v min(f32v a, f32v b) { return _mm256_min_ps(a, b); }
 inline i32v round_to_int(f32v a) { return i32v(_mm256_cvtps_epi32(a)); }
+inline bool any(i32v m) { return _mm256_movemask_ps(__m256(m)) != 0; }
 #else
 inline f32v max(f32v a, f32v b) { return _mm512_max_ps(a, b); }
 inline f32v min(f32v a, f32v b) { return _mm512_min_ps(a, b); }
 inline i32v round_to_int(f32v a) { return i32v(_mm512_cvtps_epi32(a)); }
+inline bool any(i32v m) { return _mm512_movepi32_mask(__m512i(m)) != 0; }
 #endif
 
 // to_unorm8 (target.hpp) per lane: saturate, * 255, round half to even.
@@ -242,6 +245,7 @@ BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int c
             const f32v ei = e[i].rounded();
             covered &= (ei > 0.0f) | ((ei == 0.0f) & left[i]);
         }
+        if (!any(covered)) return;  // a triangle fills at most half its box: skip the step's division
         tested += covered;
         const i32v pass = depth_step(g, e, covered, d);
         store_where(c, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
