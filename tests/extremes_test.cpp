@@ -509,7 +509,7 @@ TEST(ExtremesRaster, RandomFansCoverEachPixelExactlyOnce) {
 // no cracks along the clipped edges, no pixel twice, no spikes, no NaN.
 class GrazingGround : public ::testing::TestWithParam<std::pair<double, double>> {};
 TEST_P(GrazingGround, NoCracksNoSpikes) {
-    const auto [near, far] = GetParam();
+    const double near = GetParam().first, far = GetParam().second;  // (lambdas capture them)
     constexpr int W = 128, H = 96;
     constexpr double h = 1e-3;
     const scenes::Scene s = parse(scene_json(

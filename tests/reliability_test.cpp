@@ -131,8 +131,12 @@ std::int64_t render_rss_growth(const scenes::Scene& scene, const scenes::RenderO
 // limit is checked against, so too low lets a render exhaust memory, too high refuses good ones.
 // (It counts every triangle as drawn at twice its vector's size; here half are culled.)
 TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFour) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)  // GCC's
     GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
+#elif defined(__has_feature)  // Clang's
+#if __has_feature(address_sanitizer)
+    GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
+#endif
 #endif
     const scenes::Scene scene = scenes::load_scene(source_dir() / "scenes/stress_1m.json");
     scenes::RenderOptions opt;
