@@ -107,7 +107,9 @@ void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::op
     const std::size_t first = std::size_t(y0) * std::size_t(width_),
                       n = std::size_t(y1 - y0) * std::size_t(width_);
     depth_.resize(n);  // the capacity stays: the same band size again allocates nothing
-    if (ids_.size() != n) ids_.assign(n, kNoTriangle);
+    // Every id is kNoTriangle between bands (resolve() resets those it used), so a smaller band
+    // (an image's last) keeps the buffer as it is, and the next full one does not refill it.
+    if (ids_.size() < n) ids_.resize(n, kNoTriangle);
     marked_.assign(std::size_t(y1 - y0), Range{});
     (format_ == ColorFormat::rgba8 ? color_u8_.resize(4 * n) : color_f32_.resize(4 * n));
     clear_ = clear;
@@ -117,8 +119,9 @@ void BandTarget::begin(const RenderTarget& target, int y0, int y1, const std::op
         const void* pixel = format_ == ColorFormat::rgba8 ? static_cast<const void*>(u8) : &c[0];
         const std::size_t size = format_ == ColorFormat::rgba8 ? 4 : 16;
         clear_row_.resize(std::size_t(width_) * size);
-        for (std::size_t at = 0; at < clear_row_.size(); at += size)
-            std::memcpy(&clear_row_[at], pixel, size);
+        std::memcpy(clear_row_.data(), pixel, size);  // then doubled: a few copies, not one a pixel
+        for (std::size_t done = size; done < clear_row_.size(); done *= 2)
+            std::memcpy(&clear_row_[done], clear_row_.data(), std::min(done, clear_row_.size() - done));
         ready_.assign(std::size_t(y1 - y0), Range{});
         return;
     }
