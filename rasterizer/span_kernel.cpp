@@ -252,6 +252,9 @@ BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int c
         passed += pass;
     };
     const int last = first + count - 1;
+    // A step's lanes are E at its first pixel plus lane * step: exact integers, as each sum is.
+    EdgeLanes lane_offset[3];
+    for (int i = 0; i < 3; ++i) lane_offset[i] = {kLowLanes * b.step[i], kHighLanes * b.step[i]};
     for (int row = 0; row < rows; ++row, depth += width, color += 4 * width) {
         if (width < kLanes) {  // a row narrower than a step: the span's copies
             for_each_step<1, 4>(s, count, depth + first, color + 4 * first, body);
@@ -259,9 +262,10 @@ BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int c
             for (int x = first; x <= last; x += kLanes) {
                 const int at = x + kLanes <= width ? x : width - kLanes;
                 Edges e;
-                for (int i = 0; i < 3; ++i)
-                    e[i] = {s.e[i] + (kLowLanes + double(at - first)) * s.step[i],
-                            s.e[i] + (kHighLanes + double(at - first)) * s.step[i]};
+                for (int i = 0; i < 3; ++i) {
+                    const double e_at = s.e[i] + double(at - first) * s.step[i];
+                    e[i] = {e_at + lane_offset[i].low, e_at + lane_offset[i].high};
+                }
                 const i32v column = kLaneIndex + at;
                 body(e, (column >= x) & (column <= last), depth + at, color + 4 * at);
             }
