@@ -509,7 +509,9 @@ TEST(ExtremesRaster, RandomFansCoverEachPixelExactlyOnce) {
 // no cracks along the clipped edges, no pixel twice, no spikes, no NaN.
 class GrazingGround : public ::testing::TestWithParam<std::pair<double, double>> {};
 TEST_P(GrazingGround, NoCracksNoSpikes) {
-    const double near = GetParam().first, far = GetParam().second;  // (lambdas capture them)
+    // Named variables, not a structured binding: the lambdas below capture them (Clang 14 cannot
+    // capture a binding).
+    const double near = GetParam().first, far = GetParam().second;
     constexpr int W = 128, H = 96;
     constexpr double h = 1e-3;
     const scenes::Scene s = parse(scene_json(

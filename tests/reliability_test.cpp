@@ -110,6 +110,15 @@ TEST(GlbContainer, EveryChunkHeaderIncludedMustLieInsideTheFile) {
     EXPECT_THROW(scenes::check_glb("glTF" + std::string(16, '\0'), "v0.glb"), scenes::SceneError);
 }
 
+// GCC says so with __SANITIZE_ADDRESS__, Clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAddressSanitizer = true;
+#elif defined(__has_feature)
+constexpr bool kUnderAddressSanitizer = __has_feature(address_sanitizer);
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+
 // Peak resident memory of a child process that loads and renders `scene`, in bytes above what a
 // child that only loads it uses.
 std::int64_t render_rss_growth(const scenes::Scene& scene, const scenes::RenderOptions& opt) {
@@ -131,13 +140,7 @@ std::int64_t render_rss_growth(const scenes::Scene& scene, const scenes::RenderO
 // limit is checked against, so too low lets a render exhaust memory, too high refuses good ones.
 // (It counts every triangle as drawn at twice its vector's size; here half are culled.)
 TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFour) {
-#if defined(__SANITIZE_ADDRESS__)  // GCC's
-    GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
-#elif defined(__has_feature)  // Clang's
-#if __has_feature(address_sanitizer)
-    GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
-#endif
-#endif
+    if (kUnderAddressSanitizer) GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
     const scenes::Scene scene = scenes::load_scene(source_dir() / "scenes/stress_1m.json");
     scenes::RenderOptions opt;
     opt.width = 1920, opt.height = 1080, opt.threads = 2;
