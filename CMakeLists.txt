@@ -14,7 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(SOFTVS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with models/ and anchors/ (tests that need it skip loudly without it)")
 option(SOFTVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(SOFTVS_FUZZ "Build only the libraries and the libFuzzer targets (clang; tests/fuzz)" OFF)
+option(SOFTVS_FUZZ "Also build the libFuzzer targets (clang, with SOFTVS_SANITIZE; tests/fuzz)" OFF)
 
 # Determinism: IEEE semantics only. No -ffast-math (it would also set FTZ/DAZ process-wide through
 # crtfastmath.o); no fused multiply-add contraction (results would depend on compiler and target).
@@ -159,9 +159,7 @@ target_link_libraries(softvs_scenes PUBLIC softvs_programs nlohmann_json::nlohma
                                     PRIVATE PNG::PNG)
 target_compile_definitions(softvs_scenes PRIVATE
                            SOFTVS_OIIO_MODULE_DIR_FROM_BIN="${SOFTVS_OIIO_MODULE_DIR_FROM_BIN}")
-if(NOT SOFTVS_FUZZ)
-  add_dependencies(softvs_scenes softvs_oiio)  # whatever links softvs finds its module built
-endif()
+add_dependencies(softvs_scenes softvs_oiio)  # whatever links softvs finds its module built
 # A project that adds softvs with add_subdirectory finds the module in this build through its
 # programs' RUNPATH (an installed package gives its prefix's: cmake/softvs_install.cmake).
 if(NOT PROJECT_IS_TOP_LEVEL)
@@ -195,18 +193,18 @@ target_link_libraries(softvs PRIVATE softvs_cli)
 
 # ---- tests ----------------------------------------------------------------------------------------
 include(CTest)
-if(BUILD_TESTING AND NOT SOFTVS_FUZZ AND PROJECT_IS_TOP_LEVEL)
+if(BUILD_TESTING AND PROJECT_IS_TOP_LEVEL)
   add_subdirectory(tests)
 endif()
 
 # ---- benchmarks (Google Benchmark; not part of ctest; not in the sanitizer builds, where their
 # timings mean nothing and their pipeline instantiations cost CI minutes) --------------------------
-if(NOT SOFTVS_FUZZ AND NOT SOFTVS_SANITIZE AND PROJECT_IS_TOP_LEVEL)
+if(NOT SOFTVS_SANITIZE AND PROJECT_IS_TOP_LEVEL)
   find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
 endif()
 
-# ---- fuzz targets (libFuzzer; the fuzz preset, tools/fuzz.sh) -------------------------------------
+# ---- fuzz targets (libFuzzer; in the asan preset, tools/fuzz.sh) ----------------------------------
 if(SOFTVS_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

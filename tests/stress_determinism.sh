@@ -12,10 +12,12 @@
 #
 # Cases: lesson_three_programs and lpbench_sphere at 640x480 (PNG), scenes/models/duck.json at
 # 640x480 (PNG; SKIPPED when its ../shared model is absent), and lesson_three_programs with
-# --samples 4 at 160x120 to EXR (the float colour buffer). Each is rendered 20 times with each of
-# --threads 1, 2, 3 and 8, runs interleaved, one process per render. Every image of a case must have
-# the same sha256; otherwise each differing one is printed with both hashes and the exit status is 1.
-# Every byte counts: softvs writes no time stamp into any format.
+# --samples 4 at 160x120 to EXR (the float colour buffer). Each PNG case is rendered 20 times with
+# each of --threads 1, 2, 3 and 8, runs interleaved, one process per render; the EXR case 5 times
+# with each (its process loads OpenImageIO's ~260 libraries, 0.7 s a render: at 20 runs it was most
+# of the test's time). Every image of a case must have the same sha256; otherwise each differing one
+# is printed with both hashes and the exit status is 1. Every byte counts: softvs writes no time
+# stamp into any format.
 set -eu
 set -o pipefail
 
@@ -27,6 +29,7 @@ softvs=$1
 src=$2
 out=$3
 runs=20
+exr_runs=5
 thread_counts="1 2 3 8"
 
 [ -x "$softvs" ] || { echo "error: $softvs is not an executable" >&2; exit 2; }
@@ -37,9 +40,9 @@ esac
 rm -rf -- "$out"
 mkdir -p -- "$out"
 
-# Case table, one per line: name|scene|extension|extra render arguments.
-cases="lesson_three_programs|$src/scenes/lesson_three_programs.json|png|--size 640x480
-lpbench_sphere|$src/scenes/lpbench_sphere.json|png|--size 640x480"
+# Case table, one per line: name|runs|scene|extension|extra render arguments.
+cases="lesson_three_programs|$runs|$src/scenes/lesson_three_programs.json|png|--size 640x480
+lpbench_sphere|$runs|$src/scenes/lpbench_sphere.json|png|--size 640x480"
 skipped=""
 
 # The glTF scenes reference ../shared/models relative to the scene file; a checkout without it
@@ -49,14 +52,14 @@ gltf_rel=$(sed -n 's/.*"gltf"[[:space:]]*:[[:space:]]*"\([^"]*\)".*/\1/p' "$gltf
 gltf_model=$(dirname -- "$gltf_scene")/$gltf_rel
 if [ -n "$gltf_rel" ] && [ -f "$gltf_model" ]; then
   cases="$cases
-duck|$gltf_scene|png|--size 640x480"
+duck|$runs|$gltf_scene|png|--size 640x480"
 else
   skipped="duck: SKIPPED, $gltf_scene needs $gltf_model, which is missing"
   echo "$skipped" >&2
 fi
 
 cases="$cases
-lesson_three_programs_msaa4_exr|$src/scenes/lesson_three_programs.json|exr|--size 160x120 --samples 4"
+lesson_three_programs_msaa4_exr|$exr_runs|$src/scenes/lesson_three_programs.json|exr|--size 160x120 --samples 4"
 
 image_hash() {
   sha256sum "$1" | cut -d' ' -f1
@@ -85,7 +88,7 @@ echo "load: $ncpu spin loops (pids$load_pids)"
 
 declare -A ref_hash ref_label count
 case_names=""
-while IFS='|' read -r name _ _ _; do
+while IFS='|' read -r name _ _ _ _; do
   case_names="$case_names $name"
   count[$name]=0
 done <<EOF
@@ -98,7 +101,8 @@ SECONDS=0
 run=1
 while [ "$run" -le "$runs" ]; do
   for t in $thread_counts; do
-    while IFS='|' read -r name scene ext extra; do
+    while IFS='|' read -r name case_runs scene ext extra; do
+      [ "$run" -le "$case_runs" ] || continue
       img=$out/${name}_t${t}_r${run}.$ext
       # $extra is split on purpose: it holds several options.
       # shellcheck disable=SC2086
@@ -129,7 +133,7 @@ done
 elapsed=$SECONDS
 stop_load
 
-echo "renders: $renders ($runs runs x threads {${thread_counts// /,}}) in ${elapsed} s"
+echo "renders: $renders ($runs runs, $exr_runs of the EXR case, x threads {${thread_counts// /,}}) in ${elapsed} s"
 status=0
 for name in $case_names; do
   distinct=$(awk -v n="$name" '$1 == n { print $4 }' "$out/hashes.txt" | sort -u | wc -l)

@@ -1,14 +1,14 @@
 #!/bin/sh
-# Runs one libFuzzer target of the fuzz build (build it first: cmake --preset fuzz && cmake --build
-# --preset fuzz):
+# Runs one libFuzzer target of the ASan build (build it first: cmake --preset asan && cmake --build
+# --preset asan):
 #
 #   tools/fuzz.sh TARGET SECONDS [extra libFuzzer arguments]     TARGET: fuzz_scene, fuzz_gltf, ...
 #
-# The seed corpus is assembled afresh into build-fuzz/fuzz/corpus/TARGET from the repository
+# The seed corpus is assembled afresh into build-asan/fuzz/corpus/TARGET from the repository
 # (tests/bad_input, tests/gltf_cases, scenes, tests/fuzz/seeds) and from ../shared/models (glTF and
 # .glb files under 1 MB; external buffers are embedded as data URIs so the models load on their
-# own); the inputs libFuzzer finds accumulate in build-fuzz/fuzz/work/TARGET across runs; crash,
-# timeout, leak and out-of-memory reproducers go to build-fuzz/fuzz/findings/TARGET/. Exits with
+# own); the inputs libFuzzer finds accumulate in build-asan/fuzz/work/TARGET across runs; crash,
+# timeout, leak and out-of-memory reproducers go to build-asan/fuzz/findings/TARGET/. Exits with
 # libFuzzer's status: non-zero when it found something.
 #
 # SOFTVS_FUZZ_BUILD overrides the build directory, SOFTVS_SHARED_DIR the shared folder.
@@ -23,11 +23,11 @@ seconds=$2
 shift 2
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${SOFTVS_FUZZ_BUILD:-$root/build-fuzz}
+build=${SOFTVS_FUZZ_BUILD:-$root/build-asan}
 shared=${SOFTVS_SHARED_DIR:-$root/../shared}
 bin=$build/bin/$target
 if [ ! -x "$bin" ]; then
-    echo "fuzz.sh: $bin is not built (cmake --preset fuzz && cmake --build --preset fuzz)" >&2
+    echo "fuzz.sh: $bin is not built (cmake --preset asan && cmake --build --preset asan)" >&2
     exit 2
 fi
 

@@ -28,6 +28,9 @@
 //   BM_FrameEndToEnd  the whole lpbench sphere frame through Frame: clear, draw, finish, at 640x480
 //                     and 1920x1080 with ThreadPool(1) and ThreadPool(2); wall-clock time.
 //                     items = triangles submitted; "fragments" = fragments written/s
+//   BM_FrameClearOnly a cleared frame with no draw at 640x480, 1920x1080 and 3840x2160, one and two
+//                     threads: the colour writes every frame makes (the floor under (a), (d), (e)).
+//                     bytes = 4 per pixel; wall-clock time
 //
 // Stage benchmarks run on one thread, with the float environment every pipeline thread runs in
 // (ScopedFloatEnvironment: FTZ/DAZ), and with their inputs computed once, outside the timing.
@@ -393,6 +396,30 @@ BENCHMARK(BM_FrameEndToEnd)
     ->ArgsProduct({{640}, {480}, {1, 2}})
     ->ArgsProduct({{1920}, {1080}, {1, 2}})
     ->UseRealTime()  // the pool's second thread is not in the main thread's CPU time
+    ->Unit(benchmark::kMicrosecond);
+
+// The floor under every frame of that size: a cleared frame with no draw, whose colour still reaches
+// every pixel of the target (streamed, as a frame's untouched pixels are). Its bytes per second are
+// the rate at which this machine takes the colour writes that no frame avoids.
+void BM_FrameClearOnly(benchmark::State& state) {
+    const int width = int(state.range(0)), height = int(state.range(1));
+    RenderTarget target(width, height, ColorFormat::rgba8);
+    ThreadPool pool(unsigned(state.range(2)));
+    Frame frame(target, pool);
+    for (auto _ : state) {
+        frame.clear(kBackground, 1.0f);
+        frame.finish();
+        benchmark::DoNotOptimize(target.color_u8_row(0));
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(state.iterations() * std::int64_t(width) * height * 4);
+}
+BENCHMARK(BM_FrameClearOnly)
+    ->ArgNames({"w", "h", "threads"})
+    ->ArgsProduct({{640}, {480}, {1, 2}})
+    ->ArgsProduct({{1920}, {1080}, {1, 2}})
+    ->ArgsProduct({{3840}, {2160}, {1, 2}})
+    ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 
 // ---- interpolation ------------------------------------------------------------------------------

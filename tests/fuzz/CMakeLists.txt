@@ -1,7 +1,7 @@
-# libFuzzer targets under ASan + UBSan (the fuzz preset). tools/fuzz.sh runs one with its seed
-# corpus and dictionary; ctest -L fuzz runs each for 30 seconds.
+# libFuzzer targets under ASan + UBSan (built by the asan preset). tools/fuzz.sh runs one with its
+# seed corpus and dictionary; ctest -L fuzz runs each for 30 seconds.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "SOFTVS_FUZZ needs clang (libFuzzer): use `cmake --preset fuzz`")
+  message(FATAL_ERROR "SOFTVS_FUZZ needs clang (libFuzzer): use `cmake --preset asan`")
 endif()
 if(NOT SOFTVS_SANITIZE)
   message(FATAL_ERROR "SOFTVS_FUZZ needs SOFTVS_SANITIZE=ON: a fuzzer without ASan/UBSan misses most bugs")
@@ -9,7 +9,9 @@ endif()
 
 # Coverage instrumentation for everything that links softvs_flags, the libraries included (usage
 # requirements are read at generation, so adding them here still reaches targets defined earlier).
-# Only the fuzz executables link libFuzzer itself, which brings main().
+# Only the fuzz executables link libFuzzer itself, which brings main(); the tests of the same build
+# link the same instrumented libraries (the sanitizer runtime has the coverage callbacks), so one
+# build serves both.
 target_compile_options(softvs_flags INTERFACE -fsanitize=fuzzer-no-link)
 target_link_options(softvs_flags INTERFACE -fsanitize=fuzzer-no-link)
 
