@@ -45,9 +45,28 @@ using uint4 = glm::uvec4;  // BLENDINDICES
 
 // ---- intrinsics -----------------------------------------------------------------------------------
 // mul(row vector, matrix), mul(matrix, matrix) and mul(matrix, column vector), as in HLSL.
-template <glm::length_t N, typename T>
-constexpr glm::vec<N, T> mul(const glm::vec<N, T>& v, const glm::mat<N, N, T>& m) {
-    return m * v;
+// A row vector times a matrix is glm's M * v written out per component, with
+// glm's operations in glm's order: the pairwise sum of its 4x4 case, left to right in the others,
+// so the same bytes. Written out and always inlined because GCC inlines neither glm's operator* nor
+// a plain version into a program, and the call goes through memory: the caller stores the vector (or
+// float3x3(M)) a float at a time and the callee loads it whole, which the CPU cannot forward from
+// its stores but waits for them to reach the cache (the two calls took a quarter of the
+// million-triangle frame's time).
+template <typename T>
+[[gnu::always_inline]] constexpr glm::vec<4, T> mul(const glm::vec<4, T>& v, const glm::mat<4, 4, T>& m) {
+    auto component = [&](int i) {
+        return (m[0][i] * v[0] + m[1][i] * v[1]) + (m[2][i] * v[2] + m[3][i] * v[3]);
+    };
+    return glm::vec<4, T>(component(0), component(1), component(2), component(3));
+}
+template <typename T>
+[[gnu::always_inline]] constexpr glm::vec<3, T> mul(const glm::vec<3, T>& v, const glm::mat<3, 3, T>& m) {
+    auto component = [&](int i) { return m[0][i] * v[0] + m[1][i] * v[1] + m[2][i] * v[2]; };
+    return glm::vec<3, T>(component(0), component(1), component(2));
+}
+template <typename T>
+[[gnu::always_inline]] constexpr glm::vec<2, T> mul(const glm::vec<2, T>& v, const glm::mat<2, 2, T>& m) {
+    return glm::vec<2, T>(m[0][0] * v[0] + m[1][0] * v[1], m[0][1] * v[0] + m[1][1] * v[1]);
 }
 template <glm::length_t N, typename T>
 constexpr glm::vec<N, T> mul(const glm::mat<N, N, T>& m, const glm::vec<N, T>& v) {

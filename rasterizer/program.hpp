@@ -237,7 +237,12 @@ In fetch_vertex(const Mesh& m, std::size_t i, const VertexDeform& deform = {}) {
     using Position = decltype(in.POSITION);
     hlsl::float3 position, normal;
     constexpr bool reads_normal = requires { in.NORMAL; };
-    deformed_vertex(m, i, deform, !skins_itself<In>, position, reads_normal ? &normal : nullptr);
+    if (deform == VertexDeform{}) {  // the streams as they are: read here, not through a call's outputs
+        position = m.positions[i];
+        if constexpr (reads_normal) normal = m.normals[i];
+    } else {
+        deformed_vertex(m, i, deform, !skins_itself<In>, position, reads_normal ? &normal : nullptr);
+    }
     if constexpr (Position::length() == 4)
         in.POSITION = Position(position, 1.0f);
     else

@@ -24,6 +24,8 @@ struct NothingAfter {
     template <typename V>
     void operator()(std::size_t, const V&) const {}
 };
+// Vertices assembled ahead of the program (run_vertex_stage says why): a choice, not tuned.
+inline constexpr std::size_t kVertexBatch = 16;
 template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool,
@@ -33,10 +35,19 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     out.resize(n);
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
-        for (std::size_t i = chunk * chunk_size; i < end; ++i) {
-            out[i] = OutputLayout<typename P::Out>::to_floats(
-                program(fetch_vertex<typename P::In>(mesh, i, deform), globals));
-            after(i, out[i]);
+        // Input assembly for a batch of vertices, then the program over the batch: the program (a
+        // call) loads its inputs a vector at a time, and loading them right after input assembly
+        // stored them a float at a time would wait for those stores to reach the cache (the CPU
+        // forwards a load from one store, not from several); a batch later, they have.
+        typename P::In in[kVertexBatch];
+        for (std::size_t first = chunk * chunk_size; first < end; first += kVertexBatch) {
+            const std::size_t count = std::min(kVertexBatch, end - first);
+            for (std::size_t k = 0; k < count; ++k)
+                in[k] = fetch_vertex<typename P::In>(mesh, first + k, deform);
+            for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
+                out[i] = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));
+                after(i, out[i]);
+            }
         }
     });
 }

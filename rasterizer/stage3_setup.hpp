@@ -137,7 +137,7 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     [[maybe_unused]] const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
     if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
         std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(fX[1], fX[2]), std::swap(fY[1], fY[2]);
-        std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]);
+        std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]), std::swap(wv[1], wv[2]);
         area2 = -area2;
     }
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
@@ -147,12 +147,15 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
         auto first_row = [&](float y) { return std::clamp(std::ceil(y - 0.5f), 0.0f, float(vp.height)); };
         t.row_begin = std::int32_t(first_row(std::min({fY[0], fY[1], fY[2]})));
         t.row_end = std::int32_t(first_row(std::max({fY[0], fY[1], fY[2]})));
-        for (int i = 0; i < 3; ++i) t.X.window[i] = fX[i], t.Y.window[i] = fY[i];
+        for (int i = 0; i < 3; ++i) t.X.window[i] = wv[i]->fX, t.Y.window[i] = wv[i]->fY;  // as below
     } else {
         const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
         t.row_begin = std::int32_t(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
         t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, grid.first_centre_at_or_after(y_max)));
-        for (int i = 0; i < 3; ++i) t.X.fixed[i] = X[i], t.Y.fixed[i] = Y[i];
+        // From the window vertices, not from X and Y: GCC copies those arrays' 4-byte elements in
+        // pairs, and an 8-byte load of two 4-byte stores just made is not forwarded but waits for
+        // them to reach the cache (a fifth of setup's time in the million-triangle scene).
+        for (int i = 0; i < 3; ++i) t.X.fixed[i] = wv[i]->X, t.Y.fixed[i] = wv[i]->Y;
         // Nor can a pixel whose centre is left or right of every vertex be covered (outside the
         // closed triangle, some edge function is negative).
         const auto x_min = std::min({X[0], X[1], X[2]}), x_max = std::max({X[0], X[1], X[2]});
