@@ -142,19 +142,19 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     }
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
     // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
-    // or bottom vertex the span comes out empty by itself.
+    // or bottom vertex the span comes out empty by itself. The positions t keeps are copied from the
+    // window vertices, not from X, Y, fX, fY: GCC copies those arrays' 4-byte elements in pairs, and an
+    // 8-byte load of two 4-byte stores just made is not forwarded but waits for them to reach the
+    // cache (a fifth of setup's time in the million-triangle scene).
     if (vp.float_edges) {  // the first row whose centre row + 0.5 is >= y, in float
         auto first_row = [&](float y) { return std::clamp(std::ceil(y - 0.5f), 0.0f, float(vp.height)); };
         t.row_begin = std::int32_t(first_row(std::min({fY[0], fY[1], fY[2]})));
         t.row_end = std::int32_t(first_row(std::max({fY[0], fY[1], fY[2]})));
-        for (int i = 0; i < 3; ++i) t.X.window[i] = wv[i]->fX, t.Y.window[i] = wv[i]->fY;  // as below
+        for (int i = 0; i < 3; ++i) t.X.window[i] = wv[i]->fX, t.Y.window[i] = wv[i]->fY;
     } else {
         const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
         t.row_begin = std::int32_t(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
         t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, grid.first_centre_at_or_after(y_max)));
-        // From the window vertices, not from X and Y: GCC copies those arrays' 4-byte elements in
-        // pairs, and an 8-byte load of two 4-byte stores just made is not forwarded but waits for
-        // them to reach the cache (a fifth of setup's time in the million-triangle scene).
         for (int i = 0; i < 3; ++i) t.X.fixed[i] = wv[i]->X, t.Y.fixed[i] = wv[i]->Y;
         // Nor can a pixel whose centre is left or right of every vertex be covered (outside the
         // closed triangle, some edge function is negative).

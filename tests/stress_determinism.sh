@@ -14,9 +14,9 @@
 # 640x480 (PNG; SKIPPED when its ../shared model is absent), and lesson_three_programs with
 # --samples 4 at 160x120 to EXR (the float colour buffer). Each PNG case is rendered 20 times with
 # each of --threads 1, 2, 3 and 8, runs interleaved, one process per render; the EXR case 5 times
-# with each (its process loads OpenImageIO's ~260 libraries, 0.7 s a render). Every image of a case must have the same sha256; otherwise each differing one
-# is printed with both hashes and the exit status is 1. Every byte counts: softvs writes no time
-# stamp into any format.
+# with each (its process loads OpenImageIO's ~260 libraries, 0.7 s a render). Every image of a case
+# must have the same sha256; otherwise each differing one is printed with both hashes and the exit
+# status is 1. Every byte counts: softvs writes no time stamp into any format.
 set -eu
 set -o pipefail
 
