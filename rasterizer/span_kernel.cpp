@@ -23,6 +23,7 @@ constexpr int kLanes = SOFTVS_SPAN_LANES;
 static_assert(kLanes == 4 || kLanes == 8 || kLanes == 16);
 using f32v = float __attribute__((vector_size(4 * kLanes)));
 using i32v = std::int32_t __attribute__((vector_size(4 * kLanes)));
+using u32v = std::uint32_t __attribute__((vector_size(4 * kLanes)));
 using f32h = float __attribute__((vector_size(2 * kLanes)));   // half the lanes,
 using f64h = double __attribute__((vector_size(4 * kLanes)));  // as doubles (they are twice as wide)
 
@@ -124,7 +125,8 @@ struct Constants {
 
 // The depth test and write for kLanes pixels whose edge functions are e; `live` masks the lanes
 // inside the span. Returns the lanes that passed.
-inline i32v depth_step(const Constants& g, const Edges& e, i32v live, float* depth) {
+template <typename E>  // Edges or IntEdges
+inline i32v depth_step(const Constants& g, const E& e, i32v live, float* depth) {
     const f32v e1 = e[1].rounded(), e2 = e[2].rounded();
     const f32v s1 = e1 * g.inv_area2, s2 = e2 * g.inv_area2;
     const f32v z = (g.z0 + s1 * g.dz1) + s2 * g.dz2;
@@ -138,8 +140,8 @@ inline i32v depth_step(const Constants& g, const Edges& e, i32v live, float* dep
 struct Color {
     f32v c[4];
 };
-template <int kChannels = 4>
-inline Color color_step(const Constants& g, const Edges& e) {
+template <int kChannels = 4, typename E = Edges>
+inline Color color_step(const Constants& g, const E& e) {
     const f32v e0 = e[0].rounded(), e1 = e[1].rounded(), e2 = e[2].rounded();
     const f32v p0 = e0 * g.kw0, p1 = e1 * g.kw1, p2 = e2 * g.kw2;
     const f32v inv_p = 1.0f / ((p0 + p1) + p2);
@@ -222,57 +224,107 @@ std::uint64_t rgba8_span(const Constants& g, const SpanStart& s, int count, floa
     return passed_lanes(passed);
 }
 
-// The box (span_kernel.hpp's BoxStart), row by row: rgba8_span's steps with the lanes the top-left
-// rule does not cover masked off. A box is narrow, so most steps would be a span's partial last step
-// (copied in and out); instead every step reads and writes kLanes pixels of the row itself, moved
-// left to end at the row's end where it would pass it, the lanes outside the box masked (a lane
-// outside it is written back as it was read: the row is this thread's alone). A box is at most 33
-// columns wide (x extent <= 2^13 units), and every extent is below 2^31 (fixed_point.hpp), so
-// |E| <= |ex| |Py - Y1| + |ey| |Px - X1| < 2 * 2^13 * 2^31 = 2^45: every value the doubles hold is an
-// exact integer, however tall the triangle.
+// A box's edge functions as 32-bit integers (span_kernel.hpp: every E of the box is below 2^31 in
+// magnitude). The arithmetic is unsigned, modulo 2^32: a sum or product modulo 2^32 is the exact
+// value's residue, so a lane of the box is exact whatever the intermediate values, and lanes outside
+// it, which may wrap, are masked off. float(E) is one rounding of the exact integer, as in the scalar
+// code; and E >= 0 is E > -1, so coverage is one integer comparison per edge with `left` (-1 on a
+// left or horizontal edge, 0 on a right one).
+struct IntEdgeLanes {
+    u32v v;
+    f32v rounded() const { return __builtin_convertvector(i32v(v), f32v); }
+};
+using IntEdges = std::array<IntEdgeLanes, 3>;
+
+struct IntBox {
+    std::uint32_t e[3], step[3], row_step[3];  // at the row's first column; per column; per row
+    u32v lane_offset[3];                       // lane * step
+    i32v left[3];
+    explicit IntBox(const BoxStart& b) {
+        auto residue = [](double v) { return std::uint32_t(std::uint64_t(std::int64_t(v))); };
+        for (int i = 0; i < 3; ++i) {
+            e[i] = residue(b.e[i]), step[i] = residue(b.step[i]), row_step[i] = residue(b.row_step[i]);
+            lane_offset[i] = u32v(kLaneIndex) * step[i];
+            left[i] = i32v{} + (b.right[i] ? 0 : -1);
+        }
+    }
+    IntEdges lanes(int column) const {  // E at columns first + column, ..., + kLanes - 1 of the row
+        IntEdges out;
+        for (int i = 0; i < 3; ++i) out[i].v = (e[i] + std::uint32_t(column) * step[i]) + lane_offset[i];
+        return out;
+    }
+    i32v covered(const IntEdges& lanes) const {
+        return (i32v(lanes[0].v) > left[0]) & (i32v(lanes[1].v) > left[1]) & (i32v(lanes[2].v) > left[2]);
+    }
+    void next_row() {
+        for (int i = 0; i < 3; ++i) e[i] += row_step[i];
+    }
+};
+
+// The box, row by row: rgba8_span's steps with the lanes the top-left rule does not cover masked
+// off. A box is narrow, so most steps would be a span's partial last step (copied in and out);
+// instead every step reads and writes kLanes pixels of the row itself, moved left to end at the row's
+// end where it would pass it, the lanes outside the box masked (a lane outside it is written back as
+// it was read: the row is this thread's alone).
 template <bool kConstantAlpha>
 BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
                          float* depth, std::uint8_t* color) {
+    constexpr int kChannels = kConstantAlpha ? 3 : 4;
+    const i32v alpha = to_unorm8(g.c0[3]) << 24;
+    i32v passed = {}, tested = {};
+    const int last = first + count - 1;
+    IntBox box(b);
+    for (int row = 0; row < rows; ++row, depth += width, color += 4 * width, box.next_row()) {
+        for (int x = first; x <= last; x += kLanes) {
+            const int at = x + kLanes <= width ? x : width - kLanes;
+            const IntEdges e = box.lanes(at - first);
+            const i32v column = kLaneIndex + at;
+            const i32v covered = box.covered(e) & (column >= x) & (column <= last);
+            if (!any(covered)) continue;  // a triangle fills at most half its box: skip the division
+            tested += covered;
+            const i32v pass = depth_step(g, e, covered, depth + at);
+            store_where(color + 4 * at, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
+            passed += pass;
+        }
+    }
+    return {passed_lanes(tested), passed_lanes(passed)};
+}
+
+// A box in rows narrower than a step (an image narrower than kLanes): each row a span's, with its
+// tail's copies.
+template <bool kConstantAlpha>
+BoxCounts rgba8_box_narrow(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
+                           float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
     i32v left[3];
     for (int i = 0; i < 3; ++i) left[i] = i32v{} + (b.right[i] ? 0 : -1);
     i32v passed = {}, tested = {};
     SpanStart s{{b.e[0], b.e[1], b.e[2]}, {b.step[0], b.step[1], b.step[2]}};
-    auto body = [&](const Edges& e, i32v live, float* d, std::uint8_t* c) {
-        i32v covered = live;
-        for (int i = 0; i < 3; ++i) {
-            const f32v ei = e[i].rounded();
-            covered &= (ei > 0.0f) | ((ei == 0.0f) & left[i]);
-        }
-        if (!any(covered)) return;  // a triangle fills at most half its box: skip the step's division
-        tested += covered;
-        const i32v pass = depth_step(g, e, covered, d);
-        store_where(c, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
-        passed += pass;
-    };
-    const int last = first + count - 1;
-    // A step's lanes are E at its first pixel plus lane * step: exact integers, as each sum is.
-    EdgeLanes lane_offset[3];
-    for (int i = 0; i < 3; ++i) lane_offset[i] = {kLowLanes * b.step[i], kHighLanes * b.step[i]};
     for (int row = 0; row < rows; ++row, depth += width, color += 4 * width) {
-        if (width < kLanes) {  // a row narrower than a step: the span's copies
-            for_each_step<1, 4>(s, count, depth + first, color + 4 * first, body);
-        } else {
-            for (int x = first; x <= last; x += kLanes) {
-                const int at = x + kLanes <= width ? x : width - kLanes;
-                Edges e;
-                for (int i = 0; i < 3; ++i) {
-                    const double e_at = s.e[i] + double(at - first) * s.step[i];
-                    e[i] = {e_at + lane_offset[i].low, e_at + lane_offset[i].high};
-                }
-                const i32v column = kLaneIndex + at;
-                body(e, (column >= x) & (column <= last), depth + at, color + 4 * at);
-            }
-        }
+        for_each_step<1, 4>(s, count, depth + first, color + 4 * first,
+                            [&](const Edges& e, i32v live, float* d, std::uint8_t* c) {
+                                i32v covered = live;
+                                for (int i = 0; i < 3; ++i) {
+                                    const f32v ei = e[i].rounded();
+                                    covered &= (ei > 0.0f) | ((ei == 0.0f) & left[i]);
+                                }
+                                tested += covered;
+                                const i32v pass = depth_step(g, e, covered, d);
+                                store_where(c, pass,
+                                            rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
+                                passed += pass;
+                            });
         for (int i = 0; i < 3; ++i) s.e[i] += b.row_step[i];
     }
     return {passed_lanes(tested), passed_lanes(passed)};
+}
+
+template <bool kConstantAlpha>
+BoxCounts rgba8_box_any(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
+                        float* depth, std::uint8_t* color) {
+    return width < kLanes ? rgba8_box_narrow<kConstantAlpha>(g, b, first, count, rows, width, depth, color)
+                          : rgba8_box_rows<kConstantAlpha>(g, b, first, count, rows, width, depth, color);
 }
 
 template <bool kConstantAlpha>
@@ -304,8 +356,8 @@ std::uint64_t rgba8(const GouraudTriangle& triangle, const SpanStart& s, int cou
 BoxCounts rgba8_box(const GouraudTriangle& triangle, const BoxStart& b, int first, int count, int rows,
                     int width, float* depth, std::uint8_t* color) {
     const Constants g(triangle);
-    return constant_alpha(triangle) ? rgba8_box_rows<true>(g, b, first, count, rows, width, depth, color)
-                                    : rgba8_box_rows<false>(g, b, first, count, rows, width, depth, color);
+    return constant_alpha(triangle) ? rgba8_box_any<true>(g, b, first, count, rows, width, depth, color)
+                                    : rgba8_box_any<false>(g, b, first, count, rows, width, depth, color);
 }
 
 std::uint64_t rgba32f(const GouraudTriangle& triangle, const SpanStart& s, int count, float* depth,

@@ -44,9 +44,9 @@ struct SpanStart {
 // A triangle's pixel box, row by row (a triangle of a few dozen pixels, whose per-row span bounds
 // and kernel calls would cost more than its pixels): the edge functions at the box's first pixel
 // centre, their steps per pixel and per row, and which edges are right edges. A pixel is covered when
-// float(E_i) >= 0 on every left or horizontal edge and > 0 on every right one: the walk's top-left
-// rule (stage5_scanline.hpp's cover_small), exact on the rounded value since rounding an integer
-// keeps its sign.
+// E_i >= 0 on every left or horizontal edge and > 0 on every right one: the walk's top-left rule
+// (stage5_scanline.hpp's cover_small). Every E_i of the box is below 2^31 in magnitude (kMaxBoxSide):
+// the kernel computes them in 32-bit integers.
 struct BoxStart {
     double e[3], step[3], row_step[3];
     bool right[3];
@@ -98,8 +98,9 @@ Kernels kernels_for(Isa isa);
 const Kernels& kernels();
 
 // Triangles at most this many pixels wide and tall go to the box kernel (when their colour is
-// written at once): E over their box stays below 2 * (33 * 256)^2 < 2^28 in 1/256 px units, so every
-// value the kernel's doubles hold is exact. A choice, measured on the sphere scenes (docs/performance.md).
+// written at once, under the default 8 subpixel bits): E over their box, |ex| |Py - Y1| + |ey| |Px -
+// X1|, stays below 2 * (33 * 256)^2 < 2^28 in 1/256 px units. A choice, measured on the sphere scenes
+// (docs/performance.md).
 inline constexpr int kMaxBoxSide = 32;
 
 // The largest area2 for which the doubles are exact (see above).

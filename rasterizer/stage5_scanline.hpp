@@ -283,6 +283,10 @@ void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, cons
 template <typename Target>
 void box_kernel(const span::GouraudTriangle& g, const FixedEdges& edges, const fixed::Grid& grid,
                 int row_begin, int row_end, Target& target, std::uint64_t& tested, std::uint64_t& written) {
+    // The kernel's edge functions are 32-bit: the kernels run under the default grid only
+    // (span_kernel_runs), where a box's E stays below this.
+    constexpr std::int64_t kBoxSide = std::int64_t(span::kMaxBoxSide + 1) << fixed::Grid{}.bits;
+    static_assert(2 * kBoxSide * kBoxSide < (std::int64_t(1) << 31));
     const auto [first, last] = box_columns(edges, grid, target.width());
     if (first > last || row_begin >= row_end) return;
     span::BoxStart b{};

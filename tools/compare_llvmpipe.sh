@@ -30,6 +30,9 @@
 #     llvmpipe: lpbench ARGS --frames F, with LP_NUM_THREADS=0 for 1 thread (everything in the calling
 #               thread: the fair single-core reference) and LP_NUM_THREADS=T for T > 1;
 #     both: 2 untimed warm-up frames, then F timed; a frame is clear + all draws + finish (glFinish);
+#     both 1-thread runs pinned to the same CPU (taskset -c: the last this script may run on), since
+#     the vCPUs of a VM can differ in speed (this one's two by up to 1.45x in the same minute) and an
+#     unpinned run would land on either;
 #     the process's median frame time is its CSV column ms_per_frame_median. The two CSV lines must
 #     agree on mesh, tris, width and height (else the workloads differ: exit 1);
 #   * startup: the whole process, start to a 640x480 PNG written, wall clock, 2 threads:
@@ -140,9 +143,16 @@ done
 # The CSV line's fields: 3 mesh, 4 tris, 5 width, 6 height, 8 ms_per_frame_median.
 csv_fields() { awk -F, -v want="$1" '$1 == want { print $8, $3, $4, $5, $6; found = 1 } END { exit !found }'; }
 
+# The command prefix that pins a 1-thread run (see above); nothing for more threads.
+PIN_CPU="$(taskset -cp $$ | sed 's/.*[,: -]//')"
+pinned() {  # threads
+  if [ "$1" = 1 ]; then echo "taskset -c $PIN_CPU"; fi
+}
+
 run_softvs() {  # workload threads
   local out frames="${FRAMES:-$(default_frames "$1")}"
-  out="$("$SOFTVS" bench --scenes "$REPO/scenes" --workload "$1" --threads "$2" --frames "$frames" \
+  # shellcheck disable=SC2046  # the prefix is words
+  out="$($(pinned "$2") "$SOFTVS" bench --scenes "$REPO/scenes" --workload "$1" --threads "$2" --frames "$frames" \
           2>"$tmp/err.log")" || { cat "$tmp/err.log" >&2; die "softvs bench failed ($*)"; }
   csv_fields softvs <<<"$out" || { printf '%s\n' "$out" >&2; die "no softvs CSV line ($*)"; }
 }
@@ -151,7 +161,7 @@ run_llvmpipe() {  # workload threads
   local out frames="${FRAMES:-$(default_frames "$1")}" lp="$2"
   [ "$2" = 1 ] && lp=0
   # shellcheck disable=SC2046  # the arguments are words
-  out="$(env -u GALLIUM_DRIVER LP_NUM_THREADS="$lp" "$LPBENCH" $(lpbench_args "$1") --frames "$frames" \
+  out="$($(pinned "$2") env -u GALLIUM_DRIVER LP_NUM_THREADS="$lp" "$LPBENCH" $(lpbench_args "$1") --frames "$frames" \
           2>"$tmp/err.log")" || { cat "$tmp/err.log" >&2; die "lpbench failed ($*)"; }
   csv_fields llvmpipe <<<"$out" || { printf '%s\n' "$out" >&2; die "no llvmpipe CSV line ($*)"; }
 }
