@@ -283,7 +283,8 @@ BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int c
             if (!any(covered)) continue;  // a triangle fills at most half its box: skip the division
             tested += covered;
             const i32v pass = depth_step(g, e, covered, depth + at);
-            store_where(color + 4 * at, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
+            store_where(color + 4 * at, pass,
+                        rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
             passed += pass;
         }
     }
