@@ -106,59 +106,43 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
     return v;
 }
 
-// Sets up the triangle (a, b, c) of clip vertices, whose window vertices are wa, wb, wc. Returns
-// `culled` for back faces and zero area, `outside` for non-finite or out-of-range positions
-// (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
-// kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
-// takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
-// test that culls.
-template <std::size_t kBackFloats = 0, std::size_t N>
-SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
-                           const WindowVertex& wa, const WindowVertex& wb, const WindowVertex& wc,
-                           const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t,
-                           CullMode back_faces = CullMode::none) {
+namespace detail {
+// area2 from three window vertices, read in place: the facing test reads nothing else.
+[[gnu::always_inline]] inline double signed_area2(const WindowVertex& a, const WindowVertex& b,
+                                                  const WindowVertex& c, bool float_edges) {
+    if (float_edges) {
+        const float X[3] = {a.fX, b.fX, c.fX}, Y[3] = {a.fY, b.fY, c.fY};
+        return double(signed_area2<float, float>(X, Y));
+    }
+    const std::int32_t X[3] = {a.X, b.X, c.X}, Y[3] = {a.Y, b.Y, c.Y};
+    return double(signed_area2<std::int32_t, std::int64_t>(X, Y));
+}
+
+// Setup of a triangle that faces the viewer, oriented (area2 > 0): v[0] is the provoking vertex.
+// The window vertices are read in place, never copied into arrays first: GCC copies such arrays'
+// 4-byte elements in pairs, and an 8-byte load of two 4-byte stores just made is not forwarded
+// but waits for them to reach the cache (a fifth of setup's time in the million-triangle scene).
+template <std::size_t kBackFloats, std::size_t N>
+SetupResult setup_facing(const ClipVertex<N>* const (&v)[3], const WindowVertex* const (&wv)[3], double area2,
+                         bool back, const Viewport& vp, SetupTriangle<N - 4>& t) {
     const fixed::Grid& grid = vp.grid;
-    const ClipVertex<N>* v[3] = {&a, &b, &c};
-    const WindowVertex* wv[3] = {&wa, &wb, &wc};
-    double w[3];
-    float z[3];
-    std::int32_t X[3], Y[3];
-    float fX[3], fY[3];
-    for (int i = 0; i < 3; ++i) {
-        if (!wv[i]->valid) return SetupResult::outside;
-        X[i] = wv[i]->X, Y[i] = wv[i]->Y, fX[i] = wv[i]->fX, fY[i] = wv[i]->fY;
-        z[i] = wv[i]->z, w[i] = wv[i]->w;
-    }
-    double area2 = vp.float_edges ? double(detail::signed_area2<float, float>(fX, fY))
-                                  : double(detail::signed_area2<std::int32_t, std::int64_t>(X, Y));
-    if (area2 == 0) return SetupResult::culled;
-    const bool clockwise = area2 > 0;
-    if (detail::culled(cull, clockwise)) return SetupResult::culled;
-    [[maybe_unused]] const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
-    if (!clockwise) {  // orient so that area2 > 0; vertex 0 stays the provoking vertex
-        std::swap(X[1], X[2]), std::swap(Y[1], Y[2]), std::swap(fX[1], fX[2]), std::swap(fY[1], fY[2]);
-        std::swap(z[1], z[2]), std::swap(w[1], w[2]), std::swap(v[1], v[2]), std::swap(wv[1], wv[2]);
-        area2 = -area2;
-    }
+    const WindowVertex &w0 = *wv[0], &w1 = *wv[1], &w2 = *wv[2];
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
     // horizontal top edge is inside and on a bottom edge outside (the top-left rule); on a lone top
-    // or bottom vertex the span comes out empty by itself. The positions t keeps are copied from the
-    // window vertices, not from X, Y, fX, fY: GCC copies those arrays' 4-byte elements in pairs, and an
-    // 8-byte load of two 4-byte stores just made is not forwarded but waits for them to reach the
-    // cache (a fifth of setup's time in the million-triangle scene).
+    // or bottom vertex the span comes out empty by itself.
     if (vp.float_edges) {  // the first row whose centre row + 0.5 is >= y, in float
         auto first_row = [&](float y) { return std::clamp(std::ceil(y - 0.5f), 0.0f, float(vp.height)); };
-        t.row_begin = std::int32_t(first_row(std::min({fY[0], fY[1], fY[2]})));
-        t.row_end = std::int32_t(first_row(std::max({fY[0], fY[1], fY[2]})));
+        t.row_begin = std::int32_t(first_row(std::min({w0.fY, w1.fY, w2.fY})));
+        t.row_end = std::int32_t(first_row(std::max({w0.fY, w1.fY, w2.fY})));
         for (int i = 0; i < 3; ++i) t.X.window[i] = wv[i]->fX, t.Y.window[i] = wv[i]->fY;
     } else {
-        const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
+        const auto y_min = std::min({w0.Y, w1.Y, w2.Y}), y_max = std::max({w0.Y, w1.Y, w2.Y});
         t.row_begin = std::int32_t(std::max<std::int64_t>(0, grid.first_centre_at_or_after(y_min)));
         t.row_end = std::int32_t(std::min<std::int64_t>(vp.height, grid.first_centre_at_or_after(y_max)));
         for (int i = 0; i < 3; ++i) t.X.fixed[i] = wv[i]->X, t.Y.fixed[i] = wv[i]->Y;
         // Nor can a pixel whose centre is left or right of every vertex be covered (outside the
         // closed triangle, some edge function is negative).
-        const auto x_min = std::min({X[0], X[1], X[2]}), x_max = std::max({X[0], X[1], X[2]});
+        const auto x_min = std::min({w0.X, w1.X, w2.X}), x_max = std::max({w0.X, w1.X, w2.X});
         if (std::max<std::int64_t>(0, grid.first_centre_at_or_after(x_min)) >=
             std::min<std::int64_t>(vp.width, grid.first_centre_at_or_after(std::int64_t(x_max) + 1)))
             t.row_end = t.row_begin;
@@ -167,7 +151,7 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     // and its interpolation constants, four divisions, are never needed. A fifth of the triangles
     // drawn in the million-triangle scene are such, and more in the small-triangle sphere.
     if (t.row_begin >= t.row_end) return SetupResult::drawn;
-    t.z0 = z[0], t.dz1 = z[1] - z[0], t.dz2 = z[2] - z[0];
+    t.z0 = w0.z, t.dz1 = w1.z - w0.z, t.dz2 = w2.z - w0.z;
     for (std::size_t k = 0; k < N - 4; ++k) {
         std::size_t from = 4 + k;
         if constexpr (kBackFloats > 0)
@@ -178,9 +162,36 @@ SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const
     // area2 is exact in double for fixed point: |area2| < 2^62.01 rounds once, as the int64 did
     // when it was converted to double for 1/area2.
     t.inv_area2 = float(1.0 / area2);
-    const double w_min = std::min({w[0], w[1], w[2]});
-    for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / w[i]);
+    const double w_min = std::min({double(w0.w), double(w1.w), double(w2.w)});
+    for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / double(wv[i]->w));
     return SetupResult::drawn;
+}
+}  // namespace detail
+
+// Sets up the triangle (a, b, c) of clip vertices, whose window vertices are wa, wb, wc. Returns
+// `culled` for back faces and zero area, `outside` for non-finite or out-of-range positions
+// (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
+// kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
+// takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
+// test that culls. This part, the facing test, is inlined into setup's loop: half the triangles of
+// a closed mesh end here, and they then cost no call.
+template <std::size_t kBackFloats = 0, std::size_t N>
+[[gnu::always_inline]] inline SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b,
+                                                         const ClipVertex<N>& c, const WindowVertex& wa,
+                                                         const WindowVertex& wb, const WindowVertex& wc,
+                                                         const Viewport& vp, CullMode cull,
+                                                         SetupTriangle<N - 4>& t,
+                                                         CullMode back_faces = CullMode::none) {
+    if (!wa.valid || !wb.valid || !wc.valid) return SetupResult::outside;
+    const double area2 = detail::signed_area2(wa, wb, wc, vp.float_edges);
+    if (area2 == 0) return SetupResult::culled;
+    const bool clockwise = area2 > 0;
+    if (detail::culled(cull, clockwise)) return SetupResult::culled;
+    const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
+    if (clockwise)
+        return detail::setup_facing<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, area2, back, vp, t);
+    // Oriented so that area2 > 0; vertex 0 stays the provoking vertex.
+    return detail::setup_facing<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -area2, back, vp, t);
 }
 
 // The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
