@@ -5,9 +5,8 @@
 //   - Viewport: x_window = (x/w + 1) * width/2,  y_window = (1 - y/w) * height/2  (row 0 at the top).
 //     Pixel (px, py) has its centre at (px + 0.5, py + 0.5): the D3D10+/GL convention, not D3D9's
 //     integer centres (D3D9 content gets D3D9 placement with a -0.5 px viewport offset).
-//   - Snapping: to 1/2^B px (B = 8 by default), round to nearest even (fixed_point.hpp). Culling and
-//   interpolation
-//     both use the snapped positions, as D3D11 §15.16 requires.
+//   - Snapping: to 1/2^B px (B = 8 by default), round to nearest even (fixed_point.hpp). Culling
+//     and interpolation both use the snapped positions, as D3D11 §15.16 requires.
 //   - Winding is as the viewer sees the image. In y-down window coordinates, twice the signed area
 //     area2 = (X1-X0)(Y2-Y0) - (X2-X0)(Y1-Y0) is > 0 for a clockwise triangle.
 //   - Depth is z/w, interpolated linearly in screen space (D3D). Varyings are interpolated from the
@@ -60,9 +59,9 @@ struct SetupTriangle {
 enum class SetupResult { drawn, culled, outside };
 
 namespace detail {
-// Twice the signed area from window positions, oriented (area2 > 0) and culled: fixed point in
-// exact int64 (coordinates widened before subtracting: X1 - X0 of two int32 can need 32 bits, see
-// fixed_point.hpp), or float. Returns 0 for a culled or degenerate triangle.
+// Twice the signed area from window positions (> 0 clockwise, 0 degenerate): fixed point in exact
+// int64 (coordinates widened before subtracting: X1 - X0 of two int32 can need 32 bits, see
+// fixed_point.hpp), or float.
 template <typename Coord, typename Area>
 Area signed_area2(const Coord (&X)[3], const Coord (&Y)[3]) {
     return (Area(X[1]) - X[0]) * (Area(Y[2]) - Y[0]) - (Area(X[2]) - X[0]) * (Area(Y[1]) - Y[0]);
@@ -107,7 +106,7 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
 }
 
 namespace detail {
-// area2 from three window vertices, read in place: the facing test reads nothing else.
+// area2 from three window vertices, in the draw's edge mode: all the facing test reads of them.
 [[gnu::always_inline]] inline double signed_area2(const WindowVertex& a, const WindowVertex& b,
                                                   const WindowVertex& c, bool float_edges) {
     if (float_edges) {
@@ -118,13 +117,14 @@ namespace detail {
     return double(signed_area2<std::int32_t, std::int64_t>(X, Y));
 }
 
-// Setup of a triangle that faces the viewer, oriented (area2 > 0): v[0] is the provoking vertex.
-// The window vertices are read in place, never copied into arrays first: GCC copies such arrays'
-// 4-byte elements in pairs, and an 8-byte load of two 4-byte stores just made is not forwarded
-// but waits for them to reach the cache (a fifth of setup's time in the million-triangle scene).
+// Setup of a triangle that passed the facing test, oriented (area2 > 0) by the order of the
+// pointers: v[0] is the provoking vertex. The window vertices are read through the pointers, not
+// copied into local arrays and swapped there: GCC would move such arrays' 4-byte elements in
+// pairs, and an 8-byte load of two 4-byte stores just made is not forwarded but waits for them to
+// reach the cache.
 template <std::size_t kBackFloats, std::size_t N>
-SetupResult setup_facing(const ClipVertex<N>* const (&v)[3], const WindowVertex* const (&wv)[3], double area2,
-                         bool back, const Viewport& vp, SetupTriangle<N - 4>& t) {
+SetupResult setup_oriented(const ClipVertex<N>* const (&v)[3], const WindowVertex* const (&wv)[3],
+                           double area2, bool back, const Viewport& vp, SetupTriangle<N - 4>& t) {
     const fixed::Grid& grid = vp.grid;
     const WindowVertex &w0 = *wv[0], &w1 = *wv[1], &w2 = *wv[2];
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
@@ -173,8 +173,8 @@ SetupResult setup_facing(const ClipVertex<N>* const (&v)[3], const WindowVertex*
 // (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
 // kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
 // takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
-// test that culls. This part, the facing test, is inlined into setup's loop: half the triangles of
-// a closed mesh end here, and they then cost no call.
+// test that culls. This part, the facing test, is inlined into setup's loop: with back faces
+// culled, half a closed mesh's triangles end here, and they then cost no call.
 template <std::size_t kBackFloats = 0, std::size_t N>
 [[gnu::always_inline]] inline SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b,
                                                          const ClipVertex<N>& c, const WindowVertex& wa,
@@ -189,9 +189,9 @@ template <std::size_t kBackFloats = 0, std::size_t N>
     if (detail::culled(cull, clockwise)) return SetupResult::culled;
     const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
     if (clockwise)
-        return detail::setup_facing<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, area2, back, vp, t);
+        return detail::setup_oriented<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, area2, back, vp, t);
     // Oriented so that area2 > 0; vertex 0 stays the provoking vertex.
-    return detail::setup_facing<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -area2, back, vp, t);
+    return detail::setup_oriented<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -area2, back, vp, t);
 }
 
 // The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
