@@ -18,7 +18,7 @@ prefix=$scratch/prefix
 example_build=$scratch/build
 
 # The example is built the way the softvs build was: same compiler, build type and that type's flags
-# (the sanitizer preset's -O1, not CMake's -O3 -DNDEBUG).
+# (the sanitizer presets' -O1 -g1, not CMake's -O2 -g).
 cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 compiler=$(cache_value CMAKE_CXX_COMPILER)
 build_type=$(cache_value CMAKE_BUILD_TYPE)
