@@ -88,6 +88,27 @@ void BinnedDrawOf<R, S>::raster_band(int band, BandTarget& target, PipelineStats
         }
 }
 
+// What setup reads of each vertex besides its outputs, computed once per vertex in the vertex
+// stage's pass (stage1_vertex.hpp's `after`), while the vertex is in cache: its outcode and window
+// position, four at a time for a program run in lanes.
+struct OutcodeAndWindow {
+    const GuardBand& guard;
+    const Viewport& vp;
+    std::uint8_t* codes;
+    WindowVertex* windows;
+    template <std::size_t N>
+    void operator()(std::size_t i, const ClipVertex<N>& out) const {
+        codes[i] = std::uint8_t(outcode(out.data(), guard));
+        windows[i] = to_window(out.data(), vp);
+    }
+    void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
+        const std::array<std::uint8_t, hlsl::kVertexLanes> c = outcode_lanes(position, guard);
+        WindowVertex w[hlsl::kVertexLanes];
+        to_window_lanes(position, vp, w);
+        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], windows[first + j] = w[j];
+    }
+};
+
 // The vertex stage's output for one draw: each vertex's clip-space outputs, outcode and window
 // position. Only that draw's setup reads it, right after, so a frame keeps one per output size for
 // all its draws: it stays in cache between the two passes instead of going out to memory per draw.
@@ -388,13 +409,8 @@ class Frame {
         auto& v = scratch<OutputLayout<typename P::Out>::floats>();
         v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
-        run_vertex_stage(
-            program, globals, mesh, v.shaded, pool_,
-            [&](std::size_t i, const auto& out) {
-                v.codes[i] = std::uint8_t(outcode(out.data(), guard));
-                v.windows[i] = to_window(out.data(), vp);
-            },
-            state.deform);
+        run_vertex_stage(program, globals, mesh, v.shaded, pool_,
+                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data()}, state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(

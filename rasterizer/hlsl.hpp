@@ -132,13 +132,19 @@ constexpr std::common_type_t<A, B> min(A a, B b) {
     using T = std::common_type_t<A, B>;
     return T(b) < T(a) ? T(b) : T(a);
 }
+// Component by component with the scalar max and min: glm::max's comparisons, which lanes of a
+// vector type (hlsl_lanes.hpp) can make too.
 template <glm::length_t N, typename T>
 constexpr glm::vec<N, T> max(const glm::vec<N, T>& a, const glm::vec<N, T>& b) {
-    return glm::max(a, b);
+    glm::vec<N, T> r;
+    for (glm::length_t i = 0; i < N; ++i) r[i] = max(a[i], b[i]);
+    return r;
 }
 template <glm::length_t N, typename T>
 constexpr glm::vec<N, T> min(const glm::vec<N, T>& a, const glm::vec<N, T>& b) {
-    return glm::min(a, b);
+    glm::vec<N, T> r;
+    for (glm::length_t i = 0; i < N; ++i) r[i] = min(a[i], b[i]);
+    return r;
 }
 // HLSL converts a literal to the vector's type: N * 0.5f + 0.5f reads the same whether N is a
 // float3 or, in double arithmetic, a double3 (GLM itself wants both operands of one type).

@@ -15,17 +15,51 @@
 #include "program.hpp"
 #include "stage2_clip.hpp"
 #include "thread_pool.hpp"
+#include "vertex_lanes.hpp"
 
 namespace softvs {
 
 // Shades every vertex of `mesh` into `out`, then calls after(i, out[i]) for each (in the same
-// parallel pass, while the vertex is in cache: draw.hpp computes what setup needs of it there).
+// parallel pass, while the vertex is in cache: draw.hpp computes what setup needs of it there), or,
+// for a program run in lanes, after.lanes(i, n, position) for vertices i .. i + n - 1 when `after`
+// has that form, with their SV_Position in lanes.
 struct NothingAfter {
     template <typename V>
     void operator()(std::size_t, const V&) const {}
 };
-// Vertices assembled ahead of the program (run_vertex_stage says why): a choice, not tuned.
+// Vertices assembled ahead of the program (run_vertex_stage says why): a choice, not tuned; a
+// multiple of the lanes.
 inline constexpr std::size_t kVertexBatch = 16;
+static_assert(kVertexBatch % hlsl::kVertexLanes == 0);
+
+// A program that runs in lanes (hlsl_lanes.hpp) gets its globals broadcast once per draw; any other
+// program reads its own.
+template <VertexProgram P>
+auto globals_in_lanes(const typename P::Globals& globals) {
+    if constexpr (hlsl::RunsInLanes<P>) {
+        typename hlsl::LanesOf<P>::type::Globals lanes;
+        lanes::broadcast(globals, lanes);
+        return lanes;
+    } else {
+        return nullptr;
+    }
+}
+
+// The program over in[0, count), four vertices at once: done(k, outs, lanes, n) for each four from
+// in[k], with n of them real (the last four may be fewer: their other lanes run copies of in[0],
+// whose outputs are dropped), `outs` the outputs per vertex and `lanes` as the program gave them.
+template <VertexProgram P, typename Done>
+[[gnu::flatten]] void run_in_lanes(typename P::In (&in)[kVertexBatch], std::size_t count,
+                                   const typename hlsl::LanesOf<P>::type::Globals& globals, Done&& done) {
+    using LaneProgram = typename hlsl::LanesOf<P>::type;
+    constexpr std::size_t kLanes = hlsl::kVertexLanes;
+    for (std::size_t k = count; k % kLanes != 0; ++k) in[k] = in[0];
+    for (std::size_t k = 0; k < count; k += kLanes) {
+        const auto lanes = LaneProgram{}(lanes::gather_inputs<typename LaneProgram::In>(in + k), globals);
+        done(k, lanes::scatter_outputs<typename P::Out>(lanes), lanes, std::min(kLanes, count - k));
+    }
+}
+
 template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ClipVertex<OutputLayout<typename P::Out>::floats>>& out, ThreadPool& pool,
@@ -33,6 +67,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     const std::size_t n = mesh.vertex_count();
     const std::size_t chunk_size = std::clamp<std::size_t>(n / (4 * pool.size()), 256, 4096);
     out.resize(n);
+    [[maybe_unused]] const auto lane_globals = globals_in_lanes<P>(globals);
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         // Input assembly for a batch of vertices, then the program over the batch: the program (a
@@ -44,9 +79,22 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
             const std::size_t count = std::min(kVertexBatch, end - first);
             for (std::size_t k = 0; k < count; ++k)
                 in[k] = fetch_vertex<typename P::In>(mesh, first + k, deform);
-            for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
-                out[i] = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));
-                after(i, out[i]);
+            if constexpr (hlsl::RunsInLanes<P>) {
+                run_in_lanes<P>(in, count, lane_globals,
+                                [&](std::size_t k, const auto& outs, const auto& lanes, std::size_t real) {
+                                    const std::size_t i = first + k;
+                                    for (std::size_t j = 0; j < real; ++j)
+                                        out[i + j] = OutputLayout<typename P::Out>::to_floats(outs[j]);
+                                    if constexpr (requires { after.lanes(i, real, lanes.SV_Position); })
+                                        after.lanes(i, real, lanes.SV_Position);
+                                    else
+                                        for (std::size_t j = 0; j < real; ++j) after(i + j, out[i + j]);
+                                });
+            } else {
+                for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
+                    out[i] = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));
+                    after(i, out[i]);
+                }
             }
         }
     });

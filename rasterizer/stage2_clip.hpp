@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hlsl_lanes.hpp"
 #include "varyings.hpp"
 
 namespace softvs {
@@ -52,25 +53,29 @@ inline constexpr int kClipPlaneCount = 7;
 static_assert(kClipPlaneCount <= 8, "outcodes are stored as one byte per vertex (stage1_vertex.hpp)");
 
 // Signed distance to plane `p` (>= 0 is inside), in double so that the intersection parameter
-// below is computed from exact products of the float inputs.
-inline double plane_distance(int p, const float* v, const GuardBand& g) {
-    const double x = v[0], y = v[1], z = v[2], w = v[3];
+// below is computed from exact products of the float inputs. D is double, or two vertices' doubles
+// (outcode_lanes).
+template <typename D>
+D plane_distance(int p, D x, D y, D z, D w, const GuardBand& g) {
     switch (p) {
         case 0:
-            return w - kMinW;
+            return w - double(kMinW);
         case 1:
             return z;
         case 2:
             return w - z;
         case 3:
-            return x + g.gx * w;
+            return x + double(g.gx) * w;
         case 4:
-            return g.gx * w - x;
+            return double(g.gx) * w - x;
         case 5:
-            return y + g.gy * w;
+            return y + double(g.gy) * w;
         default:
-            return g.gy * w - y;
+            return double(g.gy) * w - y;
     }
+}
+inline double plane_distance(int p, const float* v, const GuardBand& g) {
+    return plane_distance<double>(p, v[0], v[1], v[2], v[3], g);
 }
 
 // Bit p is set when the vertex is outside plane p. NaN compares false, so a NaN vertex is "inside"
@@ -80,6 +85,27 @@ inline std::uint32_t outcode(const float* v, const GuardBand& g) {
     for (int p = 0; p < kClipPlaneCount; ++p)
         if (plane_distance(p, v, g) < 0) code |= 1u << p;
     return code;
+}
+
+// outcode() of four clip positions, lane k of x, y, z, w each (hlsl_lanes.hpp), two a step: the same
+// distances, in double vectors.
+using Double2 = double __attribute__((vector_size(16)));
+inline std::array<std::uint8_t, 4> outcode_lanes(const glm::vec<4, hlsl::FloatLanes>& position,
+                                                 const GuardBand& g) {
+    using Mask = std::int64_t __attribute__((vector_size(16)));
+    std::array<std::uint8_t, 4> codes{};
+    for (int h = 0; h < 2; ++h) {
+        auto pair = [&](const hlsl::FloatLanes& l) {
+            return Double2{double(l[2 * h]), double(l[2 * h + 1])};
+        };
+        const Double2 x = pair(position.x), y = pair(position.y), z = pair(position.z), w = pair(position.w);
+        Mask code = {};
+        for (int p = 0; p < kClipPlaneCount; ++p)
+            code |= (plane_distance(p, x, y, z, w, g) < Double2{}) & (Mask{} + (1 << p));
+        codes[std::size_t(2 * h)] = std::uint8_t(code[0]),
+                              codes[std::size_t(2 * h + 1)] = std::uint8_t(code[1]);
+    }
+    return codes;
 }
 
 // The point where the edge from `in` (distance d_in >= 0 to the plane) to `out` (d_out < 0) crosses

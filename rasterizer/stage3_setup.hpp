@@ -82,27 +82,62 @@ struct WindowVertex {
     bool valid;  // finite and within the grid's range, w > 0
 };
 
-inline WindowVertex to_window(const float* p, const Viewport& vp) {
-    const fixed::Grid& grid = vp.grid;
+// The window position of clip position (x, y, z, w), in double: D is double, or two vertices'
+// doubles (to_window_lanes).
+template <typename D>
+struct WindowPosition {
+    D x, y, z;
+    WindowPosition(D cx, D cy, D cz, D cw, const Viewport& vp) {
+        const D inv_w = 1.0 / cw;
+        // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
+        // the image at centre + offset.
+        x = (cx * inv_w + 1.0) * 0.5 * double(vp.width) - vp.sample_dx;
+        y = (1.0 - cy * inv_w) * 0.5 * double(vp.height) - vp.sample_dy;
+        z = cz * inv_w;
+    }
+};
+
+// The window vertex at window position (xw, yw, zw) of a vertex with clip w, valid or not.
+inline WindowVertex snapped(double xw, double yw, double zw, float w, bool valid, const Viewport& vp) {
     WindowVertex v{};
-    const double inv_w = 1.0 / double(p[3]);
-    // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
-    // the image at centre + offset.
-    const double xw = (double(p[0]) * inv_w + 1.0) * 0.5 * vp.width - vp.sample_dx;
-    const double yw = (1.0 - double(p[1]) * inv_w) * 0.5 * vp.height - vp.sample_dy;
-    const double zw = double(p[2]) * inv_w;
-    // The negated comparisons also catch NaN.
-    v.valid =
-        std::fabs(xw) <= grid.max_window && std::fabs(yw) <= grid.max_window && std::isfinite(zw) && p[3] > 0;
+    v.valid = valid;
     if (!v.valid) return v;
     if (vp.float_edges) {
         v.fX = float(xw), v.fY = float(yw);
     } else {
-        v.X = std::int32_t(round_to_int(xw * double(grid.one)));
-        v.Y = std::int32_t(round_to_int(yw * double(grid.one)));
+        v.X = std::int32_t(round_to_int(xw * double(vp.grid.one)));
+        v.Y = std::int32_t(round_to_int(yw * double(vp.grid.one)));
     }
-    v.z = float(zw), v.w = p[3];
+    v.z = float(zw), v.w = w;
     return v;
+}
+
+inline WindowVertex to_window(const float* p, const Viewport& vp) {
+    const WindowPosition<double> wp(p[0], p[1], p[2], p[3], vp);
+    // The negated comparisons also catch NaN.
+    const double max = vp.grid.max_window;
+    const bool valid = std::fabs(wp.x) <= max && std::fabs(wp.y) <= max && std::isfinite(wp.z) && p[3] > 0;
+    return snapped(wp.x, wp.y, wp.z, p[3], valid, vp);
+}
+
+// to_window() of four clip positions, lane k of x, y, z, w each (hlsl_lanes.hpp): the divisions and
+// the window transform two a step, in double vectors, then each vertex snapped as above.
+inline void to_window_lanes(const glm::vec<4, hlsl::FloatLanes>& position, const Viewport& vp,
+                            WindowVertex (&out)[hlsl::kVertexLanes]) {
+    using Mask = std::int64_t __attribute__((vector_size(16)));
+    const Double2 max = Double2{} + vp.grid.max_window, infinity = Double2{} + HUGE_VAL;
+    const Double2 sign = {-0.0, -0.0};
+    for (int h = 0; h < 2; ++h) {
+        auto pair = [&](const hlsl::FloatLanes& l) {
+            return Double2{double(l[2 * h]), double(l[2 * h + 1])};
+        };
+        const Double2 w = pair(position.w);
+        const WindowPosition<Double2> wp(pair(position.x), pair(position.y), pair(position.z), w, vp);
+        auto abs = [&](Double2 v) { return Double2(Mask(v) & ~Mask(sign)); };
+        const Mask valid = (abs(wp.x) <= max) & (abs(wp.y) <= max) & (abs(wp.z) < infinity) & (w > Double2{});
+        for (int k = 0; k < 2; ++k)
+            out[2 * h + k] = snapped(wp.x[k], wp.y[k], wp.z[k], position.w[2 * h + k], valid[k] != 0, vp);
+    }
 }
 
 namespace detail {

@@ -5,6 +5,7 @@
 // D3DX layouts, which GLM itself does not know about.
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <initializer_list>
 #include <limits>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "rasterizer/hlsl.hpp"
+#include "rasterizer/hlsl_lanes.hpp"
 #include "rasterizer/normal_matrix.hpp"
 
 namespace softvs {
@@ -395,6 +397,69 @@ TEST(NormalMatrix, SingularScaleFallsBackToCofactor) {
     EXPECT_EQ(n.x, 0.0);
     EXPECT_GT(n.y, 0.0);
     EXPECT_EQ(n.z, 0.0);
+}
+
+// ---- lanes (hlsl_lanes.hpp): the scalar operations, four vertices at once ---------------------------
+
+const float kSpecials[] = {0.0f,
+                           -0.0f,
+                           0.5f,
+                           1.0f,
+                           2.0f,
+                           -1.0f,
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::max()};
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Why: max, min and saturate decide by comparisons, and NaN and the zeros' signs go whichever way
+// the scalar comparison sends them; a lane must send them the same way.
+TEST(Lanes, MaxMinSaturateAreTheScalarOnesInEveryLane) {
+    for (float a : kSpecials)
+        for (float b : kSpecials) {
+            const FloatLanes la(FloatLanes::Vector{a, b, a, b}), lb(FloatLanes::Vector{b, a, b, a});
+            const FloatLanes mx = max(la, lb), mn = min(la, lb), sat = saturate(la);
+            const FloatLanes mx0 = max(0, la);
+            for (int k = 0; k < kVertexLanes; ++k) {
+                const float x = la[k], y = lb[k];
+                EXPECT_TRUE(same_bits(mx[k], hlsl::max(x, y))) << x << ", " << y;
+                EXPECT_TRUE(same_bits(mn[k], hlsl::min(x, y))) << x << ", " << y;
+                EXPECT_TRUE(same_bits(sat[k], saturate(x))) << x;
+                EXPECT_TRUE(same_bits(mx0[k], hlsl::max(0, x))) << x;
+            }
+        }
+}
+
+// Why: normalize is a dot product, a square root, a division and three products; in lanes those
+// are the packed instructions of the same IEEE operations, so the bits match even where the
+// result is NaN (a zero vector) or zero (a huge one).
+TEST(Lanes, NormalizeIsTheFloatOneInEveryLane) {
+    const float3 vectors[] = {{3, 4, 12},        {0, 0, 0},
+                              {1e30f, 1e30f, 0}, {1e-30f, 0, 0},
+                              {-0.0f, 2, -1},    {std::numeric_limits<float>::infinity(), 0, 0},
+                              {0.1f, 0.2f, 0.3f}};
+    for (const float3& a : vectors)
+        for (const float3& b : vectors) {
+            glm::vec<3, FloatLanes> v;
+            for (int i = 0; i < 3; ++i) v[i] = FloatLanes(FloatLanes::Vector{a[i], b[i], b[i], a[i]});
+            const glm::vec<3, FloatLanes> n = Lanes::normalize(v);
+            const float3 na = Float::normalize(a), nb = Float::normalize(b);
+            for (int i = 0; i < 3; ++i) {
+                EXPECT_TRUE(same_bits(n[i][0], na[i]) && same_bits(n[i][3], na[i])) << a[i];
+                EXPECT_TRUE(same_bits(n[i][1], nb[i]) && same_bits(n[i][2], nb[i])) << b[i];
+            }
+        }
+}
+
+// Why: a uniform is one value in every lane, -0 and NaN included (a broadcast by 0 + s would turn
+// -0 into +0).
+TEST(Lanes, AUniformIsTheSameBitsInEveryLane) {
+    for (float s : kSpecials) {
+        const FloatLanes l = s;
+        for (int k = 0; k < kVertexLanes; ++k) EXPECT_TRUE(same_bits(l[k], s)) << s;
+    }
 }
 
 }  // namespace

@@ -1,19 +1,26 @@
 // programs_test — the shipped vertex programs, called directly as functors, with their Globals filled
 // by softvs::make_globals from an ObjectState (as the pipeline does) or by hand. Expected colours are
 // worked out by hand in the comments next to them.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <ostream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rasterizer/draw.hpp"
+#include "rasterizer/float_env.hpp"
 #include "rasterizer/hlsl.hpp"
 #include "rasterizer/mesh.hpp"
 #include "rasterizer/normal_matrix.hpp"
 #include "rasterizer/program.hpp"
+#include "rasterizer/stage1_vertex.hpp"
 #include "scenes/render.hpp"
 #include "scenes/scene.hpp"
 #include "test_util.hpp"  // readable failure messages for glm vectors
@@ -461,6 +468,173 @@ static_assert(all_variants_draw_with_the_librarys_stages<programs::LambertWitOf>
 static_assert(all_variants_draw_with_the_librarys_stages<programs::LambertWorldOf>());
 static_assert(all_variants_draw_with_the_librarys_stages<programs::NormalsOf>());
 static_assert(all_variants_draw_with_the_librarys_stages<programs::UnlitOf>());
+
+// ---- the vertex stage in lanes (rasterizer/hlsl_lanes.hpp) ------------------------------------------
+
+// Which programs run four vertices at once: those without a branch on a vertex's values, in the
+// lesson's float arithmetic only (a compile-time check).
+static_assert(hlsl::RunsInLanes<programs::LambertWit> && hlsl::RunsInLanes<programs::LambertWorld> &&
+              hlsl::RunsInLanes<programs::HalfLambert> && hlsl::RunsInLanes<programs::HalfLambertClamped> &&
+              hlsl::RunsInLanes<programs::AmbientEmissive> && hlsl::RunsInLanes<programs::Normals> &&
+              hlsl::RunsInLanes<programs::Unlit>);
+static_assert(
+    !hlsl::RunsInLanes<programs::LambertLightsOf<hlsl::Float>>);  // branches on each light's distance
+static_assert(!hlsl::RunsInLanes<programs::LambertWitOf<hlsl::Double>> &&
+              !hlsl::RunsInLanes<programs::LambertWitOf<hlsl::FastRsqrt>>);
+
+// Floats that probe the lanes: the ordinary, the signed zeros, subnormals (flushed), the largest,
+// the infinities and NaN.
+float probe_float(std::uint32_t& state) {
+    state = state * 1664525u + 1013904223u;
+    const std::uint32_t r = state >> 8;
+    switch (r % 16) {
+        case 0:
+            return 0.0f;
+        case 1:
+            return -0.0f;
+        case 2:
+            return std::numeric_limits<float>::denorm_min() * float(r % 7 + 1);
+        case 3:
+            return std::numeric_limits<float>::max();
+        case 4:
+            return -std::numeric_limits<float>::infinity();
+        case 5:
+            return std::numeric_limits<float>::quiet_NaN();
+        case 6:
+            return 1e-20f;
+        default:
+            return (float(r % 20001) - 10000.0f) / 2500.0f;  // [-4, 4]
+    }
+}
+template <typename T>
+void fill_probes(T& value, std::uint32_t& state) {
+    static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(float) == 0);
+    float f[sizeof(T) / sizeof(float)];
+    for (float& x : f) x = probe_float(state);
+    std::memcpy(&value, f, sizeof(T));
+}
+
+bool same_bits_or_both_nan(float a, float b) {
+    return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+}
+
+// Why: a program runs in lanes only because each lane does that vertex's float operations in the
+// same order, so every output must be the same bits as the program run once per vertex, zero's sign
+// included, for any globals and inputs and any count of the last lanes. A NaN must be a NaN: which
+// one (its sign) follows the order the compiler gives a commutative operation's operands, in the
+// scalar code too, and nothing downstream tells NaNs apart (every comparison is false, saturate
+// makes each 0).
+template <typename P>
+void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
+    const ScopedFloatEnvironment flush;  // as every pipeline thread runs
+    std::uint32_t state = seed;
+    for (int round = 0; round < 200; ++round) {
+        typename P::Globals g{};
+        if (round % 2 == 0)
+            g = make_globals<typename P::Globals>(material_state());
+        else
+            fill_probes(g, state);
+        typename P::In in[kVertexBatch];
+        for (auto& v : in) fill_probes(v, state);
+        const std::size_t count = 1 + std::size_t(round) % kVertexBatch;
+        std::size_t seen = 0;
+        run_in_lanes<P>(in, count, globals_in_lanes<P>(g),
+                        [&](std::size_t k, const auto& outs, const auto&, std::size_t n) {
+                            EXPECT_EQ(k, seen);
+                            EXPECT_EQ(n, std::min<std::size_t>(kVertexLanes, count - k));
+                            for (std::size_t j = 0; j < n; ++j, ++seen) {
+                                const auto one = OutputLayout<typename P::Out>::to_floats(P{}(in[k + j], g));
+                                const auto lanes = OutputLayout<typename P::Out>::to_floats(outs[j]);
+                                for (std::size_t f = 0; f < one.size(); ++f)
+                                    EXPECT_TRUE(same_bits_or_both_nan(one[f], lanes[f]))
+                                        << P::name << ", vertex " << k + j << " of " << count << ", float "
+                                        << f << ": " << one[f] << " one at a time, " << lanes[f]
+                                        << " in lanes";
+                            }
+                        });
+        EXPECT_EQ(seen, count);
+    }
+}
+TEST(VertexLanes, EveryLaneProgramGivesTheBitsOfOneVertexAtATime) {
+    expect_lanes_equal_one_vertex_at_a_time<programs::LambertWit>(1);
+    expect_lanes_equal_one_vertex_at_a_time<programs::LambertWorld>(2);
+    expect_lanes_equal_one_vertex_at_a_time<programs::HalfLambert>(3);
+    expect_lanes_equal_one_vertex_at_a_time<programs::HalfLambertClamped>(4);
+    expect_lanes_equal_one_vertex_at_a_time<programs::AmbientEmissive>(5);
+    expect_lanes_equal_one_vertex_at_a_time<programs::Normals>(6);
+    expect_lanes_equal_one_vertex_at_a_time<programs::Unlit>(7);
+}
+
+// Why: setup reads each vertex's outcode and snapped window position, which the vertex stage
+// computes four at a time for a program in lanes; they must be what the one-vertex functions give,
+// on the planes and the guard band's edges, for w at and below zero, NaN and the infinities, under
+// every grid and edge mode and with a sample offset.
+TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
+    const ScopedFloatEnvironment flush;
+    std::uint32_t state = 21;
+    for (const int bits : {4, 8, 16})
+        for (const bool float_edges : {false, true}) {
+            Viewport vp{640,
+                        480,
+                        float_edges ? 0.25 : 0.0,
+                        float_edges ? -0.125 : 0.0,
+                        fixed::Grid::with_bits(bits),
+                        float_edges};
+            const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
+            for (int round = 0; round < 2000; ++round) {
+                float p[4][4];
+                for (auto& v : p)
+                    for (float& c : v) c = probe_float(state);
+                if (round % 3 == 0)  // on the planes: x = gx w, y = -gy w, z = w, z = 0
+                    p[0][0] = guard.gx * p[0][3], p[1][1] = -guard.gy * p[1][3], p[2][2] = p[2][3],
+                    p[3][2] = 0;
+                glm::vec<4, FloatLanes> position;
+                for (int c = 0; c < 4; ++c)
+                    position[c] = FloatLanes(FloatLanes::Vector{p[0][c], p[1][c], p[2][c], p[3][c]});
+                const std::array<std::uint8_t, kVertexLanes> codes = outcode_lanes(position, guard);
+                WindowVertex windows[kVertexLanes];
+                to_window_lanes(position, vp, windows);
+                for (int k = 0; k < kVertexLanes; ++k) {
+                    EXPECT_EQ(codes[k], outcode(p[k], guard));
+                    const WindowVertex one = to_window(p[k], vp), &lane = windows[k];
+                    EXPECT_EQ(lane.valid, one.valid);
+                    EXPECT_EQ(lane.X, one.X);
+                    EXPECT_EQ(lane.Y, one.Y);
+                    for (auto [a, b] :
+                         {std::pair{lane.fX, one.fX}, {lane.fY, one.fY}, {lane.z, one.z}, {lane.w, one.w}})
+                        EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << a << " " << b;
+                }
+            }
+        }
+}
+
+// Why: the vertex stage's lanes must cover every vertex once, in chunks and batches whose last
+// lanes are partial, and store what the program gives for it.
+TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
+    Mesh mesh;
+    std::uint32_t state = 11;
+    for (int i = 0; i < 4099; ++i) {  // past one chunk of 4096, with 3 vertices over
+        float p[3], n[3];
+        for (float& x : p) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 4 - 2;
+        for (float& x : n) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 2 - 1;
+        mesh.positions.push_back({p[0], p[1], p[2]});
+        mesh.normals.push_back({n[0], n[1], n[2]});
+    }
+    ObjectState s = material_state();
+    s.world = hlsl::scaling(1, 3, 0.5);
+    s.light_dir = kSlantLight;
+    const auto g = make_globals<LambertWit::Globals>(s);
+    ThreadPool pool(2);
+    std::vector<ClipVertex<OutputLayout<LambertWit::Out>::floats>> out;
+    run_vertex_stage(LambertWit{}, g, mesh, out, pool);
+    ASSERT_EQ(out.size(), mesh.vertex_count());
+    const ScopedFloatEnvironment flush;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const auto one =
+            OutputLayout<LambertWit::Out>::to_floats(LambertWit{}(fetch_vertex<LambertWit::In>(mesh, i), g));
+        ASSERT_EQ(std::memcmp(one.data(), out[i].data(), sizeof(one)), 0) << "vertex " << i;
+    }
+}
 
 }  // namespace
 }  // namespace softvs

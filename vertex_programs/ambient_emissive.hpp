@@ -17,6 +17,7 @@ struct AmbientEmissiveOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "ambient_emissive";
     static constexpr const char* summary = "emissive + ambient only: flat colour, no normal read";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

@@ -21,6 +21,7 @@ struct HalfLambertOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "half_lambert";
     static constexpr const char* summary = "Half-Lambert (N.L * 0.5 + 0.5)^2, normal by g_WIT";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

@@ -19,6 +19,7 @@ struct HalfLambertClampedOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "half_lambert_clamped";
     static constexpr const char* summary = "Half-Lambert on the clamped cosine (max(0, N.L) * 0.5 + 0.5)^2";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

@@ -26,6 +26,7 @@ struct LambertWitOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "lambert_wit";
     static constexpr const char* summary = "Lambert, normal by the world inverse-transpose g_WIT (correct)";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

@@ -19,6 +19,7 @@ struct LambertWorldOf {
     static constexpr const char* name = "lambert_world";
     static constexpr const char* summary =
         "Lambert, normal by the world matrix (wrong under non-uniform scale)";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

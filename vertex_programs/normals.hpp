@@ -18,6 +18,7 @@ struct NormalsOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "normals";
     static constexpr const char* summary = "world normal (by g_WIT) as colour: N * 0.5 + 0.5";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

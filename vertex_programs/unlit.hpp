@@ -20,6 +20,7 @@ struct UnlitOf {
     SOFTVS_ARITHMETIC(A)
     static constexpr const char* name = "unlit";
     static constexpr const char* summary = "the material's base colour, no lighting (KHR_materials_unlit)";
+    static constexpr bool vertex_lanes = true;  // no branch on a vertex's values (rasterizer/hlsl_lanes.hpp)
 
     struct In {
         float4 POSITION;

@@ -1,0 +1,126 @@
+// vertex_lanes.hpp — a program's structs between one vertex and hlsl::Lanes' four (hlsl_lanes.hpp):
+// its globals broadcast to every lane, four vertices' inputs gathered lane by lane, and the lanes'
+// outputs scattered back to four vertices. The structs of P = Of<Float> and of Of<Lanes> have the
+// same members in the same order (reflect.hpp reads them), float where P has float.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+#include <utility>
+
+#include "hlsl_lanes.hpp"
+#include "reflect.hpp"
+
+namespace softvs::lanes {
+
+using hlsl::FloatLanes;
+using hlsl::kVertexLanes;
+
+template <typename T>
+inline constexpr bool is_glm_vec_or_mat = false;
+template <glm::length_t N, typename T>
+inline constexpr bool is_glm_vec_or_mat<glm::vec<N, T>> = true;
+template <glm::length_t C, glm::length_t R, typename T>
+inline constexpr bool is_glm_vec_or_mat<glm::mat<C, R, T>> = true;
+
+// Calls f(member of a, member of b) for each pair of members of two aggregates with as many members.
+template <typename A, typename B, typename F>
+[[gnu::always_inline]] inline void for_each_member_pair(A& a, B& b, F&& f) {
+    auto ta = reflect::tie_members(a);
+    auto tb = reflect::tie_members(b);
+    static_assert(std::tuple_size_v<decltype(ta)> == std::tuple_size_v<decltype(tb)>);
+    [&]<std::size_t... I>(std::index_sequence<I...>) { (f(std::get<I>(ta), std::get<I>(tb)), ...); }
+    (std::make_index_sequence<std::tuple_size_v<decltype(ta)>>{});
+}
+
+// A uniform value in every lane: floats broadcast, anything of the same type (an int) copied.
+template <typename S, typename L>
+[[gnu::always_inline]] inline void broadcast(const S& s, L& l) {
+    if constexpr (std::is_same_v<S, L>) {
+        l = s;
+    } else if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
+        l = FloatLanes(s);
+    } else if constexpr (is_glm_vec_or_mat<S>) {
+        for (glm::length_t i = 0; i < S::length(); ++i) broadcast(s[i], l[i]);
+    } else if constexpr (std::is_array_v<S>) {
+        for (std::size_t i = 0; i < std::extent_v<S>; ++i) broadcast(s[i], l[i]);
+    } else {
+        static_assert(std::is_aggregate_v<S>, "a global of a type the lanes do not know");
+        for_each_member_pair(s, l, [](const auto& sm, auto& lm) { broadcast(sm, lm); });
+    }
+}
+
+// Lane k of `l` from s[k] (the inputs: floats, float vectors and matrices only, per vertex).
+template <typename S, typename L>
+[[gnu::always_inline]] inline void gather(const S* const (&s)[kVertexLanes], L& l) {
+    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
+        l = FloatLanes(FloatLanes::Vector{*s[0], *s[1], *s[2], *s[3]});
+    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
+        __m128 r0 = _mm_loadu_ps(&s[0]->x), r1 = _mm_loadu_ps(&s[1]->x), r2 = _mm_loadu_ps(&s[2]->x),
+               r3 = _mm_loadu_ps(&s[3]->x);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        l = L(FloatLanes(r0), FloatLanes(r1), FloatLanes(r2), FloatLanes(r3));
+    } else {
+        static_assert(is_glm_vec_or_mat<S>, "an input the lanes cannot hold: floats, vectors, matrices");
+        for (glm::length_t i = 0; i < S::length(); ++i) {
+            const std::remove_cvref_t<decltype((*s[0])[i])>* si[kVertexLanes];
+            for (int k = 0; k < kVertexLanes; ++k) si[k] = &(*s[k])[i];
+            gather(si, l[i]);
+        }
+    }
+}
+
+// s[k] from lane k of `l`.
+template <typename L, typename S>
+[[gnu::always_inline]] inline void scatter(const L& l, S* const (&s)[kVertexLanes]) {
+    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
+        for (int k = 0; k < kVertexLanes; ++k) *s[k] = l[k];
+    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
+        __m128 r0 = l.x.v, r1 = l.y.v, r2 = l.z.v, r3 = l.w.v;
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(&s[0]->x, r0), _mm_storeu_ps(&s[1]->x, r1), _mm_storeu_ps(&s[2]->x, r2);
+        _mm_storeu_ps(&s[3]->x, r3);
+    } else {
+        static_assert(is_glm_vec_or_mat<S>, "an output the lanes cannot hold: floats, vectors, matrices");
+        for (glm::length_t i = 0; i < S::length(); ++i) {
+            std::remove_cvref_t<decltype((*s[0])[i])>* si[kVertexLanes];
+            for (int k = 0; k < kVertexLanes; ++k) si[k] = &(*s[k])[i];
+            scatter(l[i], si);
+        }
+    }
+}
+
+// The lanes' In from four vertices' In, member by member.
+template <typename LaneIn, typename In>
+[[gnu::always_inline]] inline LaneIn gather_inputs(const In* in) {
+    LaneIn l{};
+    auto t = [&](int k) { return reflect::tie_members(in[k]); };
+    const std::array ts{t(0), t(1), t(2), t(3)};
+    auto tl = reflect::tie_members(l);
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (gather({&std::get<I>(ts[0]), &std::get<I>(ts[1]), &std::get<I>(ts[2]), &std::get<I>(ts[3])},
+                std::get<I>(tl)),
+         ...);
+    }
+    (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
+    return l;
+}
+
+// Four vertices' Out from the lanes' Out, member by member.
+template <typename Out, typename LaneOut>
+[[gnu::always_inline]] inline std::array<Out, kVertexLanes> scatter_outputs(const LaneOut& l) {
+    std::array<Out, kVertexLanes> out{};
+    auto t = [&](int k) { return reflect::tie_members(out[std::size_t(k)]); };
+    const std::array ts{t(0), t(1), t(2), t(3)};
+    auto tl = reflect::tie_members(l);
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        (scatter(std::get<I>(tl),
+                 {&std::get<I>(ts[0]), &std::get<I>(ts[1]), &std::get<I>(ts[2]), &std::get<I>(ts[3])}),
+         ...);
+    }
+    (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
+    return out;
+}
+
+}  // namespace softvs::lanes
