@@ -195,7 +195,7 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
-        chunk.reset(band_count(vp.height));
+        chunk.reset(band_count(vp.height), pool.size() > 1);
         const std::size_t begin = c * chunk_size, end = std::min(primitives, begin + chunk_size);
         std::visit(
             [&](const auto& ib) {
@@ -206,6 +206,7 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
                 if (!ok) bad_index[c] = 1;
             },
             mesh.indices);
+        if (chunk.streamed) _mm_sfence();  // its triangles (stage4_bin.hpp) before the pass ends
         per_worker[worker] += st;
     });
     return std::find(bad_index.begin(), bad_index.end(), 1) == bad_index.end();

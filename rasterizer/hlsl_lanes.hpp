@@ -98,10 +98,22 @@ template <typename U>
 requires std::is_arithmetic_v<U> &&(!NotFloatFloating<U>)inline FloatLanes min(FloatLanes a, U b) {
     return min(a, FloatLanes(b));
 }
+template <NotFloatFloating U>
+FloatLanes max(FloatLanes, U) = delete;  // scalar max(x, 0.3) is a double: see the top of this file
+template <NotFloatFloating U>
+FloatLanes max(U, FloatLanes) = delete;
+template <NotFloatFloating U>
+FloatLanes min(FloatLanes, U) = delete;
+template <NotFloatFloating U>
+FloatLanes min(U, FloatLanes) = delete;
 inline FloatLanes saturate(FloatLanes x) {
     const FloatLanes zero(0.0f), one(1.0f);
     return select(x.v > zero.v, select(x.v < one.v, x, one), zero);
 }
+
+// GLM's float vectors run its generic templates, the code FloatLanes' vectors run, only while its
+// aligned (SIMD) types are not the default.
+static_assert(!glm::detail::is_aligned<glm::defaultp>::value);
 
 struct Lanes {  // hlsl::Float over kVertexLanes vertices
     using real = FloatLanes;

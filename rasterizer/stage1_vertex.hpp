@@ -37,17 +37,17 @@ static_assert(kVertexBatch % hlsl::kVertexLanes == 0);
 template <VertexProgram P>
 auto globals_in_lanes(const typename P::Globals& globals) {
     if constexpr (hlsl::RunsInLanes<P>) {
-        typename hlsl::LanesOf<P>::type::Globals lanes;
-        lanes::broadcast(globals, lanes);
-        return lanes;
+        typename hlsl::LanesOf<P>::type::Globals lane_globals;
+        lanes::broadcast(globals, lane_globals);
+        return lane_globals;
     } else {
         return nullptr;
     }
 }
 
-// The program over in[0, count), four vertices at once: done(k, outs, lanes, n) for each four from
-// in[k], with n of them real (the last four may be fewer: their other lanes run copies of in[0],
-// whose outputs are dropped), `outs` the outputs per vertex and `lanes` as the program gave them.
+// The program over in[0, count), four vertices at once: done(k, outs, lane_out, live) for each four
+// from in[k], `live` of them in use (the last four may be fewer: their other lanes run copies of
+// in[0], whose outputs are dropped), `outs` the outputs per vertex, `lane_out` as the program gave them.
 template <VertexProgram P, typename Done>
 [[gnu::flatten]] void run_in_lanes(typename P::In (&in)[kVertexBatch], std::size_t count,
                                    const typename hlsl::LanesOf<P>::type::Globals& globals, Done&& done) {
@@ -55,8 +55,8 @@ template <VertexProgram P, typename Done>
     constexpr std::size_t kLanes = hlsl::kVertexLanes;
     for (std::size_t k = count; k % kLanes != 0; ++k) in[k] = in[0];
     for (std::size_t k = 0; k < count; k += kLanes) {
-        const auto lanes = LaneProgram{}(lanes::gather_inputs<typename LaneProgram::In>(in + k), globals);
-        done(k, lanes::scatter_outputs<typename P::Out>(lanes), lanes, std::min(kLanes, count - k));
+        const auto lane_out = LaneProgram{}(lanes::gather_inputs<typename LaneProgram::In>(in + k), globals);
+        done(k, lanes::scatter_outputs<typename P::Out>(lane_out), lane_out, std::min(kLanes, count - k));
     }
 }
 
@@ -81,14 +81,14 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
                 in[k] = fetch_vertex<typename P::In>(mesh, first + k, deform);
             if constexpr (hlsl::RunsInLanes<P>) {
                 run_in_lanes<P>(in, count, lane_globals,
-                                [&](std::size_t k, const auto& outs, const auto& lanes, std::size_t real) {
+                                [&](std::size_t k, const auto& outs, const auto& lane_out, std::size_t live) {
                                     const std::size_t i = first + k;
-                                    for (std::size_t j = 0; j < real; ++j)
+                                    for (std::size_t j = 0; j < live; ++j)
                                         out[i + j] = OutputLayout<typename P::Out>::to_floats(outs[j]);
-                                    if constexpr (requires { after.lanes(i, real, lanes.SV_Position); })
-                                        after.lanes(i, real, lanes.SV_Position);
+                                    if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
+                                        after.lanes(i, live, lane_out.SV_Position);
                                     else
-                                        for (std::size_t j = 0; j < real; ++j) after(i + j, out[i + j]);
+                                        for (std::size_t j = 0; j < live; ++j) after(i + j, out[i + j]);
                                 });
             } else {
                 for (std::size_t k = 0, i = first; k < count; ++k, ++i) {

@@ -10,7 +10,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
+
+#include <emmintrin.h>
 
 #include "stage3_setup.hpp"
 
@@ -23,16 +29,55 @@ inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows;
 // Aligned to a cache line: two threads setting up neighbouring chunks push to their own vectors,
 // and with the vectors' ends on one line every push would move that line between the cores (this
 // alone took setup of workload (b) from about 1.1x to about 1.5x faster on two threads than on one).
+// An allocator whose resize() leaves new elements uninitialised (default-initialised), for a buffer
+// about to be written whole.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+        using other = UninitializedAllocator<U>;
+    };
+    UninitializedAllocator() = default;
+    template <typename U>
+    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <typename U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+// Copies t to `to` with non-temporal stores, past the caches. With two or more threads, a set-up
+// triangle is read by the thread that owns its band, often not the one that set it up: written
+// through the cache, each of its lines would move from the writer's cache to the reader's (slow
+// between the cores of different core complexes), and a large scene's triangles (tens of MB, read
+// only when the frame is finished) would first be read in from memory by the writer. Measured:
+// docs/performance.md. With one thread they stay in cache for the scanline stage: written as usual.
+template <typename T>
+void stream_to(T* to, const T& t) {
+    static_assert(sizeof(T) % 16 == 0 && alignof(T) >= 16 && std::is_trivially_copyable_v<T>);
+    const auto* from = reinterpret_cast<const __m128i*>(&t);
+    auto* out = reinterpret_cast<__m128i*>(to);
+    for (std::size_t i = 0; i < sizeof(T) / 16; ++i) _mm_stream_si128(out + i, _mm_loadu_si128(from + i));
+}
+
 template <std::size_t V>
 struct alignas(64) BinnedChunk {
-    std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
+    // In submission order (clipped fans in order), written by stream_to when `streamed`: the thread
+    // that set them up then calls _mm_sfence before another reads them.
+    std::vector<SetupTriangle<V>, UninitializedAllocator<SetupTriangle<V>>> triangles;
+    bool streamed = false;
     std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
     std::vector<std::uint32_t> sources;             // each one's index-buffer triangle, when traced
 
     // Empties the chunk for reuse, keeping its memory: a frame drawn again allocates nothing (and
     // takes no page faults, which two threads would serialise on in the kernel).
-    void reset(int band_count) {
+    void reset(int band_count, bool stream) {
         triangles.clear(), sources.clear();
+        streamed = stream;
         bands.resize(std::size_t(band_count));
         for (auto& b : bands) b.clear();
     }
@@ -41,7 +86,12 @@ struct alignas(64) BinnedChunk {
     bool add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return false;
         const auto index = std::uint32_t(triangles.size());
-        triangles.push_back(t);
+        if (streamed) {
+            triangles.resize(triangles.size() + 1);
+            stream_to(&triangles.back(), t);
+        } else {
+            triangles.push_back(t);
+        }
         for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b)
             bands[b].push_back(index);
         return true;

@@ -9,6 +9,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <glm/gtc/type_ptr.hpp>
+
 #include "hlsl_lanes.hpp"
 #include "reflect.hpp"
 
@@ -57,8 +59,9 @@ template <typename S, typename L>
     if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
         l = FloatLanes(FloatLanes::Vector{*s[0], *s[1], *s[2], *s[3]});
     } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
-        __m128 r0 = _mm_loadu_ps(&s[0]->x), r1 = _mm_loadu_ps(&s[1]->x), r2 = _mm_loadu_ps(&s[2]->x),
-               r3 = _mm_loadu_ps(&s[3]->x);
+        static_assert(sizeof(S) == 4 * sizeof(float));             // x, y, z, w contiguous
+        __m128 r0 = _mm_loadu_ps(glm::value_ptr(*s[0])), r1 = _mm_loadu_ps(glm::value_ptr(*s[1])),
+               r2 = _mm_loadu_ps(glm::value_ptr(*s[2])), r3 = _mm_loadu_ps(glm::value_ptr(*s[3]));
         _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
         l = L(FloatLanes(r0), FloatLanes(r1), FloatLanes(r2), FloatLanes(r3));
     } else {
@@ -79,8 +82,9 @@ template <typename L, typename S>
     } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
         __m128 r0 = l.x.v, r1 = l.y.v, r2 = l.z.v, r3 = l.w.v;
         _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        _mm_storeu_ps(&s[0]->x, r0), _mm_storeu_ps(&s[1]->x, r1), _mm_storeu_ps(&s[2]->x, r2);
-        _mm_storeu_ps(&s[3]->x, r3);
+        static_assert(sizeof(S) == 4 * sizeof(float));  // x, y, z, w contiguous
+        _mm_storeu_ps(glm::value_ptr(*s[0]), r0), _mm_storeu_ps(glm::value_ptr(*s[1]), r1);
+        _mm_storeu_ps(glm::value_ptr(*s[2]), r2), _mm_storeu_ps(glm::value_ptr(*s[3]), r3);
     } else {
         static_assert(is_glm_vec_or_mat<S>, "an output the lanes cannot hold: floats, vectors, matrices");
         for (glm::length_t i = 0; i < S::length(); ++i) {

@@ -497,7 +497,8 @@ float probe_float(std::uint32_t& state) {
         case 3:
             return std::numeric_limits<float>::max();
         case 4:
-            return -std::numeric_limits<float>::infinity();
+            return (r & 256) ? std::numeric_limits<float>::infinity()
+                             : -std::numeric_limits<float>::infinity();
         case 5:
             return std::numeric_limits<float>::quiet_NaN();
         case 6:
@@ -576,8 +577,8 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
         for (const bool float_edges : {false, true}) {
             Viewport vp{640,
                         480,
-                        float_edges ? 0.25 : 0.0,
-                        float_edges ? -0.125 : 0.0,
+                        bits == 8 ? 0.0 : 0.25,
+                        bits == 8 ? 0.0 : -0.125,
                         fixed::Grid::with_bits(bits),
                         float_edges};
             const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
@@ -585,9 +586,12 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
                 float p[4][4];
                 for (auto& v : p)
                     for (float& c : v) c = probe_float(state);
-                if (round % 3 == 0)  // on the planes: x = gx w, y = -gy w, z = w, z = 0
+                if (round % 3 ==
+                    0) {  // exactly on the planes: x = gx w, y = -gy w (w a power of 2), z = w, z = 0
+                    p[0][3] = p[1][3] = 4.0f;
                     p[0][0] = guard.gx * p[0][3], p[1][1] = -guard.gy * p[1][3], p[2][2] = p[2][3],
                     p[3][2] = 0;
+                }
                 glm::vec<4, FloatLanes> position;
                 for (int c = 0; c < 4; ++c)
                     position[c] = FloatLanes(FloatLanes::Vector{p[0][c], p[1][c], p[2][c], p[3][c]});
@@ -609,11 +613,12 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
 }
 
 // Why: the vertex stage's lanes must cover every vertex once, in chunks and batches whose last
-// lanes are partial, and store what the program gives for it.
+// lanes are partial, and store what the program gives for it, with the outcode and window position
+// setup reads.
 TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     Mesh mesh;
     std::uint32_t state = 11;
-    for (int i = 0; i < 4099; ++i) {  // past one chunk of 4096, with 3 vertices over
+    for (int i = 0; i < 4099; ++i) {  // 8 chunks of 512 (two threads), then 3 vertices
         float p[3], n[3];
         for (float& x : p) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 4 - 2;
         for (float& x : n) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 2 - 1;
@@ -622,19 +627,59 @@ TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     }
     ObjectState s = material_state();
     s.world = hlsl::scaling(1, 3, 0.5);
+    s.view = hlsl::look_at_lh({0, 0, -0.8}, {0, 0, 0}, {0, 1, 0});  // some vertices behind the eye
+    s.proj = hlsl::perspective_fov_lh(1.0, 4.0 / 3.0, 0.5, 10);
     s.light_dir = kSlantLight;
     const auto g = make_globals<LambertWit::Globals>(s);
+    const Viewport vp{640, 480};
+    const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
     ThreadPool pool(2);
     std::vector<ClipVertex<OutputLayout<LambertWit::Out>::floats>> out;
-    run_vertex_stage(LambertWit{}, g, mesh, out, pool);
+    std::vector<std::uint8_t> codes(mesh.vertex_count());
+    std::vector<WindowVertex> windows(mesh.vertex_count());
+    run_vertex_stage(LambertWit{}, g, mesh, out, pool,
+                     softvs::detail::OutcodeAndWindow{guard, vp, codes.data(), windows.data()});
     ASSERT_EQ(out.size(), mesh.vertex_count());
     const ScopedFloatEnvironment flush;
+    std::size_t outside = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
         const auto one =
             OutputLayout<LambertWit::Out>::to_floats(LambertWit{}(fetch_vertex<LambertWit::In>(mesh, i), g));
         ASSERT_EQ(std::memcmp(one.data(), out[i].data(), sizeof(one)), 0) << "vertex " << i;
+        ASSERT_EQ(codes[i], outcode(one.data(), guard)) << "vertex " << i;
+        const WindowVertex w = to_window(one.data(), vp);
+        ASSERT_TRUE(windows[i].valid == w.valid && windows[i].X == w.X && windows[i].Y == w.Y &&
+                    std::memcmp(&windows[i].z, &w.z, sizeof w.z) == 0 &&
+                    std::memcmp(&windows[i].w, &w.w, sizeof w.w) == 0)
+            << "vertex " << i;
+        outside += codes[i] != 0;
     }
+    EXPECT_GT(outside, 0u);  // the outcodes were put to the test
+    EXPECT_LT(outside, out.size());
 }
+
+// The lanes refuse what would make them differ from one vertex at a time (hlsl_lanes.hpp): no
+// comparison or truth value, no double.
+template <typename T>
+concept MultipliesByADouble = requires(T x) {
+    x * 0.3;
+};
+template <typename T>
+concept TakesMaxWithADouble = requires(T x) {
+    max(x, 0.3);
+};
+template <typename T>
+concept Compares = requires(T x) {
+    x < x;
+};
+template <typename T>
+concept IsATruthValue = requires(T x) {
+    bool(x);
+};
+static_assert(MultipliesByADouble<float> && !MultipliesByADouble<FloatLanes>);
+static_assert(TakesMaxWithADouble<float> && !TakesMaxWithADouble<FloatLanes>);
+static_assert(Compares<float> && !Compares<FloatLanes>);
+static_assert(IsATruthValue<float> && !IsATruthValue<FloatLanes>);
 
 }  // namespace
 }  // namespace softvs
