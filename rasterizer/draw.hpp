@@ -96,16 +96,23 @@ struct OutcodeAndWindow {
     const Viewport& vp;
     std::uint8_t* codes;
     WindowVertex* windows;
+    bool stream = false;  // windows past the caches (streaming.hpp), as the vertex stage's outputs
     template <std::size_t N>
     void operator()(std::size_t i, const ClipVertex<N>& out) const {
         codes[i] = std::uint8_t(outcode(out.data(), guard));
-        windows[i] = to_window(out.data(), vp);
+        store(i, to_window(out.data(), vp));
     }
     void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
         const std::array<std::uint8_t, hlsl::kVertexLanes> c = outcode_lanes(position, guard);
         WindowVertex w[hlsl::kVertexLanes];
         to_window_lanes(position, vp, w);
-        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], windows[first + j] = w[j];
+        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], store(first + j, w[j]);
+    }
+    void store(std::size_t i, const WindowVertex& w) const {
+        if (stream)
+            stream_to(&windows[i], w);
+        else
+            windows[i] = w;
     }
 };
 
@@ -410,8 +417,10 @@ class Frame {
         auto& v = scratch<OutputLayout<typename P::Out>::floats>();
         v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
-        run_vertex_stage(program, globals, mesh, v.shaded, pool_,
-                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data()}, state.deform);
+        run_vertex_stage(
+            program, globals, mesh, v.shaded, pool_,
+            detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data(), pool_.size() > 1},
+            state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(

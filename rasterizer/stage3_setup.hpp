@@ -74,10 +74,10 @@ inline bool culled(CullMode cull, bool clockwise) {
 // A clip vertex after the divide by w and the viewport, snapped: what setup reads of a vertex, the
 // same for every triangle that shares it (so computed once per vertex, with its outcode, by the
 // vertex stage; see draw.hpp).
-struct WindowVertex {
-    std::int32_t X, Y;  // fixed point, 1/2^B px (unset with float edges)
-    float fX, fY;       // px, with float edges (unset otherwise)
-    float z;            // z/w
+struct alignas(16) WindowVertex {  // whole 16-byte blocks: the vertex stage may stream them
+    std::int32_t X, Y;             // fixed point, 1/2^B px (unset with float edges)
+    float fX, fY;                  // px, with float edges (unset otherwise)
+    float z;                       // z/w
     float w;
     bool valid;  // finite and within the grid's range, w > 0
 };

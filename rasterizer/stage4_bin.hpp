@@ -16,9 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include <emmintrin.h>
-
 #include "stage3_setup.hpp"
+#include "streaming.hpp"
 
 namespace softvs {
 
@@ -50,24 +49,10 @@ struct UninitializedAllocator : std::allocator<T> {
     }
 };
 
-// Copies t to `to` with non-temporal stores, past the caches. With two or more threads, a set-up
-// triangle is read by the thread that owns its band, often not the one that set it up: written
-// through the cache, each of its lines would move from the writer's cache to the reader's (slow
-// between the cores of different core complexes), and a large scene's triangles (tens of MB, read
-// only when the frame is finished) would first be read in from memory by the writer. Measured:
-// docs/performance.md. With one thread they stay in cache for the scanline stage: written as usual.
-template <typename T>
-void stream_to(T* to, const T& t) {
-    static_assert(sizeof(T) % 16 == 0 && alignof(T) >= 16 && std::is_trivially_copyable_v<T>);
-    const auto* from = reinterpret_cast<const __m128i*>(&t);
-    auto* out = reinterpret_cast<__m128i*>(to);
-    for (std::size_t i = 0; i < sizeof(T) / 16; ++i) _mm_stream_si128(out + i, _mm_loadu_si128(from + i));
-}
-
 template <std::size_t V>
 struct alignas(64) BinnedChunk {
-    // In submission order (clipped fans in order), written by stream_to when `streamed`: the thread
-    // that set them up then calls _mm_sfence before another reads them.
+    // In submission order (clipped fans in order), streamed (streaming.hpp) when `streamed`: the
+    // thread that set them up then calls _mm_sfence before another reads them.
     std::vector<SetupTriangle<V>, UninitializedAllocator<SetupTriangle<V>>> triangles;
     bool streamed = false;
     std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
