@@ -47,19 +47,31 @@ auto globals_in_lanes(const typename P::Globals& globals) {
     }
 }
 
-// The program over in[0, count), four vertices at once: done(k, outs, lane_out, live) for each four
-// from in[k], `live` of them in use (the last four may be fewer: their other lanes run copies of
-// in[0], whose outputs are dropped), `outs` the outputs per vertex, `lane_out` as the program gave them.
-template <VertexProgram P, typename Done>
-[[gnu::flatten]] void run_in_lanes(typename P::In (&in)[kVertexBatch], std::size_t count,
+// The program over vertices 0 .. count - 1 of a batch, four at once: inputs(k, live) gives the lanes'
+// In for vertices k .. k + live - 1 (the last four may be fewer: the other lanes' outputs are
+// dropped), and done(k, outs, lane_out, live) gets their outputs per vertex and as the program gave them.
+template <VertexProgram P, typename Inputs, typename Done>
+[[gnu::flatten]] void run_in_lanes(std::size_t count, Inputs&& inputs,
                                    const typename hlsl::LanesOf<P>::type::Globals& globals, Done&& done) {
     using LaneProgram = typename hlsl::LanesOf<P>::type;
     constexpr std::size_t kLanes = hlsl::kVertexLanes;
-    for (std::size_t k = count; k % kLanes != 0; ++k) in[k] = in[0];
     for (std::size_t k = 0; k < count; k += kLanes) {
-        const auto lane_out = LaneProgram{}(lanes::gather_inputs<typename LaneProgram::In>(in + k), globals);
-        done(k, lanes::scatter_outputs<typename P::Out>(lane_out), lane_out, std::min(kLanes, count - k));
+        const std::size_t live = std::min(kLanes, count - k);
+        const auto lane_out = LaneProgram{}(inputs(k, live), globals);
+        done(k, lanes::scatter_outputs<typename P::Out>(lane_out), lane_out, live);
     }
+}
+
+// run_in_lanes over in[0, count), assembled by fetch_vertex (which deforms), gathered four at a time;
+// the last four's unused lanes run copies of in[0].
+template <VertexProgram P, typename Done>
+void run_in_lanes(typename P::In (&in)[kVertexBatch], std::size_t count,
+                  const typename hlsl::LanesOf<P>::type::Globals& globals, Done&& done) {
+    using LaneIn = typename hlsl::LanesOf<P>::type::In;
+    for (std::size_t k = count; k % hlsl::kVertexLanes != 0; ++k) in[k] = in[0];
+    run_in_lanes<P>(
+        count, [&](std::size_t k, std::size_t) { return lanes::gather_inputs<LaneIn>(in + k); }, globals,
+        done);
 }
 
 template <VertexProgram P, typename After = NothingAfter>
@@ -86,21 +98,31 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
         typename P::In in[kVertexBatch];
         for (std::size_t first = chunk * chunk_size; first < end; first += kVertexBatch) {
             const std::size_t count = std::min(kVertexBatch, end - first);
+            [[maybe_unused]] auto done = [&](std::size_t k, const auto& outs, const auto& lane_out,
+                                             std::size_t live) {
+                const std::size_t i = first + k;
+                Floats v[hlsl::kVertexLanes];
+                for (std::size_t j = 0; j < live; ++j)
+                    store(i + j, v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]));
+                if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
+                    after.lanes(i, live, lane_out.SV_Position);
+                else
+                    for (std::size_t j = 0; j < live; ++j) after(i + j, v[j]);
+            };
+            if constexpr (hlsl::RunsInLanes<P>) {
+                if (deform == VertexDeform{}) {  // the streams as they are, four vertices at a time
+                    using LaneIn = typename hlsl::LanesOf<P>::type::In;
+                    auto inputs = [&](std::size_t k, std::size_t live) {
+                        return lanes::fetch_inputs<LaneIn>(mesh, first + k, live);
+                    };
+                    run_in_lanes<P>(count, inputs, lane_globals, done);
+                    continue;
+                }
+            }
             for (std::size_t k = 0; k < count; ++k)
                 in[k] = fetch_vertex<typename P::In>(mesh, first + k, deform);
             if constexpr (hlsl::RunsInLanes<P>) {
-                run_in_lanes<P>(in, count, lane_globals,
-                                [&](std::size_t k, const auto& outs, const auto& lane_out, std::size_t live) {
-                                    const std::size_t i = first + k;
-                                    Floats v[hlsl::kVertexLanes];
-                                    for (std::size_t j = 0; j < live; ++j)
-                                        store(i + j,
-                                              v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]));
-                                    if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
-                                        after.lanes(i, live, lane_out.SV_Position);
-                                    else
-                                        for (std::size_t j = 0; j < live; ++j) after(i + j, v[j]);
-                                });
+                run_in_lanes<P>(in, count, lane_globals, done);
             } else {
                 for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
                     const Floats v = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));

@@ -12,6 +12,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "hlsl_lanes.hpp"
+#include "mesh.hpp"
 #include "reflect.hpp"
 
 namespace softvs::lanes {
@@ -125,6 +126,43 @@ template <typename Out, typename LaneOut>
     }
     (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
     return out;
+}
+
+// The lanes' In for vertices first .. first + live - 1 (live <= 4) read straight from the mesh's
+// streams, when nothing deforms them: fetch_vertex's conversions lane by lane (a stream's element
+// truncated to the member's length; POSITION's w 1 when it has one), the unused lanes repeating
+// vertex `first`.
+template <typename LaneIn>
+[[gnu::always_inline]] inline LaneIn fetch_inputs(const Mesh& m, std::size_t first, std::size_t live) {
+    std::size_t index[kVertexLanes];
+    for (std::size_t k = 0; k < std::size_t(kVertexLanes); ++k) index[k] = first + (k < live ? k : 0);
+    auto from = [&](const auto& stream, auto& member) {
+        using S = typename std::remove_cvref_t<decltype(stream)>::value_type;
+        using L = std::remove_cvref_t<decltype(member)>;
+        static_assert(is_glm_vec_or_mat<L> && L::length() <= S::length() + 1,
+                      "an input the lanes cannot hold: a float vector at most one longer than its stream");
+        for (glm::length_t c = 0; c < L::length(); ++c)
+            member[c] = c < S::length()
+                            ? FloatLanes(FloatLanes::Vector{stream[index[0]][c], stream[index[1]][c],
+                                                            stream[index[2]][c], stream[index[3]][c]})
+                            : FloatLanes(1.0f);
+    };
+    LaneIn in{};
+    if constexpr (requires { in.POSITION; }) from(m.positions, in.POSITION);
+    if constexpr (requires { in.NORMAL; }) {
+        static_assert(decltype(in.NORMAL)::length() <= 3);
+        from(m.normals, in.NORMAL);
+    }
+    if constexpr (requires { in.COLOR0; }) from(m.colors, in.COLOR0);
+    if constexpr (requires { in.TEXCOORD0; }) {
+        static_assert(decltype(in.TEXCOORD0)::length() <= 2);
+        from(m.texcoords, in.TEXCOORD0);
+    }
+    if constexpr (requires { in.TEXCOORD1; }) {
+        static_assert(decltype(in.TEXCOORD1)::length() <= 2);
+        from(m.texcoords1, in.TEXCOORD1);
+    }
+    return in;
 }
 
 }  // namespace softvs::lanes

@@ -658,6 +658,74 @@ TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     EXPECT_LT(outside, out.size());
 }
 
+// A program over an arithmetic that reads every stream the vertex stage feeds, for the lanes' input
+// assembly: colours and both sets of texture coordinates as well as position and normal.
+template <typename A = hlsl::Float>
+struct EveryStreamOf {
+    SOFTVS_ARITHMETIC(A)
+    static constexpr const char* name = "every_stream";
+    static constexpr bool vertex_lanes = true;
+    struct In {
+        float4 POSITION;
+        float3 NORMAL;
+        float4 COLOR0;
+        float2 TEXCOORD0, TEXCOORD1;
+    };
+    struct Globals {
+        float4x4 g_WVP;
+    };
+    struct Out {
+        float4 SV_Position;
+        float4 COLOR0;
+        float4 TEXCOORD0;
+    };
+    Out operator()(const In& in, const Globals& g) const {
+        Out out;
+        out.SV_Position = mul(in.POSITION, g.g_WVP);
+        out.COLOR0 = in.COLOR0 * float4(in.NORMAL, 1.0f);
+        out.TEXCOORD0 = float4(in.TEXCOORD0, in.TEXCOORD1);
+        return out;
+    }
+};
+
+// Why: the vertex stage reads a mesh's streams four vertices at a time straight into the lanes when
+// nothing deforms them, and through fetch_vertex when something does (here a morph target); both
+// must give each vertex what the program gives it one at a time.
+TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
+    using P = EveryStreamOf<>;
+    static_assert(hlsl::RunsInLanes<P>);
+    Mesh mesh;
+    MorphTarget target;
+    std::uint32_t state = 31;
+    for (int i = 0; i < 1027; ++i) {
+        auto v3 = [&] { return float3(probe_float(state), probe_float(state), probe_float(state)); };
+        mesh.positions.push_back(v3()), mesh.normals.push_back(v3());
+        mesh.colors.push_back(
+            {probe_float(state), probe_float(state), probe_float(state), probe_float(state)});
+        mesh.texcoords.push_back({probe_float(state), probe_float(state)});
+        mesh.texcoords1.push_back({probe_float(state), probe_float(state)});
+        target.positions.push_back(v3()), target.normals.push_back(v3());
+    }
+    mesh.targets.push_back(target);
+    const std::vector<float> weights{0.25f};
+    ObjectState s;
+    s.proj = hlsl::perspective_fov_lh(1.0, 1.5, 0.5, 10);
+    const auto g = make_globals<P::Globals>(s);
+    ThreadPool pool(2);
+    for (const VertexDeform deform : {VertexDeform{}, VertexDeform{&weights, nullptr}}) {
+        std::vector<ClipVertex<OutputLayout<P::Out>::floats>> out;
+        run_vertex_stage(P{}, g, mesh, out, pool, NothingAfter{}, deform);
+        ASSERT_EQ(out.size(), mesh.vertex_count());
+        const ScopedFloatEnvironment flush;
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            const auto one = OutputLayout<P::Out>::to_floats(P{}(fetch_vertex<P::In>(mesh, i, deform), g));
+            for (std::size_t f = 0; f < one.size(); ++f)
+                ASSERT_TRUE(same_bits_or_both_nan(one[f], out[i][f]))
+                    << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
+        }
+    }
+}
+
 // The lanes refuse what would make them differ from one vertex at a time (hlsl_lanes.hpp): no
 // comparison or truth value, no double.
 template <typename T>
