@@ -8,7 +8,9 @@
 // the same code for both). So the outputs are the same bits, and the vertex stage (stage1_vertex.hpp)
 // may run a program in lanes instead of once per vertex. (A NaN is a NaN: which of two NaNs an
 // operation returns follows the order of its operands, which the compiler picks for a commutative
-// one, in scalar code too; no comparison and no saturate tells NaNs apart.)
+// one, in scalar code too; no comparison and no saturate tells NaNs apart. And a compiler may fold
+// an operation with a literal that makes it an identity, x * 1 or x - 0, into x, here or there:
+// the two differ only for a subnormal x, which the operation would have flushed to zero.)
 //
 // What keeps that true is what does not compile: FloatLanes has no comparison and no conversion to
 // bool, so a program that branches on a vertex's values (`if`, `?:`, GLM's clamp) cannot run in

@@ -682,7 +682,7 @@ struct EveryStreamOf {
     Out operator()(const In& in, const Globals& g) const {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
-        out.COLOR0 = in.COLOR0 * float4(in.NORMAL, 1.0f);
+        out.COLOR0 = in.COLOR0 * float4(in.NORMAL, 0.5f);  // not 1: see hlsl_lanes.hpp on x * 1
         out.TEXCOORD0 = float4(in.TEXCOORD0, in.TEXCOORD1);
         return out;
     }
