@@ -84,30 +84,29 @@ inline FloatLanes sqrt(FloatLanes x) { return FloatLanes(_mm_sqrt_ps(x.v)); }  /
 // hlsl.hpp's max, min and saturate, lane by lane: the same comparisons, so NaN goes the same way.
 inline FloatLanes max(FloatLanes a, FloatLanes b) { return select(a.v < b.v, b, a); }
 inline FloatLanes min(FloatLanes a, FloatLanes b) { return select(b.v < a.v, b, a); }
-template <typename U>
-requires std::is_arithmetic_v<U> &&(!NotFloatFloating<U>)inline FloatLanes max(U a, FloatLanes b) {
-    return max(FloatLanes(a), b);
+// With a uniform: a float or an integer, converted to float as in the scalar code's common type; a
+// double is refused (the scalar max(x, 0.3) is a double: see the top of this file).
+template <typename A, typename B>
+concept LanesAndScalar = (std::is_same_v<A, FloatLanes> && std::is_arithmetic_v<B>) ||
+                         (std::is_arithmetic_v<A> && std::is_same_v<B, FloatLanes>);
+template <typename A, typename B>
+concept LanesAndUniform = LanesAndScalar<A, B> && !NotFloatFloating<A> && !NotFloatFloating<B>;
+template <typename A, typename B>
+concept LanesAndDouble = LanesAndScalar<A, B> &&(NotFloatFloating<A> || NotFloatFloating<B>);
+template <typename A, typename B>
+inline FloatLanes max(A a, B b) requires LanesAndUniform<A, B> {
+    return max(FloatLanes(a), FloatLanes(b));
 }
-template <typename U>
-requires std::is_arithmetic_v<U> &&(!NotFloatFloating<U>)inline FloatLanes max(FloatLanes a, U b) {
-    return max(a, FloatLanes(b));
+template <typename A, typename B>
+inline FloatLanes min(A a, B b) requires LanesAndUniform<A, B> {
+    return min(FloatLanes(a), FloatLanes(b));
 }
-template <typename U>
-requires std::is_arithmetic_v<U> &&(!NotFloatFloating<U>)inline FloatLanes min(U a, FloatLanes b) {
-    return min(FloatLanes(a), b);
-}
-template <typename U>
-requires std::is_arithmetic_v<U> &&(!NotFloatFloating<U>)inline FloatLanes min(FloatLanes a, U b) {
-    return min(a, FloatLanes(b));
-}
-template <NotFloatFloating U>
-FloatLanes max(FloatLanes, U) = delete;  // scalar max(x, 0.3) is a double: see the top of this file
-template <NotFloatFloating U>
-FloatLanes max(U, FloatLanes) = delete;
-template <NotFloatFloating U>
-FloatLanes min(FloatLanes, U) = delete;
-template <NotFloatFloating U>
-FloatLanes min(U, FloatLanes) = delete;
+template <typename A, typename B>
+FloatLanes max(A, B) requires LanesAndDouble<A, B>
+= delete;
+template <typename A, typename B>
+FloatLanes min(A, B) requires LanesAndDouble<A, B>
+= delete;
 inline FloatLanes saturate(FloatLanes x) {
     const FloatLanes zero(0.0f), one(1.0f);
     return select(x.v > zero.v, select(x.v < one.v, x, one), zero);
