@@ -100,19 +100,13 @@ struct OutcodeAndWindow {
     template <std::size_t N>
     void operator()(std::size_t i, const ClipVertex<N>& out) const {
         codes[i] = std::uint8_t(outcode(out.data(), guard));
-        store(i, to_window(out.data(), vp));
+        store(windows[i], to_window(out.data(), vp), stream);
     }
     void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
         const std::array<std::uint8_t, hlsl::kVertexLanes> c = outcode_lanes(position, guard);
         WindowVertex w[hlsl::kVertexLanes];
         to_window_lanes(position, vp, w);
-        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], store(first + j, w[j]);
-    }
-    void store(std::size_t i, const WindowVertex& w) const {
-        if (stream)
-            stream_to(&windows[i], w);
-        else
-            windows[i] = w;
+        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], store(windows[first + j], w[j], stream);
     }
 };
 
@@ -202,7 +196,7 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
-        chunk.reset(band_count(vp.height), pool.size() > 1);
+        chunk.reset(band_count(vp.height), streams_between(pool.size()));
         const std::size_t begin = c * chunk_size, end = std::min(primitives, begin + chunk_size);
         std::visit(
             [&](const auto& ib) {
@@ -417,10 +411,10 @@ class Frame {
         auto& v = scratch<OutputLayout<typename P::Out>::floats>();
         v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
-        run_vertex_stage(
-            program, globals, mesh, v.shaded, pool_,
-            detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data(), pool_.size() > 1},
-            state.deform);
+        run_vertex_stage(program, globals, mesh, v.shaded, pool_,
+                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data(),
+                                                  streams_between(pool_.size())},
+                         state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(

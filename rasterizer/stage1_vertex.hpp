@@ -21,10 +21,10 @@
 namespace softvs {
 
 // Shades every vertex of `mesh` into `out` (with two or more threads, past the caches:
-// streaming.hpp), then calls after(i, out[i]) for each (in the same
-// parallel pass, while the vertex is in cache: draw.hpp computes what setup needs of it there), or,
-// for a program run in lanes, after.lanes(i, n, position) for vertices i .. i + n - 1 when `after`
-// has that form, with their SV_Position in lanes.
+// streaming.hpp), then calls after(i, out[i]) for each, in the same parallel pass, while the vertex
+// is in cache (draw.hpp computes what setup needs of it there); or, for a program run in lanes,
+// after.lanes(i, n, position) for vertices i .. i + n - 1 when `after` has that form, with their
+// SV_Position in lanes.
 struct NothingAfter {
     template <typename V>
     void operator()(std::size_t, const V&) const {}
@@ -83,12 +83,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     out.resize(n);
     [[maybe_unused]] const auto lane_globals = globals_in_lanes<P>(globals);
     using Floats = ClipVertex<OutputLayout<typename P::Out>::floats>;
-    const bool stream = pool.size() > 1;  // setup reads them on any thread (streaming.hpp)
-    auto store = [&](std::size_t i, const Floats& v) {
-        if constexpr (sizeof(Floats) % 16 == 0)
-            if (stream) return stream_to(&out[i], v);
-        out[i] = v;
-    };
+    const bool stream = streams_between(pool.size());  // setup reads them on any thread
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         // Input assembly for a batch of vertices, then the program over the batch: the program (a
@@ -103,7 +98,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
                 const std::size_t i = first + k;
                 Floats v[hlsl::kVertexLanes];
                 for (std::size_t j = 0; j < live; ++j)
-                    store(i + j, v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]));
+                    store(out[i + j], v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]), stream);
                 if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
                     after.lanes(i, live, lane_out.SV_Position);
                 else
@@ -126,7 +121,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
             } else {
                 for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
                     const Floats v = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));
-                    store(i, v);
+                    store(out[i], v, stream);
                     after(i, v);
                 }
             }

@@ -89,21 +89,17 @@ inline std::uint32_t outcode(const float* v, const GuardBand& g) {
 
 // outcode() of four clip positions, lane k of x, y, z, w each (hlsl_lanes.hpp), two a step: the same
 // distances, in double vectors.
-using Double2 = double __attribute__((vector_size(16)));
 inline std::array<std::uint8_t, 4> outcode_lanes(const glm::vec<4, hlsl::FloatLanes>& position,
                                                  const GuardBand& g) {
-    using Mask = std::int64_t __attribute__((vector_size(16)));
+    using hlsl::Double2, hlsl::Double2Mask, hlsl::widened_pair;
     std::array<std::uint8_t, 4> codes{};
     for (int h = 0; h < 2; ++h) {
-        auto pair = [&](const hlsl::FloatLanes& l) {
-            return Double2{double(l[2 * h]), double(l[2 * h + 1])};
-        };
-        const Double2 x = pair(position.x), y = pair(position.y), z = pair(position.z), w = pair(position.w);
-        Mask code = {};
+        const Double2 x = widened_pair(position.x, h), y = widened_pair(position.y, h),
+                      z = widened_pair(position.z, h), w = widened_pair(position.w, h);
+        Double2Mask code = {};
         for (int p = 0; p < kClipPlaneCount; ++p)
-            code |= (plane_distance(p, x, y, z, w, g) < Double2{}) & (Mask{} + (1 << p));
-        codes[std::size_t(2 * h)] = std::uint8_t(code[0]),
-                              codes[std::size_t(2 * h + 1)] = std::uint8_t(code[1]);
+            code |= (plane_distance(p, x, y, z, w, g) < Double2{}) & (Double2Mask{} + (1 << p));
+        for (int k = 0; k < 2; ++k) codes[std::size_t(2 * h + k)] = std::uint8_t(code[k]);
     }
     return codes;
 }

@@ -124,17 +124,16 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
 // the window transform two a step, in double vectors, then each vertex snapped as above.
 inline void to_window_lanes(const glm::vec<4, hlsl::FloatLanes>& position, const Viewport& vp,
                             WindowVertex (&out)[hlsl::kVertexLanes]) {
-    using Mask = std::int64_t __attribute__((vector_size(16)));
+    using hlsl::Double2, hlsl::Double2Mask, hlsl::widened_pair;
     const Double2 max = Double2{} + vp.grid.max_window, infinity = Double2{} + HUGE_VAL;
     const Double2 sign = {-0.0, -0.0};
+    auto abs = [&](Double2 v) { return Double2(Double2Mask(v) & ~Double2Mask(sign)); };
     for (int h = 0; h < 2; ++h) {
-        auto pair = [&](const hlsl::FloatLanes& l) {
-            return Double2{double(l[2 * h]), double(l[2 * h + 1])};
-        };
-        const Double2 w = pair(position.w);
-        const WindowPosition<Double2> wp(pair(position.x), pair(position.y), pair(position.z), w, vp);
-        auto abs = [&](Double2 v) { return Double2(Mask(v) & ~Mask(sign)); };
-        const Mask valid = (abs(wp.x) <= max) & (abs(wp.y) <= max) & (abs(wp.z) < infinity) & (w > Double2{});
+        const Double2 w = widened_pair(position.w, h);
+        const WindowPosition<Double2> wp(widened_pair(position.x, h), widened_pair(position.y, h),
+                                         widened_pair(position.z, h), w, vp);
+        const Double2Mask valid =
+            (abs(wp.x) <= max) & (abs(wp.y) <= max) & (abs(wp.z) < infinity) & (w > Double2{});
         for (int k = 0; k < 2; ++k)
             out[2 * h + k] = snapped(wp.x[k], wp.y[k], wp.z[k], position.w[2 * h + k], valid[k] != 0, vp);
     }

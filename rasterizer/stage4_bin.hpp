@@ -25,9 +25,6 @@ inline constexpr int kBandRows = 32;
 
 inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
 
-// Aligned to a cache line: two threads setting up neighbouring chunks push to their own vectors,
-// and with the vectors' ends on one line every push would move that line between the cores (this
-// alone took setup of workload (b) from about 1.1x to about 1.5x faster on two threads than on one).
 // An allocator whose resize() leaves new elements uninitialised (default-initialised), for a buffer
 // about to be written whole.
 template <typename T>
@@ -49,6 +46,9 @@ struct UninitializedAllocator : std::allocator<T> {
     }
 };
 
+// Aligned to a cache line: two threads setting up neighbouring chunks push to their own vectors,
+// and with the vectors' ends on one line every push would move that line between the cores (this
+// alone took setup of workload (b) from about 1.1x to about 1.5x faster on two threads than on one).
 template <std::size_t V>
 struct alignas(64) BinnedChunk {
     // In submission order (clipped fans in order), streamed (streaming.hpp) when `streamed`: the
@@ -71,12 +71,8 @@ struct alignas(64) BinnedChunk {
     bool add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return false;
         const auto index = std::uint32_t(triangles.size());
-        if (streamed) {
-            triangles.resize(triangles.size() + 1);
-            stream_to(&triangles.back(), t);
-        } else {
-            triangles.push_back(t);
-        }
+        triangles.resize(triangles.size() + 1);  // uninitialised: written whole next
+        store(triangles.back(), t, streamed);
         for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b)
             bands[b].push_back(index);
         return true;

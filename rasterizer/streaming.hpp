@@ -26,4 +26,15 @@ void stream_to(T* to, const T& t) {
     for (std::size_t i = 0; i < sizeof(T) / 16; ++i) _mm_stream_si128(out + i, _mm_loadu_si128(from + i));
 }
 
+// Whether a pass over `threads` threads streams what it writes for the next pass (above).
+inline bool streams_between(std::size_t threads) { return threads > 1; }
+
+// slot = t: streamed when `stream` and T is whole 16-byte blocks, else through the cache.
+template <typename T>
+void store(T& slot, const T& t, bool stream) {
+    if constexpr (sizeof(T) % 16 == 0)
+        if (stream) return stream_to(&slot, t);
+    slot = t;
+}
+
 }  // namespace softvs

@@ -96,19 +96,29 @@ template <typename L, typename S>
     }
 }
 
+// Calls f(member I of l, {&member I of s[0], ..., &member I of s[3]}) for each member I of the lanes'
+// struct l and of the four structs s[0 .. 3].
+template <typename L, typename S, typename F>
+[[gnu::always_inline]] inline void for_each_member_of_four(L& l, S* s, F&& f) {
+    auto t = [&](int k) { return reflect::tie_members(s[k]); };
+    const std::array ts{t(0), t(1), t(2), t(3)};
+    auto tl = reflect::tie_members(l);
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        auto one = [&]<std::size_t M>(std::integral_constant<std::size_t, M>) {
+            decltype(&std::get<M>(ts[0])) const members[kVertexLanes] = {
+                &std::get<M>(ts[0]), &std::get<M>(ts[1]), &std::get<M>(ts[2]), &std::get<M>(ts[3])};
+            f(std::get<M>(tl), members);
+        };
+        (one(std::integral_constant<std::size_t, I>{}), ...);
+    }
+    (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
+}
+
 // The lanes' In from four vertices' In, member by member.
 template <typename LaneIn, typename In>
 [[gnu::always_inline]] inline LaneIn gather_inputs(const In* in) {
     LaneIn l{};
-    auto t = [&](int k) { return reflect::tie_members(in[k]); };
-    const std::array ts{t(0), t(1), t(2), t(3)};
-    auto tl = reflect::tie_members(l);
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-        (gather({&std::get<I>(ts[0]), &std::get<I>(ts[1]), &std::get<I>(ts[2]), &std::get<I>(ts[3])},
-                std::get<I>(tl)),
-         ...);
-    }
-    (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
+    for_each_member_of_four(l, in, [](auto& lane, const auto& members) { gather(members, lane); });
     return l;
 }
 
@@ -116,15 +126,8 @@ template <typename LaneIn, typename In>
 template <typename Out, typename LaneOut>
 [[gnu::always_inline]] inline std::array<Out, kVertexLanes> scatter_outputs(const LaneOut& l) {
     std::array<Out, kVertexLanes> out{};
-    auto t = [&](int k) { return reflect::tie_members(out[std::size_t(k)]); };
-    const std::array ts{t(0), t(1), t(2), t(3)};
-    auto tl = reflect::tie_members(l);
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-        (scatter(std::get<I>(tl),
-                 {&std::get<I>(ts[0]), &std::get<I>(ts[1]), &std::get<I>(ts[2]), &std::get<I>(ts[3])}),
-         ...);
-    }
-    (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
+    for_each_member_of_four(l, out.data(),
+                            [](const auto& lane, const auto& members) { scatter(lane, members); });
     return out;
 }
 
@@ -136,11 +139,13 @@ template <typename LaneIn>
 [[gnu::always_inline]] inline LaneIn fetch_inputs(const Mesh& m, std::size_t first, std::size_t live) {
     std::size_t index[kVertexLanes];
     for (std::size_t k = 0; k < std::size_t(kVertexLanes); ++k) index[k] = first + (k < live ? k : 0);
-    auto from = [&](const auto& stream, auto& member) {
+    // POSITION alone may be one longer than its stream (w = 1); any other member is truncated.
+    auto from = [&](const auto& stream, auto& member, auto position) {
         using S = typename std::remove_cvref_t<decltype(stream)>::value_type;
         using L = std::remove_cvref_t<decltype(member)>;
-        static_assert(is_glm_vec_or_mat<L> && L::length() <= S::length() + 1,
-                      "an input the lanes cannot hold: a float vector at most one longer than its stream");
+        static_assert(
+            is_glm_vec_or_mat<L> && L::length() <= S::length() + (decltype(position)::value ? 1 : 0),
+            "an input the lanes cannot hold: a float vector no longer than its stream");
         for (glm::length_t c = 0; c < L::length(); ++c)
             member[c] = c < S::length()
                             ? FloatLanes(FloatLanes::Vector{stream[index[0]][c], stream[index[1]][c],
@@ -148,20 +153,11 @@ template <typename LaneIn>
                             : FloatLanes(1.0f);
     };
     LaneIn in{};
-    if constexpr (requires { in.POSITION; }) from(m.positions, in.POSITION);
-    if constexpr (requires { in.NORMAL; }) {
-        static_assert(decltype(in.NORMAL)::length() <= 3);
-        from(m.normals, in.NORMAL);
-    }
-    if constexpr (requires { in.COLOR0; }) from(m.colors, in.COLOR0);
-    if constexpr (requires { in.TEXCOORD0; }) {
-        static_assert(decltype(in.TEXCOORD0)::length() <= 2);
-        from(m.texcoords, in.TEXCOORD0);
-    }
-    if constexpr (requires { in.TEXCOORD1; }) {
-        static_assert(decltype(in.TEXCOORD1)::length() <= 2);
-        from(m.texcoords1, in.TEXCOORD1);
-    }
+    if constexpr (requires { in.POSITION; }) from(m.positions, in.POSITION, std::true_type{});
+    if constexpr (requires { in.NORMAL; }) from(m.normals, in.NORMAL, std::false_type{});
+    if constexpr (requires { in.COLOR0; }) from(m.colors, in.COLOR0, std::false_type{});
+    if constexpr (requires { in.TEXCOORD0; }) from(m.texcoords, in.TEXCOORD0, std::false_type{});
+    if constexpr (requires { in.TEXCOORD1; }) from(m.texcoords1, in.TEXCOORD1, std::false_type{});
     return in;
 }
 
