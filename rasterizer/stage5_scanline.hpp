@@ -23,6 +23,9 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+
+#include <emmintrin.h>
 
 #include "band_target.hpp"
 #include "fixed_point.hpp"
@@ -235,6 +238,81 @@ template <typename Target>
 concept DeferringTarget = requires(Target& t, const DeferredTriangle& d) {
     { t.defer(d) } -> std::same_as<std::uint32_t>;
 };
+
+// Whether small triangles of pixel stage R under state S take cover_small_rgba8: the span kernel's
+// state (span_kernel_runs) into an 8-bit target, not traced by explain --pixel.
+template <typename R, typename S>
+consteval bool small_kernel_runs() {
+    if constexpr (!span_kernel_runs<R, S>())
+        return false;
+    else
+        return S::format == ColorFormat::rgba8 && !observes_pixels<S>();
+}
+
+// COLOR0 of one fragment as rgba8: the kernel's lane (span_kernel.hpp) with the four channels as one
+// vector, each channel the scalar code's (c0 + q1*dc1) + q2*dc2, saturate, * 255, round half to even.
+// maxps and minps give hlsl::saturate to the bit (NaN -> 0), as in span_kernel.cpp.
+[[gnu::always_inline]] inline std::uint32_t rgba8_of(__m128 c0, __m128 dc1, __m128 dc2, float q1, float q2) {
+    const __m128 c =
+        _mm_add_ps(_mm_add_ps(c0, _mm_mul_ps(_mm_set1_ps(q1), dc1)), _mm_mul_ps(_mm_set1_ps(q2), dc2));
+    const __m128 unit = _mm_min_ps(_mm_max_ps(c, _mm_setzero_ps()), _mm_set1_ps(1.0f));
+    const __m128i bytes = _mm_cvtps_epi32(_mm_mul_ps(unit, _mm_set1_ps(255.0f)));  // 0..255 each
+    const __m128i words = _mm_packs_epi32(bytes, bytes);
+    return std::uint32_t(_mm_cvtsi128_si32(_mm_packus_epi16(words, words)));
+}
+
+// Stage 5 of a small triangle (small_triangle) whose pixel stage and state take it (small_kernel_runs):
+// cover_small's test of each box centre, and each covered centre's fragment as the span kernel computes
+// it. The fragment code of rasterize_rows, with its pixel stage, state and trace in general, costs
+// several times these few operations, and most fragments of small triangles come through here. In a
+// deferring band (band_target.hpp) each written pixel's id is cleared, as for any colour written at once.
+// Returns false, having done nothing, when the triangle is not small.
+template <std::size_t kColor0, std::size_t V, typename Target>
+[[gnu::flatten]] bool cover_small_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
+                                        PipelineStats& stats) {
+    static constexpr fixed::Grid grid{};
+    const FixedEdges edges(t.X.fixed, t.Y.fixed);
+    if (!small_triangle(edges, grid, row_begin, row_end)) return false;
+    const auto [first, last] = box_columns(edges, grid, target.width());
+    constexpr std::size_t k0 = kColor0 - 4;  // among the varyings
+    const __m128 c0 = _mm_loadu_ps(&t.a0[k0]), dc1 = _mm_loadu_ps(&t.da1[k0]), dc2 = _mm_loadu_ps(&t.da2[k0]);
+    bool clear_ids = false;
+    if constexpr (DeferringTarget<Target>) clear_ids = target.deferring();
+    std::uint64_t tested = 0, written = 0;
+    // Each row's first E_i by a step of 2^B*ex from the row before: exact, each is FixedEdges::at.
+    std::int64_t e_first[3], bias[3], step[3], row_step[3];
+    for (int i = 0; i < 3; ++i) {
+        e_first[i] = edges.at(i, grid, first, row_begin), bias[i] = edges.ey[i] > 0 ? 0 : 1;
+        step[i] = edges.step(i, grid), row_step[i] = edges.ex[i] * grid.one;
+    }
+    for (int row = row_begin; row < row_end && first <= last; ++row) {
+        touch(target, row, first, last + 1);
+        float* depth = target.depth_row(row);
+        std::uint8_t* color = target.color_u8_row(row);
+        std::int64_t e[3] = {e_first[0], e_first[1], e_first[2]};
+        for (int i = 0; i < 3; ++i) e_first[i] += row_step[i];
+        for (std::int64_t x = first; x <= last; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
+            if (!(e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0)) continue;
+            ++tested;
+            const float e0 = float(e[0]), e1 = float(e[1]), e2 = float(e[2]);
+            const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
+            const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
+            if (!(z < depth[x])) continue;  // LESS
+            const float p0 = e0 * t.kw[0], p1 = e1 * t.kw[1], p2 = e2 * t.kw[2];
+            const float inv_p = 1.0f / (p0 + p1 + p2);
+            const std::uint32_t rgba = rgba8_of(c0, dc1, dc2, p1 * inv_p, p2 * inv_p);
+            depth[x] = z, ++written;
+            std::memcpy(color + 4 * x, &rgba, 4);
+            if constexpr (DeferringTarget<Target>)
+                if (clear_ids) target.id_row(row)[x] = BandTarget::kNoTriangle;
+        }
+    }
+    stats.colors_computed += written;
+    if constexpr (DeferringTarget<Target>) target.count_written(written);
+    stats.fragments_tested += tested;
+    stats.fragments_written += written;
+    return true;
+}
 
 // The deferred triangle of a set-up triangle: its edge functions as planes in x and row, from
 // FixedEdges::at: E_i = ex*(one*row + half - oy) - ey*(one*x + half - ox).
@@ -554,6 +632,8 @@ template <typename R, typename S, typename Target>
 void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layout::varying_floats>& t,
                     const Viewport& vp, int row_begin, int row_end, Target& target, PipelineStats& stats,
                     bool line = false) {
+    if constexpr (detail::small_kernel_runs<R, S>())
+        if (!line && detail::cover_small_rgba8<R::color0>(t, row_begin, row_end, target, stats)) return;
     if (!S::default_grid && vp.float_edges && !line)
         detail::rasterize_rows<true>(stage, state, t, vp, row_begin, row_end, target, stats, false);
     else

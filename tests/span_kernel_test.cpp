@@ -120,30 +120,52 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
     return v;
 }
 
-// `boxed`: triangles around a random point, at most 32 px wide and tall, most of them for the box
-// kernel (span_kernel.hpp), some at the viewport's edges.
+// Where the random triangles lie. boxed: around a random point, at most 32 px wide and tall, most of
+// them for the box kernel (span_kernel.hpp), some at the viewport's edges. small: the same within about
+// 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's cover_small_rgba8), half of them drawn
+// over some of their rows only (as a band draws a triangle that crosses it), a third with their vertices
+// on the half-pixel grid, where edges pass through pixel centres (the top-left rule decides).
+enum class Spread { wide, boxed, small };
+
 template <ColorFormat F>
-void expect_kernel_matches_scalar(std::uint32_t seed, bool boxed = false) {
+void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wide) {
     ScopedFloatEnvironment env;
     constexpr int kW = 97, kH = 61;  // odd sizes: spans end at every lane position
     std::mt19937 rng(seed);
     const Program program;
     const Program::Globals globals{};
     const Viewport vp{kW, kH};
-    int drawn = 0, huge = 0, in_box = 0;
+    int drawn = 0, huge = 0, in_box = 0, small = 0;
     std::uniform_real_distribution<float> centre(-1.1f, 1.1f);
     for (int trial = 0; trial < 1500; ++trial) {
         const double reach = trial % 10 == 0 ? 4e4 : trial % 3 == 0 ? 0.3 : 1.5;
         Vertex a = random_vertex(rng, reach), b = random_vertex(rng, reach), c = random_vertex(rng, reach);
-        if (boxed) {  // within 0.3 of a centre in x/w and 0.5 in y/w: at most 29 x 30 px
-            a = random_vertex(rng, 0.15), b = random_vertex(rng, 0.15), c = random_vertex(rng, 0.15);
+        if (spread != Spread::wide) {  // boxed: within 0.3 of a centre in x/w and 0.5 in y/w, 29 x 30 px
+            const double r = spread == Spread::boxed ? 0.15 : 0.04;
+            a = random_vertex(rng, r), b = random_vertex(rng, r), c = random_vertex(rng, r);
             const float cx = centre(rng), cy = centre(rng);
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
+        }
+        if (spread == Spread::small && trial % 3 == 0) {  // on the half-pixel grid: edges through centres
+            std::uniform_int_distribution<int> px(0, 2 * kW), py(0, 2 * kH), offset(-5, 5), power(-1, 1);
+            const int x0 = px(rng), y0 = py(rng);
+            for (Vertex* v : {&a, &b, &c}) {
+                const float w = std::ldexp(1.0f, power(rng));  // exact products and quotients
+                const double x = 0.5 * (x0 + offset(rng)), y = 0.5 * (y0 + offset(rng));
+                (*v)[0] = float(2 * x / kW - 1) * w, (*v)[1] = float(1 - 2 * y / kH) * w, (*v)[3] = w;
+            }
         }
         Triangle t;
         if (setup_triangle(a, b, c, vp, CullMode::none, t) != SetupResult::drawn) continue;
         ++drawn;
-        in_box += detail::fits_box_kernel(detail::FixedEdges(t.X.fixed, t.Y.fixed), t.Y.fixed, vp.grid);
+        const detail::FixedEdges edges(t.X.fixed, t.Y.fixed);
+        in_box += detail::fits_box_kernel(edges, t.Y.fixed, vp.grid);
+        int row_begin = t.row_begin, row_end = t.row_end;
+        if (spread == Spread::small && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
+            row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
+            row_end = std::uniform_int_distribution<int>(row_begin + 1, t.row_end)(rng);
+        }
+        small += detail::small_triangle(edges, vp.grid, row_begin, row_end);
         if (detail::signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) >= span::kMaxExactArea2)
             ++huge;
         RenderTarget kernel(kW, kH, F), scalar(kW, kH, F);
@@ -152,10 +174,10 @@ void expect_kernel_matches_scalar(std::uint32_t seed, bool boxed = false) {
         std::memcpy(kernel.depth_row(0), depth.data(), depth.size() * sizeof(float));
         std::memcpy(scalar.depth_row(0), depth.data(), depth.size() * sizeof(float));
         PipelineStats sk, ss;
-        rasterize_rows(pixel_stage_of(program, globals), DefaultPixels<F>{}, t, vp, t.row_begin, t.row_end,
+        rasterize_rows(pixel_stage_of(program, globals), DefaultPixels<F>{}, t, vp, row_begin, row_end,
                        kernel, sk);
-        rasterize_rows(pixel_stage_of(program, globals), AnyPixels{.format = F}, t, vp, t.row_begin,
-                       t.row_end, scalar, ss);
+        rasterize_rows(pixel_stage_of(program, globals), AnyPixels{.format = F}, t, vp, row_begin, row_end,
+                       scalar, ss);
         ASSERT_EQ(sk.fragments_tested, ss.fragments_tested) << "trial " << trial;
         ASSERT_EQ(sk.fragments_written, ss.fragments_written) << "trial " << trial;
         ASSERT_TRUE(same_bits(kernel.depth(), scalar.depth())) << "trial " << trial;
@@ -165,8 +187,10 @@ void expect_kernel_matches_scalar(std::uint32_t seed, bool boxed = false) {
             ASSERT_TRUE(same_bits(kernel.color_f32(), scalar.color_f32())) << "trial " << trial;
     }
     EXPECT_GT(drawn, 1000);
-    if (boxed)
+    if (spread == Spread::boxed)
         EXPECT_GT(in_box, 1000);
+    else if (spread == Spread::small)
+        EXPECT_GT(small, 1000);
     else
         EXPECT_GT(huge, 10);  // the scalar fallback ran too
 }
@@ -186,7 +210,10 @@ TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba8) {
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeInBoxes) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(3, true);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(3, Spread::boxed);
+}
+TEST(SpanKernel, SmallTrianglesEqualTheScalarFragmentCode) {
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(4, Spread::small);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba32f) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
