@@ -218,26 +218,31 @@ template <typename Indices>
 bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indices& ib, std::size_t begin,
                                                   std::size_t end, BinnedChunk<V>& chunk, PipelineStats& st) {
     const std::size_t vertices = in.shaded.size();
+    // Read once: the compiler cannot keep them in registers itself across the stores to t and chunk.
+    const ClipVertex<N>* shaded = in.shaded.data();
+    const std::uint8_t* codes = in.codes.data();
+    const WindowVertex* windows = in.windows.data();
+    const CullMode cull = in.cull, back_faces = in.back_faces;
     bool ok = true;
     SetupTriangle<V> t;
     ClipPolygon<N> poly;
+    st.triangles_in += end - begin;
     for (std::size_t tri = begin; tri < end; ++tri) {
-        ++st.triangles_in;
         const std::uint32_t ia = detail::index_at(ib, 3 * tri), ibb = detail::index_at(ib, 3 * tri + 1),
                             id = detail::index_at(ib, 3 * tri + 2);
         if (ia >= vertices || ibb >= vertices || id >= vertices) {
             ok = false;
             continue;
         }
-        const auto &a = in.shaded[ia], &b = in.shaded[ibb], &d = in.shaded[id];
-        const std::uint32_t ca = in.codes[ia], cb = in.codes[ibb], cc = in.codes[id];
+        const auto &a = shaded[ia], &b = shaded[ibb], &d = shaded[id];
+        const std::uint32_t ca = codes[ia], cb = codes[ibb], cc = codes[id];
         if (ca & cb & cc) {
             ++st.triangles_outside;
             continue;
         }
         if ((ca | cb | cc) == 0) {
-            count(setup_triangle<Layout::back_face_floats>(a, b, d, in.windows[ia], in.windows[ibb],
-                                                           in.windows[id], in.vp, in.cull, t, in.back_faces),
+            count(setup_triangle<Layout::back_face_floats>(a, b, d, windows[ia], windows[ibb], windows[id],
+                                                           in.vp, cull, t, back_faces),
                   t, tri, chunk, st);
             continue;
         }

@@ -140,15 +140,17 @@ inline void to_window_lanes(const glm::vec<4, hlsl::FloatLanes>& position, const
 }
 
 namespace detail {
-// area2 from three window vertices, in the draw's edge mode: all the facing test reads of them.
-[[gnu::always_inline]] inline double signed_area2(const WindowVertex& a, const WindowVertex& b,
-                                                  const WindowVertex& c, bool float_edges) {
-    if (float_edges) {
-        const float X[3] = {a.fX, b.fX, c.fX}, Y[3] = {a.fY, b.fY, c.fY};
-        return double(signed_area2<float, float>(X, Y));
-    }
+// area2 from three window vertices in fixed point, exact in int64, or with float edges in float: all
+// the facing test reads of them. Its sign is read before it is converted to double for setup.
+[[gnu::always_inline]] inline std::int64_t fixed_area2(const WindowVertex& a, const WindowVertex& b,
+                                                       const WindowVertex& c) {
     const std::int32_t X[3] = {a.X, b.X, c.X}, Y[3] = {a.Y, b.Y, c.Y};
-    return double(signed_area2<std::int32_t, std::int64_t>(X, Y));
+    return signed_area2<std::int32_t, std::int64_t>(X, Y);
+}
+[[gnu::always_inline]] inline float float_area2(const WindowVertex& a, const WindowVertex& b,
+                                                const WindowVertex& c) {
+    const float X[3] = {a.fX, b.fX, c.fX}, Y[3] = {a.fY, b.fY, c.fY};
+    return signed_area2<float, float>(X, Y);
 }
 
 // Setup of a triangle that passed the facing test, oriented (area2 > 0) by the order of the
@@ -200,6 +202,26 @@ SetupResult setup_oriented(const ClipVertex<N>* const (&v)[3], const WindowVerte
     for (int i = 0; i < 3; ++i) t.kw[i] = float(w_min / double(wv[i]->w));
     return SetupResult::drawn;
 }
+
+// The facing test on area2, in int64 (fixed point) or float as computed, then setup on it as a double
+// (exact from float; from fixed point |area2| < 2^62.01 rounds once, symmetrically: -double(a) is
+// double(-a)).
+template <std::size_t kBackFloats, std::size_t N, typename Area>
+[[gnu::always_inline]] inline SetupResult setup_facing(Area area2, const ClipVertex<N>& a,
+                                                       const ClipVertex<N>& b, const ClipVertex<N>& c,
+                                                       const WindowVertex& wa, const WindowVertex& wb,
+                                                       const WindowVertex& wc, const Viewport& vp,
+                                                       CullMode cull, SetupTriangle<N - 4>& t,
+                                                       CullMode back_faces) {
+    if (area2 == 0) return SetupResult::culled;
+    const bool clockwise = area2 > 0;
+    if (culled(cull, clockwise)) return SetupResult::culled;
+    const bool back = kBackFloats > 0 && culled(back_faces, clockwise);
+    if (clockwise)
+        return setup_oriented<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, double(area2), back, vp, t);
+    // Oriented so that area2 > 0; vertex 0 stays the provoking vertex.
+    return setup_oriented<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -double(area2), back, vp, t);
+}
 }  // namespace detail
 
 // Sets up the triangle (a, b, c) of clip vertices, whose window vertices are wa, wb, wc. Returns
@@ -217,15 +239,10 @@ template <std::size_t kBackFloats = 0, std::size_t N>
                                                          SetupTriangle<N - 4>& t,
                                                          CullMode back_faces = CullMode::none) {
     if (!wa.valid || !wb.valid || !wc.valid) return SetupResult::outside;
-    const double area2 = detail::signed_area2(wa, wb, wc, vp.float_edges);
-    if (area2 == 0) return SetupResult::culled;
-    const bool clockwise = area2 > 0;
-    if (detail::culled(cull, clockwise)) return SetupResult::culled;
-    const bool back = kBackFloats > 0 && detail::culled(back_faces, clockwise);
-    if (clockwise)
-        return detail::setup_oriented<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, area2, back, vp, t);
-    // Oriented so that area2 > 0; vertex 0 stays the provoking vertex.
-    return detail::setup_oriented<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -area2, back, vp, t);
+    return vp.float_edges ? detail::setup_facing<kBackFloats>(detail::float_area2(wa, wb, wc), a, b, c, wa,
+                                                              wb, wc, vp, cull, t, back_faces)
+                          : detail::setup_facing<kBackFloats>(detail::fixed_area2(wa, wb, wc), a, b, c, wa,
+                                                              wb, wc, vp, cull, t, back_faces);
 }
 
 // The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
