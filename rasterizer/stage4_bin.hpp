@@ -71,10 +71,10 @@ struct alignas(64) BinnedChunk {
     bool add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return false;
         const auto index = std::uint32_t(triangles.size());
-        triangles.resize(triangles.size() + 1);  // uninitialised: written whole next
-        store(triangles.back(), t, streamed);
-        for (int b = t.row_begin / kBandRows; b <= (t.row_end - 1) / kBandRows; ++b)
-            bands[b].push_back(index);
+        store(triangles.emplace_back(), t, streamed);  // uninitialised: written whole here
+        // Setup clamps the rows to the viewport's, so they are not negative: a shift divides them.
+        const unsigned last = unsigned(t.row_end - 1) / kBandRows;
+        for (unsigned b = unsigned(t.row_begin) / kBandRows; b <= last; ++b) bands[b].push_back(index);
         return true;
     }
 };
