@@ -266,7 +266,8 @@ consteval bool small_kernel_runs() {
 // it. The fragment code of rasterize_rows, with its pixel stage, state and trace in general, costs
 // several times these few operations, and most fragments of small triangles come through here. In a
 // deferring band (band_target.hpp) each written pixel's id is cleared, as for any colour written at once.
-// Returns false, having done nothing, when the triangle is not small.
+// Returns false, having done nothing, when the triangle is not small. Flattened: otherwise GCC calls
+// FixedEdges' constructor for each triangle and reads its members back from memory.
 template <std::size_t kColor0, std::size_t V, typename Target>
 [[gnu::flatten]] bool cover_small_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
                                         PipelineStats& stats) {

@@ -35,7 +35,7 @@ grep -qw avx512f /proc/cpuinfo && grep -qw avx512vl /proc/cpuinfo && grep -qw av
 echo "== span kernels: ${isas[*]}" >&2
 
 status=0
-for scene in lesson_three_programs lesson_nonuniform_sphere lpbench_sphere lpbench_torus; do
+for scene in lesson_three_programs lesson_nonuniform_sphere lpbench_sphere lpbench_sphere_512 lpbench_torus; do
     for program in lambert_world lambert_wit half_lambert; do
         for ext in png exr; do
             hashes=()
