@@ -156,9 +156,19 @@ void walk_spans(const FixedEdges& edges, const fixed::Grid& grid, int row_begin,
 // edge's strictly above). So covered means E_i + bias_i > 0 for all i, bias 1 except on right edges.
 inline constexpr std::int64_t kSmallBoxPixels = 32;
 
-inline bool small_triangle(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end) {
-    const std::int64_t columns = ((std::int64_t(edges.x_max) - edges.x_min) >> grid.bits) + 2;
+inline std::int64_t centre_bias(const FixedEdges& edges, int i) { return edges.ey[i] > 0 ? 0 : 1; }
+inline bool centre_covered(const std::int64_t (&e)[3], const std::int64_t (&bias)[3]) {
+    return e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0;
+}
+
+// From the vertices' extent in x, [x_min, x_max] in fixed point, and the rows being drawn.
+inline bool small_triangle(std::int32_t x_min, std::int32_t x_max, const fixed::Grid& grid, int row_begin,
+                           int row_end) {
+    const std::int64_t columns = ((std::int64_t(x_max) - x_min) >> grid.bits) + 2;
     return columns * (row_end - row_begin) <= kSmallBoxPixels;
+}
+inline bool small_triangle(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end) {
+    return small_triangle(edges.x_min, edges.x_max, grid, row_begin, row_end);
 }
 
 // Whether the triangle is at most span::kMaxBoxSide pixels wide and tall (its vertices' extent,
@@ -183,12 +193,12 @@ void cover_small(const FixedEdges& edges, const fixed::Grid& grid, int row_begin
     const auto [first, last] = box_columns(edges, grid, width);
     if (first > last) return;
     std::int64_t bias[3], step[3];
-    for (int i = 0; i < 3; ++i) bias[i] = edges.ey[i] > 0 ? 0 : 1, step[i] = edges.step(i, grid);
+    for (int i = 0; i < 3; ++i) bias[i] = centre_bias(edges, i), step[i] = edges.step(i, grid);
     for (int row = row_begin; row < row_end; ++row) {
         std::int64_t e[3] = {edges.at(0, grid, first, row), edges.at(1, grid, first, row),
                              edges.at(2, grid, first, row)};
         for (std::int64_t x = first; x <= last; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2])
-            if (e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0) covered(row, x, e);
+            if (centre_covered(e, bias)) covered(row, x, e);
     }
 }
 
@@ -216,7 +226,7 @@ void observe_coverage(PixelTrace& trace, const FixedEdges& edges, const fixed::G
     for (int i = 0; i < 3; ++i) {
         e.edge[i] = edges.at(i, grid, trace.x, trace.y);
         e.right_edge[i] = edges.ey[i] > 0;
-        e.inside[i] = e.edge[i] + (e.right_edge[i] ? 0 : 1) > 0;
+        e.inside[i] = e.edge[i] + centre_bias(edges, i) > 0;
         e.covered = e.covered && e.inside[i];
     }
     trace.events.push_back(std::move(e));
@@ -272,8 +282,12 @@ template <std::size_t kColor0, std::size_t V, typename Target>
 [[gnu::flatten]] bool cover_small_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
                                         PipelineStats& stats) {
     static constexpr fixed::Grid grid{};
+    // Small or not from the x extent alone: a triangle that is not goes on to rasterize_rows, which
+    // builds its own edges.
+    const std::int32_t(&X)[3] = t.X.fixed;
+    if (!small_triangle(std::min({X[0], X[1], X[2]}), std::max({X[0], X[1], X[2]}), grid, row_begin, row_end))
+        return false;
     const FixedEdges edges(t.X.fixed, t.Y.fixed);
-    if (!small_triangle(edges, grid, row_begin, row_end)) return false;
     const auto [first, last] = box_columns(edges, grid, target.width());
     constexpr std::size_t k0 = kColor0 - 4;  // among the varyings
     const __m128 c0 = _mm_loadu_ps(&t.a0[k0]), dc1 = _mm_loadu_ps(&t.da1[k0]), dc2 = _mm_loadu_ps(&t.da2[k0]);
@@ -283,7 +297,7 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     // Each row's first E_i by a step of 2^B*ex from the row before: exact, each is FixedEdges::at.
     std::int64_t e_first[3], bias[3], step[3], row_step[3];
     for (int i = 0; i < 3; ++i) {
-        e_first[i] = edges.at(i, grid, first, row_begin), bias[i] = edges.ey[i] > 0 ? 0 : 1;
+        e_first[i] = edges.at(i, grid, first, row_begin), bias[i] = centre_bias(edges, i);
         step[i] = edges.step(i, grid), row_step[i] = edges.ex[i] * grid.one;
     }
     for (int row = row_begin; row < row_end && first <= last; ++row) {
@@ -293,7 +307,7 @@ template <std::size_t kColor0, std::size_t V, typename Target>
         std::int64_t e[3] = {e_first[0], e_first[1], e_first[2]};
         for (int i = 0; i < 3; ++i) e_first[i] += row_step[i];
         for (std::int64_t x = first; x <= last; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
-            if (!(e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0)) continue;
+            if (!centre_covered(e, bias)) continue;
             ++tested;
             const float e0 = float(e[0]), e1 = float(e[1]), e2 = float(e[2]);
             const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
