@@ -131,6 +131,9 @@ struct VertexScratch : VertexScratchBase {
 template <typename Layout, bool kKeepSources>
 struct SetupAndBin {
     static constexpr std::size_t N = Layout::floats, V = Layout::varying_floats;
+    // A small triangle that covers no pixel centre is dropped by setup, except for explain --pixel,
+    // which reports each triangle's coverage test at its pixel (setup_triangle).
+    static constexpr bool kTestCentres = !kKeepSources;
     struct Inputs {  // the vertex stage's outputs and the draw's state
         const std::vector<ClipVertex<N>>& shaded;
         const std::vector<std::uint8_t>& codes;
@@ -242,7 +245,7 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
         }
         if ((ca | cb | cc) == 0) {
             count(setup_triangle<Layout::back_face_floats>(a, b, d, windows[ia], windows[ibb], windows[id],
-                                                           in.vp, cull, t, back_faces),
+                                                           in.vp, cull, t, back_faces, kTestCentres),
                   t, tri, chunk, st);
             continue;
         }
@@ -250,7 +253,7 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
         clip_triangle<Layout>(a, b, d, ca | cb | cc, in.guard, poly);
         for (int k = 1; k + 1 < poly.count; ++k)
             count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1], in.vp,
-                                                           in.cull, t, in.back_faces),
+                                                           in.cull, t, in.back_faces, kTestCentres),
                   t, tri, chunk, st);
     }
     return ok;

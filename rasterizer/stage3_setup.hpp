@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "coverage.hpp"
 #include "draw_state.hpp"
 #include "fixed_point.hpp"
 #include "rounding.hpp"
@@ -160,7 +161,8 @@ namespace detail {
 // reach the cache.
 template <std::size_t kBackFloats, std::size_t N>
 SetupResult setup_oriented(const ClipVertex<N>* const (&v)[3], const WindowVertex* const (&wv)[3],
-                           double area2, bool back, const Viewport& vp, SetupTriangle<N - 4>& t) {
+                           double area2, bool back, const Viewport& vp, SetupTriangle<N - 4>& t,
+                           bool test_centres) {
     const fixed::Grid& grid = vp.grid;
     const WindowVertex &w0 = *wv[0], &w1 = *wv[1], &w2 = *wv[2];
     // Rows whose centre line y = 256*row + 128 satisfies Ymin <= y < Ymax. A sample exactly on a
@@ -179,13 +181,22 @@ SetupResult setup_oriented(const ClipVertex<N>* const (&v)[3], const WindowVerte
         // Nor can a pixel whose centre is left or right of every vertex be covered (outside the
         // closed triangle, some edge function is negative).
         const auto x_min = std::min({w0.X, w1.X, w2.X}), x_max = std::max({w0.X, w1.X, w2.X});
-        if (std::max<std::int64_t>(0, grid.first_centre_at_or_after(x_min)) >=
-            std::min<std::int64_t>(vp.width, grid.first_centre_at_or_after(std::int64_t(x_max) + 1)))
+        const std::int64_t first = std::max<std::int64_t>(0, grid.first_centre_at_or_after(x_min));
+        const std::int64_t end =
+            std::min<std::int64_t>(vp.width, grid.first_centre_at_or_after(std::int64_t(x_max) + 1));
+        const std::int64_t columns = end - first, rows = t.row_end - t.row_begin;
+        if (columns <= 0 || rows <= 0) t.row_end = t.row_begin;
+        // Nor, in a box of one or two centres, one that the rule does not cover: tested here, such a
+        // triangle is neither binned nor tested again by the scanline stage.
+        else if (test_centres && columns * rows <= 2 &&
+                 std::int64_t(x_max) - x_min < (kTinyExtent << grid.bits) &&
+                 std::int64_t(y_max) - y_min < (kTinyExtent << grid.bits) &&
+                 !covers_centre(t.X.fixed, t.Y.fixed, grid, first, t.row_begin, columns == 2, rows == 2))
             t.row_end = t.row_begin;
     }
     // A triangle that covers no pixel centre is drawn (and counted) as nothing: binning skips it,
-    // and its interpolation constants, four divisions, are never needed. A fifth of the triangles
-    // drawn in the million-triangle scene are such, and more in the small-triangle sphere.
+    // and its interpolation constants, four divisions, are never needed: in the small-triangle
+    // sphere, two thirds of the triangles drawn (docs/performance.md).
     if (t.row_begin >= t.row_end) return SetupResult::drawn;
     t.z0 = w0.z, t.dz1 = w1.z - w0.z, t.dz2 = w2.z - w0.z;
     for (std::size_t k = 0; k < N - 4; ++k) {
@@ -212,15 +223,17 @@ template <std::size_t kBackFloats, std::size_t N, typename Area>
                                                        const WindowVertex& wa, const WindowVertex& wb,
                                                        const WindowVertex& wc, const Viewport& vp,
                                                        CullMode cull, SetupTriangle<N - 4>& t,
-                                                       CullMode back_faces) {
+                                                       CullMode back_faces, bool test_centres) {
     if (area2 == 0) return SetupResult::culled;
     const bool clockwise = area2 > 0;
     if (culled(cull, clockwise)) return SetupResult::culled;
     const bool back = kBackFloats > 0 && culled(back_faces, clockwise);
     if (clockwise)
-        return setup_oriented<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, double(area2), back, vp, t);
+        return setup_oriented<kBackFloats>({&a, &b, &c}, {&wa, &wb, &wc}, double(area2), back, vp, t,
+                                           test_centres);
     // Oriented so that area2 > 0; vertex 0 stays the provoking vertex.
-    return setup_oriented<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -double(area2), back, vp, t);
+    return setup_oriented<kBackFloats>({&a, &c, &b}, {&wa, &wc, &wb}, -double(area2), back, vp, t,
+                                       test_centres);
 }
 }  // namespace detail
 
@@ -229,29 +242,30 @@ template <std::size_t kBackFloats, std::size_t N, typename Area>
 // (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
 // kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
 // takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
-// test that culls. This part, the facing test, is inlined into setup's loop: with back faces
-// culled, half a closed mesh's triangles end here, and they then cost no call.
+// test that culls. With test_centres, a tiny triangle (coverage.hpp's covers_centre) whose box holds one
+// or two pixel centres and which covers neither is drawn as nothing (an empty row range, not binned);
+// explain --pixel sets it false, to report that triangle's coverage test at its pixel. This part, the facing
+// test, is inlined into setup's loop: with back faces culled, half a closed mesh's triangles end here, and
+// they then cost no call.
 template <std::size_t kBackFloats = 0, std::size_t N>
-[[gnu::always_inline]] inline SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b,
-                                                         const ClipVertex<N>& c, const WindowVertex& wa,
-                                                         const WindowVertex& wb, const WindowVertex& wc,
-                                                         const Viewport& vp, CullMode cull,
-                                                         SetupTriangle<N - 4>& t,
-                                                         CullMode back_faces = CullMode::none) {
+[[gnu::always_inline]] inline SetupResult setup_triangle(
+    const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c, const WindowVertex& wa,
+    const WindowVertex& wb, const WindowVertex& wc, const Viewport& vp, CullMode cull,
+    SetupTriangle<N - 4>& t, CullMode back_faces = CullMode::none, bool test_centres = false) {
     if (!wa.valid || !wb.valid || !wc.valid) return SetupResult::outside;
     return vp.float_edges ? detail::setup_facing<kBackFloats>(detail::float_area2(wa, wb, wc), a, b, c, wa,
-                                                              wb, wc, vp, cull, t, back_faces)
+                                                              wb, wc, vp, cull, t, back_faces, test_centres)
                           : detail::setup_facing<kBackFloats>(detail::fixed_area2(wa, wb, wc), a, b, c, wa,
-                                                              wb, wc, vp, cull, t, back_faces);
+                                                              wb, wc, vp, cull, t, back_faces, test_centres);
 }
 
 // The same, computing the window vertices here (for vertices of one triangle only: clipped ones).
 template <std::size_t kBackFloats = 0, std::size_t N>
 SetupResult setup_triangle(const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c,
                            const Viewport& vp, CullMode cull, SetupTriangle<N - 4>& t,
-                           CullMode back_faces = CullMode::none) {
+                           CullMode back_faces = CullMode::none, bool test_centres = false) {
     return setup_triangle<kBackFloats>(a, b, c, to_window(a.data(), vp), to_window(b.data(), vp),
-                                       to_window(c.data(), vp), vp, cull, t, back_faces);
+                                       to_window(c.data(), vp), vp, cull, t, back_faces, test_centres);
 }
 
 }  // namespace softvs

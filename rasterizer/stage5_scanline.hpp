@@ -28,6 +28,7 @@
 #include <emmintrin.h>
 
 #include "band_target.hpp"
+#include "coverage.hpp"
 #include "fixed_point.hpp"
 #include "pixel_stage.hpp"
 #include "pixel_trace.hpp"
@@ -93,27 +94,6 @@ span::GouraudTriangle gouraud_triangle(const SetupTriangle<V>& t) {
     return g;
 }
 
-// The three edge functions of a set-up triangle in fixed point. Edge i runs from vertex i+1 to
-// vertex i+2; E_i(P) = ex*(Py - Y1) - ey*(Px - X1) is twice the area of (v_{i+1}, v_{i+2}, P),
-// positive inside (area2 > 0) and equal to area2 at vertex i. Exact in int64 (fixed_point.hpp).
-struct FixedEdges {
-    std::int64_t ex[3], ey[3], ox[3], oy[3];
-    std::int32_t x_min, x_max;  // the vertices' extent in x
-    FixedEdges(const std::int32_t (&X)[3], const std::int32_t (&Y)[3]) {
-        for (int i = 0; i < 3; ++i) {
-            const int a = (i + 1) % 3, b = (i + 2) % 3;
-            ex[i] = std::int64_t(X[b]) - X[a], ey[i] = std::int64_t(Y[b]) - Y[a];
-            ox[i] = X[a], oy[i] = Y[a];
-        }
-        x_min = std::min({X[0], X[1], X[2]}), x_max = std::max({X[0], X[1], X[2]});
-    }
-    // E_i at the pixel centre (x, row), and its step to the next pixel, -2^B*ey.
-    std::int64_t at(int i, const fixed::Grid& grid, std::int64_t x, int row) const {
-        return ex[i] * (grid.one * row + grid.half - oy[i]) - ey[i] * (grid.one * x + grid.half - ox[i]);
-    }
-    std::int64_t step(int i, const fixed::Grid& grid) const { return -grid.one * ey[i]; }
-};
-
 // The scanline walk: for each row, each non-horizontal edge bounds the span (see the top of this
 // file), and span(row, x_begin, x_end, e, step) gets E at the span's first pixel and its step.
 template <typename Span>
@@ -150,16 +130,8 @@ void walk_spans(const FixedEdges& edges, const fixed::Grid& grid, int row_begin,
 }
 
 // Small triangles skip the walk: its edge set-up (two 64-bit divisions per edge) costs more than
-// testing every pixel centre of their bounding box. The test is the walk's, exactly: a centre is
-// inside a left edge (ey < 0) when E >= 0 and inside a right edge (ey > 0) when E > 0, and for the
-// rows setup keeps a horizontal edge has E >= 0 (a top edge's centres are on or below it, a bottom
-// edge's strictly above). So covered means E_i + bias_i > 0 for all i, bias 1 except on right edges.
+// testing every pixel centre of their bounding box by the walk's rule (centre_covered, coverage.hpp).
 inline constexpr std::int64_t kSmallBoxPixels = 32;
-
-inline std::int64_t centre_bias(const FixedEdges& edges, int i) { return edges.ey[i] > 0 ? 0 : 1; }
-inline bool centre_covered(const std::int64_t (&e)[3], const std::int64_t (&bias)[3]) {
-    return e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0;
-}
 
 // From the vertices' extent in x, [x_min, x_max] in fixed point, and the rows being drawn.
 inline bool small_triangle(std::int32_t x_min, std::int32_t x_max, const fixed::Grid& grid, int row_begin,
@@ -294,11 +266,11 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     bool clear_ids = false;
     if constexpr (DeferringTarget<Target>) clear_ids = target.deferring();
     std::uint64_t tested = 0, written = 0;
-    // Each row's first E_i by a step of 2^B*ex from the row before: exact, each is FixedEdges::at.
+    // Each row's first E_i by a row step from the row before: exact, each is FixedEdges::at.
     std::int64_t e_first[3], bias[3], step[3], row_step[3];
     for (int i = 0; i < 3; ++i) {
         e_first[i] = edges.at(i, grid, first, row_begin), bias[i] = centre_bias(edges, i);
-        step[i] = edges.step(i, grid), row_step[i] = edges.ex[i] * grid.one;
+        step[i] = edges.step(i, grid), row_step[i] = edges.row_step(i, grid);
     }
     for (int row = row_begin; row < row_end && first <= last; ++row) {
         touch(target, row, first, last + 1);
@@ -335,7 +307,7 @@ inline DeferredTriangle deferred_triangle(const span::GouraudTriangle& g, const 
                                           const fixed::Grid& grid, bool exact) {
     DeferredTriangle d{g, {}, {}, {}, exact};
     for (int i = 0; i < 3; ++i) {
-        d.rx[i] = -edges.ey[i] * grid.one, d.ry[i] = edges.ex[i] * grid.one;
+        d.rx[i] = edges.step(i, grid), d.ry[i] = edges.row_step(i, grid);
         d.c[i] = edges.ex[i] * (grid.half - edges.oy[i]) - edges.ey[i] * (grid.half - edges.ox[i]);
     }
     return d;
@@ -385,7 +357,7 @@ void box_kernel(const span::GouraudTriangle& g, const FixedEdges& edges, const f
     span::BoxStart b{};
     for (int i = 0; i < 3; ++i) {
         b.e[i] = double(edges.at(i, grid, first, row_begin));
-        b.step[i] = double(edges.step(i, grid)), b.row_step[i] = double(edges.ex[i] * grid.one);
+        b.step[i] = double(edges.step(i, grid)), b.row_step[i] = double(edges.row_step(i, grid));
         b.right[i] = edges.ey[i] > 0;
     }
     for (int row = row_begin; row < row_end; ++row) touch(target, row, first, last + 1);

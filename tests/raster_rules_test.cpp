@@ -55,6 +55,57 @@ TEST(Coverage, SmallTriangleBoxTestCoversWhatTheWalkCovers) {
     EXPECT_GT(covered_total, 100000);  // not a test of empty sets
 }
 
+// Setup drops a tiny triangle whose box holds one or two pixel centres when it covers neither
+// (stage3_setup.hpp): exactly when the walk covers no pixel of it, and a kept one is set up as without
+// the test. Vertices on a quarter-pixel grid (centres on edges and vertices) or anywhere on the
+// subpixel grid, within a few pixels, some off the image.
+TEST(Coverage, SetupDropsTheTinyTrianglesTheWalkLeavesEmpty) {
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> quarter(-4, 4 * 4), subpixel(-256, 4 * 256);
+    const Viewport vp{3, 3};
+    const ClipVertex<8> clip{0, 0, 0.5f, 1, 0.25f, 0.5f, 0.75f, 1};
+    int dropped = 0, kept_few = 0;
+    for (int trial = 0; trial < 50000; ++trial) {
+        WindowVertex w[3]{};
+        for (WindowVertex& v : w) {
+            v.X = trial % 2 ? quarter(rng) * 64 : subpixel(rng),
+            v.Y = trial % 2 ? quarter(rng) * 64 : subpixel(rng);
+            v.z = 0.5f, v.w = 1, v.valid = true;
+        }
+        SetupTriangle<4> tested, untested;
+        if (setup_triangle(clip, clip, clip, w[0], w[1], w[2], vp, CullMode::none, tested, CullMode::none,
+                           true) != SetupResult::drawn)
+            continue;
+        setup_triangle(clip, clip, clip, w[0], w[1], w[2], vp, CullMode::none, untested, CullMode::none,
+                       false);
+        int covered = 0;
+        if (untested.row_begin < untested.row_end)
+            softvs::detail::walk_spans(softvs::detail::FixedEdges(untested.X.fixed, untested.Y.fixed),
+                                       vp.grid, untested.row_begin, untested.row_end, vp.width,
+                                       [&](int, std::int64_t x0, std::int64_t x1, std::int64_t(&)[3],
+                                           const std::int64_t(&)[3]) { covered += int(x1 - x0); });
+        const auto [x_min, x_max] = std::minmax({w[0].X, w[1].X, w[2].X});
+        const std::int64_t columns =
+            std::min<std::int64_t>(vp.width, vp.grid.first_centre_at_or_after(std::int64_t(x_max) + 1)) -
+            std::max<std::int64_t>(0, vp.grid.first_centre_at_or_after(x_min));
+        const bool few = columns * (untested.row_end - untested.row_begin) <= 2;
+        const bool kept = tested.row_begin < tested.row_end;
+        const std::string where = "trial " + std::to_string(trial);
+        if (covered > 0) {
+            ASSERT_TRUE(kept) << where;
+            EXPECT_EQ(tested.row_begin, untested.row_begin) << where;
+            EXPECT_EQ(tested.row_end, untested.row_end) << where;
+            EXPECT_EQ(tested.inv_area2, untested.inv_area2) << where;
+            kept_few += few;
+        } else if (untested.row_begin < untested.row_end && few) {
+            ASSERT_FALSE(kept) << where;
+            ++dropped;
+        }
+    }
+    EXPECT_GT(dropped, 2000);
+    EXPECT_GT(kept_few, 2000);
+}
+
 // A grid of quads over the whole viewport, interior vertices jittered by whole subpixels (fixed
 // seed), split along alternating diagonals. Every pixel must be written exactly once.
 TEST(Coverage, JitteredGridCoversEveryPixelExactlyOnce) {
