@@ -138,8 +138,9 @@ std::int64_t render_rss_growth(const scenes::Scene& scene, const scenes::RenderO
 
 // The estimate is an upper bound of what a render allocates, and not a wild one: it is what the
 // limit is checked against, so too low lets a render exhaust memory, too high refuses good ones.
-// (It counts every triangle as drawn at twice its vector's size; here half are culled.)
-TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFour) {
+// (It counts every triangle as kept at twice its vector's size; here half are culled, and setup
+// drops tiny ones that cover no pixel centre.)
+TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFive) {
     if (kUnderAddressSanitizer) GTEST_SKIP() << "ASan's shadow memory and quarantine make RSS meaningless";
     const scenes::Scene scene = scenes::load_scene(source_dir() / "scenes/stress_1m.json");
     scenes::RenderOptions opt;
@@ -147,7 +148,7 @@ TEST(MemoryEstimate, BoundsTheRealPeakWithinAFactorOfFour) {
     const std::uint64_t estimate = scenes::estimate_memory(scene, opt).total();
     const std::int64_t grown = render_rss_growth(scene, opt);
     EXPECT_GE(std::int64_t(estimate), grown) << scenes::estimate_memory(scene, opt).to_string();
-    EXPECT_LE(std::int64_t(estimate), 4 * grown) << scenes::estimate_memory(scene, opt).to_string();
+    EXPECT_LE(std::int64_t(estimate), 5 * grown) << scenes::estimate_memory(scene, opt).to_string();
     opt.max_memory = estimate - 1;
     EXPECT_THROW(scenes::render_scene(scene, opt), scenes::LimitError);
 }
