@@ -41,11 +41,12 @@ inline bool centre_covered(const std::int64_t (&e)[3], const std::int64_t (&bias
     return e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0;
 }
 
-// Setup's test (stage3_setup.hpp) is for triangles less than this many pixels wide and tall.
+// Setup's test (stage3_setup.hpp) decides for triangles less than this many pixels wide and tall.
 inline constexpr std::int64_t kTinyExtent = 8;
 
-// Whether the triangle (X, Y), less than kTinyExtent px wide and tall, covers the pixel centre (x, row)
-// or the one at (x + next_x, row + next_y), next = (0, 0), (1, 0) or (0, 1); both within its extent.
+// Whether the triangle (X, Y) covers the pixel centre (x, row) or the one at (x + next_x, row + next_y),
+// next = (0, 0), (1, 0) or (0, 1), both within its extent; true, as far as this says, for a triangle
+// not less than kTinyExtent px wide and tall.
 // E_i at a centre P (FixedEdges::at) is the cross product of the offsets from P of the edge's vertices
 // a = i+1 and b = i+2, dxa*dyb - dxb*dya: the offsets are below 2^19 (8 px of 2^16 subpixels), so it is
 // exact in int64 with room to spare, and so are its steps. f_i = E_i + bias_i - 1 >= 0 is
@@ -55,6 +56,10 @@ inline constexpr std::int64_t kTinyExtent = 8;
 [[gnu::noinline]] inline bool covers_centre(const std::int32_t (&X)[3], const std::int32_t (&Y)[3],
                                             const fixed::Grid& grid, std::int64_t x, int row, int next_x,
                                             int next_y) {
+    const std::int64_t tiny = kTinyExtent << grid.bits;
+    if (std::int64_t(std::max({X[0], X[1], X[2]})) - std::min({X[0], X[1], X[2]}) >= tiny ||
+        std::int64_t(std::max({Y[0], Y[1], Y[2]})) - std::min({Y[0], Y[1], Y[2]}) >= tiny)
+        return true;
     const std::int64_t px = (x << grid.bits) + grid.half, py = (std::int64_t(row) << grid.bits) + grid.half;
     const std::int64_t dx[3] = {X[0] - px, X[1] - px, X[2] - px}, dy[3] = {Y[0] - py, Y[1] - py, Y[2] - py};
     std::int64_t here = 0, there = 0;  // the ORs of f_i at the two centres

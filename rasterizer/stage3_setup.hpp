@@ -189,8 +189,6 @@ SetupResult setup_oriented(const ClipVertex<N>* const (&v)[3], const WindowVerte
         // Nor, in a box of one or two centres, one that the rule does not cover: tested here, such a
         // triangle is neither binned nor tested again by the scanline stage.
         else if (test_centres && columns * rows <= 2 &&
-                 std::int64_t(x_max) - x_min < (kTinyExtent << grid.bits) &&
-                 std::int64_t(y_max) - y_min < (kTinyExtent << grid.bits) &&
                  !covers_centre(t.X.fixed, t.Y.fixed, grid, first, t.row_begin, columns == 2, rows == 2))
             t.row_end = t.row_begin;
     }
