@@ -49,6 +49,14 @@ std::uint32_t index_at(const Indices& ib, std::size_t i) {
     else
         return ib[i];
 }
+// The index buffer's elements, for index_at, or none.
+template <typename Indices>
+auto index_data(const Indices& ib) {
+    if constexpr (std::is_same_v<Indices, std::monostate>)
+        return ib;
+    else
+        return ib.data();
+}
 
 // One draw's set-up, binned triangles, waiting for the scanline stage.
 struct BinnedDraw {
@@ -225,14 +233,18 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
     const ClipVertex<N>* shaded = in.shaded.data();
     const std::uint8_t* codes = in.codes.data();
     const WindowVertex* windows = in.windows.data();
+    const auto indices = detail::index_data(ib);
+    const Viewport vp = in.vp;
     const CullMode cull = in.cull, back_faces = in.back_faces;
     bool ok = true;
     SetupTriangle<V> t;
     ClipPolygon<N> poly;
-    st.triangles_in += end - begin;
+    PipelineStats counts;  // in registers, added to st once: st could be any of the stores' targets
+    counts.triangles_in = end - begin;
     for (std::size_t tri = begin; tri < end; ++tri) {
-        const std::uint32_t ia = detail::index_at(ib, 3 * tri), ibb = detail::index_at(ib, 3 * tri + 1),
-                            id = detail::index_at(ib, 3 * tri + 2);
+        const std::uint32_t ia = detail::index_at(indices, 3 * tri),
+                            ibb = detail::index_at(indices, 3 * tri + 1),
+                            id = detail::index_at(indices, 3 * tri + 2);
         if (ia >= vertices || ibb >= vertices || id >= vertices) {
             ok = false;
             continue;
@@ -240,22 +252,23 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
         const auto &a = shaded[ia], &b = shaded[ibb], &d = shaded[id];
         const std::uint32_t ca = codes[ia], cb = codes[ibb], cc = codes[id];
         if (ca & cb & cc) {
-            ++st.triangles_outside;
+            ++counts.triangles_outside;
             continue;
         }
         if ((ca | cb | cc) == 0) {
             count(setup_triangle<Layout::back_face_floats>(a, b, d, windows[ia], windows[ibb], windows[id],
-                                                           in.vp, cull, t, back_faces, kTestCentres),
-                  t, tri, chunk, st);
+                                                           vp, cull, t, back_faces, kTestCentres),
+                  t, tri, chunk, counts);
             continue;
         }
-        ++st.triangles_clipped;
+        ++counts.triangles_clipped;
         clip_triangle<Layout>(a, b, d, ca | cb | cc, in.guard, poly);
         for (int k = 1; k + 1 < poly.count; ++k)
             count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1], in.vp,
                                                            in.cull, t, in.back_faces, kTestCentres),
-                  t, tri, chunk, st);
+                  t, tri, chunk, counts);
     }
+    st += counts;
     return ok;
 }
 
