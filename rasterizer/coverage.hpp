@@ -47,12 +47,13 @@ inline constexpr std::int64_t kTinyExtent = 8;
 // Whether the triangle (X, Y) covers the pixel centre (x, row) or the one at (x + next_x, row + next_y),
 // next = (0, 0), (1, 0) or (0, 1), both within its extent; true, as far as this says, for a triangle
 // not less than kTinyExtent px wide and tall.
-// E_i at a centre P (FixedEdges::at) is the cross product of the offsets from P of the edge's vertices
-// a = i+1 and b = i+2, dxa*dyb - dxb*dya: the offsets are below 2^19 (8 px of 2^16 subpixels), so it is
-// exact in int64 with room to spare, and so are its steps. f_i = E_i + bias_i - 1 >= 0 is
-// centre_covered's E_i + bias_i > 0, so a centre is covered when no f_i is negative: when their OR is
-// not. No branch but the answer's. Not inlined: in setup's function GCC kept few of these values in
-// registers (about 140 instructions a call against 110).
+//
+// E_i at a centre P (FixedEdges::at) is the cross product of the offsets from P of the edge's
+// vertices a = i+1 and b = i+2, dxa*dyb - dxb*dya. The offsets are below 2^19 (8 px of 2^16
+// subpixels), so it is exact in int64 with room to spare, and so are its steps. And
+// f_i = E_i + bias_i - 1 >= 0 is centre_covered's E_i + bias_i > 0, so a centre is covered when no
+// f_i is negative: when their OR is not. No branch but the answer's. Not inlined: inlined into
+// setup's function it spilled most of its values there (docs/performance.md).
 [[gnu::noinline]] inline bool covers_centre(const std::int32_t (&X)[3], const std::int32_t (&Y)[3],
                                             const fixed::Grid& grid, std::int64_t x, int row, int next_x,
                                             int next_y) {

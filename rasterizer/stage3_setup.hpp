@@ -240,11 +240,11 @@ template <std::size_t kBackFloats, std::size_t N, typename Area>
 // (impossible after clipping unless the program wrote NaN/Inf), and `drawn` with `t` filled.
 // kBackFloats > 0 (a two-sided signature, varyings.hpp): a triangle of the `back_faces` winding
 // takes varyings [kBackFloats, 2 kBackFloats) as its first kBackFloats, by the same exact facing
-// test that culls. With test_centres, a tiny triangle (coverage.hpp's covers_centre) whose box holds one
-// or two pixel centres and which covers neither is drawn as nothing (an empty row range, not binned);
-// explain --pixel sets it false, to report that triangle's coverage test at its pixel. This part, the facing
-// test, is inlined into setup's loop: with back faces culled, half a closed mesh's triangles end here, and
-// they then cost no call.
+// test that culls. With test_centres, a tiny triangle (coverage.hpp's covers_centre) whose box holds
+// one or two pixel centres and which covers neither is drawn as nothing (an empty row range, not
+// binned); explain --pixel sets it false, to report that triangle's coverage test at its pixel. This
+// part, the facing test, is inlined into setup's loop: with back faces culled, half a closed mesh's
+// triangles end here, and they then cost no call.
 template <std::size_t kBackFloats = 0, std::size_t N>
 [[gnu::always_inline]] inline SetupResult setup_triangle(
     const ClipVertex<N>& a, const ClipVertex<N>& b, const ClipVertex<N>& c, const WindowVertex& wa,
