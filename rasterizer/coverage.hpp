@@ -36,7 +36,8 @@ struct FixedEdges {
 // a right edge (ey > 0) when E > 0, and for the rows setup keeps a horizontal edge has E >= 0 (a top
 // edge's centres are on or below it, a bottom edge's strictly above). So covered means E_i + bias_i > 0
 // for all i, bias 1 except on right edges.
-inline std::int64_t centre_bias(const FixedEdges& edges, int i) { return edges.ey[i] > 0 ? 0 : 1; }
+inline std::int64_t centre_bias(std::int64_t ey) { return ey > 0 ? 0 : 1; }
+inline std::int64_t centre_bias(const FixedEdges& edges, int i) { return centre_bias(edges.ey[i]); }
 inline bool centre_covered(const std::int64_t (&e)[3], const std::int64_t (&bias)[3]) {
     return e[0] + bias[0] > 0 && e[1] + bias[1] > 0 && e[2] + bias[2] > 0;
 }
@@ -66,10 +67,11 @@ inline constexpr std::int64_t kTinyExtent = 8;
     std::int64_t here = 0, there = 0;  // the ORs of f_i at the two centres
     for (int i = 0; i < 3; ++i) {
         const int a = (i + 1) % 3, b = (i + 2) % 3;
-        const std::int64_t f = dx[a] * dy[b] - dx[b] * dy[a] - (Y[b] > Y[a]);  // bias - 1: -1 on right edges
+        const std::int64_t ex = dx[b] - dx[a], ey = dy[b] - dy[a];
+        const std::int64_t f = dx[a] * dy[b] - dx[b] * dy[a] + centre_bias(ey) - 1;
         here |= f;
         // E's steps: -2^B*ey per column, 2^B*ex per row (FixedEdges::step, row_step).
-        there |= f + (((dy[a] - dy[b]) * next_x + (dx[b] - dx[a]) * next_y) << grid.bits);
+        there |= f + ((ex * next_y - ey * next_x) << grid.bits);
     }
     return (here & there) >= 0;  // the sign of an AND: whether either OR is >= 0
 }

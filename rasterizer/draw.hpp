@@ -264,8 +264,8 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
         ++counts.triangles_clipped;
         clip_triangle<Layout>(a, b, d, ca | cb | cc, in.guard, poly);
         for (int k = 1; k + 1 < poly.count; ++k)
-            count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1], in.vp,
-                                                           in.cull, t, in.back_faces, kTestCentres),
+            count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1], vp, cull, t,
+                                                           back_faces, kTestCentres),
                   t, tri, chunk, counts);
     }
     st += counts;
