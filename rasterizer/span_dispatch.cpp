@@ -13,6 +13,8 @@ namespace softvs::span {
     namespace ns {                                                                                           \
     std::uint64_t rgba8(const GouraudTriangle&, const SpanStart&, int, float*, std::uint8_t*);               \
     BoxCounts rgba8_box(const GouraudTriangle&, const BoxStart&, int, int, int, int, float*, std::uint8_t*); \
+    std::uint64_t rgba8_rows(const GouraudTriangle&, const double*, const RowSpan*, int, int, float*,        \
+                             std::uint8_t*);                                                                 \
     std::uint64_t rgba32f(const GouraudTriangle&, const SpanStart&, int, float*, float*);                    \
     std::uint64_t depth_only(const GouraudTriangle&, const SpanStart&, int, float*, std::uint32_t*,          \
                              std::uint32_t);                                                                 \
@@ -53,25 +55,16 @@ bool supported(Isa isa) {
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return {isa,
-                    sse2::rgba8,
-                    sse2::rgba8_box,
-                    sse2::rgba32f,
-                    sse2::depth_only,
-                    sse2::color_rgba8,
-                    sse2::color_rgba32f};
+            return {isa,           sse2::rgba8,      sse2::rgba8_box,   sse2::rgba8_rows,
+                    sse2::rgba32f, sse2::depth_only, sse2::color_rgba8, sse2::color_rgba32f};
         case Isa::avx2:
-            return {isa,
-                    avx2::rgba8,
-                    avx2::rgba8_box,
-                    avx2::rgba32f,
-                    avx2::depth_only,
-                    avx2::color_rgba8,
-                    avx2::color_rgba32f};
+            return {isa,           avx2::rgba8,      avx2::rgba8_box,   avx2::rgba8_rows,
+                    avx2::rgba32f, avx2::depth_only, avx2::color_rgba8, avx2::color_rgba32f};
         case Isa::avx512:
             return {isa,
                     avx512::rgba8,
                     avx512::rgba8_box,
+                    avx512::rgba8_rows,
                     avx512::rgba32f,
                     avx512::depth_only,
                     avx512::color_rgba8,

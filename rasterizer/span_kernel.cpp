@@ -328,6 +328,35 @@ BoxCounts rgba8_box_any(const Constants& g, const BoxStart& b, int first, int co
                           : rgba8_box_rows<kConstantAlpha>(g, b, first, count, rows, width, depth, color);
 }
 
+// The spans of a walked triangle, rgba8_span's steps without its tails' copies: as in the box, a
+// step that would pass the row's end is moved left to end there, the lanes outside the span masked.
+// A lane's E is E at the span's first pixel plus (its offset) * step, exact for every lane in the
+// span (an integer between 0 and area2, as in for_each_step); the others are masked off.
+template <bool kConstantAlpha>
+std::uint64_t rgba8_rows_wide(const Constants& g, const double* step, const RowSpan* spans, int n, int width,
+                              float* depth, std::uint8_t* color) {
+    constexpr int kChannels = kConstantAlpha ? 3 : 4;
+    const i32v alpha = to_unorm8(g.c0[3]) << 24;
+    i32v passed = {};
+    for (const RowSpan* s = spans; s != spans + n; ++s) {
+        float* const d = depth + std::ptrdiff_t(s->row) * width;
+        std::uint8_t* const c = color + 4 * std::ptrdiff_t(s->row) * width;
+        const int end = s->x + s->count;
+        for (int x = s->x; x < end; x += kLanes) {
+            const int at = x + kLanes <= width ? x : width - kLanes;
+            const double offset = double(at - s->x);
+            const f64h low = kLowLanes + offset, high = kHighLanes + offset;
+            Edges e;
+            for (int i = 0; i < 3; ++i) e[i] = {s->e[i] + low * step[i], s->e[i] + high * step[i]};
+            const i32v column = kLaneIndex + at;
+            const i32v pass = depth_step(g, e, (column >= x) & (column < end), d + at);
+            store_where(c + 4 * at, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
+            passed += pass;
+        }
+    }
+    return passed_lanes(passed);
+}
+
 template <bool kConstantAlpha>
 void color_rgba8_span(const Constants& g, const SpanStart& s, int count, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
@@ -359,6 +388,22 @@ BoxCounts rgba8_box(const GouraudTriangle& triangle, const BoxStart& b, int firs
     const Constants g(triangle);
     return constant_alpha(triangle) ? rgba8_box_any<true>(g, b, first, count, rows, width, depth, color)
                                     : rgba8_box_any<false>(g, b, first, count, rows, width, depth, color);
+}
+
+std::uint64_t rgba8_rows(const GouraudTriangle& triangle, const double* step, const RowSpan* spans, int count,
+                         int width, float* depth, std::uint8_t* color) {
+    if (width < kLanes) {  // rows narrower than a step (an image narrower than kLanes): span by span
+        std::uint64_t written = 0;
+        for (const RowSpan* s = spans; s != spans + count; ++s) {
+            const SpanStart start{{s->e[0], s->e[1], s->e[2]}, {step[0], step[1], step[2]}};
+            const std::ptrdiff_t first = std::ptrdiff_t(s->row) * width + s->x;
+            written += rgba8(triangle, start, s->count, depth + first, color + 4 * first);
+        }
+        return written;
+    }
+    const Constants g(triangle);
+    return constant_alpha(triangle) ? rgba8_rows_wide<true>(g, step, spans, count, width, depth, color)
+                                    : rgba8_rows_wide<false>(g, step, spans, count, width, depth, color);
 }
 
 std::uint64_t rgba32f(const GouraudTriangle& triangle, const SpanStart& s, int count, float* depth,

@@ -51,6 +51,12 @@ struct BoxStart {
     double e[3], step[3], row_step[3];
     bool right[3];
 };
+// A row of a walked triangle too large for the box kernel: its span's first pixel and length, E at
+// that pixel (exact integers), and the row, counted from the row the kernel's pointers start at.
+struct RowSpan {
+    double e[3];
+    int row, x, count;
+};
 struct BoxCounts {
     std::uint64_t tested, written;  // covered (depth-tested) and written
 };
@@ -72,6 +78,12 @@ using DepthKernel = std::uint64_t (*)(const GouraudTriangle&, const SpanStart&, 
 // Pixels of those rows outside the box may be read and written back unchanged.
 using Rgba8BoxKernel = BoxCounts (*)(const GouraudTriangle&, const BoxStart&, int first, int count, int rows,
                                      int width, float* depth, std::uint8_t* color);
+// A walked triangle's spans (`spans` of them; E steps by step[i] a pixel) in one call, in rows of
+// `width` pixels stored contiguously; depth and colour point at pixel 0 of the row spans count from.
+// Pixels of those rows outside the spans may be read and written back unchanged. Returns the
+// fragments written.
+using Rgba8RowsKernel = std::uint64_t (*)(const GouraudTriangle&, const double* step, const RowSpan* spans,
+                                          int count, int width, float* depth, std::uint8_t* color);
 using ColorRgba8Kernel = void (*)(const GouraudTriangle&, const SpanStart&, int count, std::uint8_t* color);
 using ColorRgba32fKernel = void (*)(const GouraudTriangle&, const SpanStart&, int count, float* color);
 
@@ -82,6 +94,7 @@ struct Kernels {
     Isa isa;
     Rgba8Kernel rgba8;
     Rgba8BoxKernel rgba8_box;
+    Rgba8RowsKernel rgba8_rows;
     Rgba32fKernel rgba32f;
     DepthKernel depth_only;
     ColorRgba8Kernel color_rgba8;

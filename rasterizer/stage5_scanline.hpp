@@ -47,22 +47,22 @@ struct EdgeWalker {
     std::int64_t q, r;    // N = q*D + r, 0 <= r < D
     std::int64_t D;       // 256 * dy
     std::int64_t sq, sr;  // the per-row step 256*dx = sq*D + sr, 0 <= sr < D
-    bool left;            // left edge: bounds the span from below
 
     // Edge from (xa, ya) to (xb, yb), ya < yb, starting at pixel row `row`.
     void start(const fixed::Grid& grid, std::int64_t xa, std::int64_t ya, std::int64_t xb, std::int64_t yb,
-               bool is_left, std::int64_t row) {
+               std::int64_t row) {
         const std::int64_t dx = xb - xa, dy = yb - ya;
-        D = grid.one * dy, left = is_left;
+        D = grid.one * dy;
         const std::int64_t n = (xa - grid.half) * dy + (grid.one * row + grid.half - ya) * dx;
         q = fixed::floor_div(n, D), r = n - q * D;
         const std::int64_t step = grid.one * dx;
         sq = fixed::floor_div(step, D), sr = step - sq * D;
     }
     std::int64_t bound() const { return q + (r != 0); }  // ceil(N / D)
-    void next_row() {
+    void next_row() {  // without a branch: the carries follow the edge's slope, seldom a pattern
         q += sq, r += sr;
-        if (r >= D) ++q, r -= D;
+        const std::int64_t carry = r >= D;
+        q += carry, r -= D & -carry;
     }
 };
 
@@ -99,33 +99,42 @@ span::GouraudTriangle gouraud_triangle(const SetupTriangle<V>& t) {
 template <typename Span>
 void walk_spans(const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end, int width,
                 Span&& span) {
+    // Left edges first, then right ones: each row's loops then test no edge's side.
     EdgeWalker walkers[3];
-    int n_walkers = 0;
-    for (int i = 0; i < 3; ++i) {
-        if (edges.ey[i] == 0) continue;  // horizontal: bounds rows, handled by setup's row range
-        // E grows with x when ey < 0: the inside is to the right, so this is a left edge.
-        const bool left = edges.ey[i] < 0;
-        const std::int64_t xa = edges.ox[i], ya = edges.oy[i], xb = xa + edges.ex[i], yb = ya + edges.ey[i];
-        if (edges.ey[i] > 0)
-            walkers[n_walkers++].start(grid, xa, ya, xb, yb, left, row_begin);
-        else
-            walkers[n_walkers++].start(grid, xb, yb, xa, ya, left, row_begin);
-    }
-    const std::int64_t step[3] = {edges.step(0, grid), edges.step(1, grid), edges.step(2, grid)};
+    int n_left = 0, n_walkers = 0;
+    for (const bool left : {true, false})
+        for (int i = 0; i < 3; ++i) {
+            // Horizontal edges bound rows only, by setup's row range. E grows with x when ey < 0: the
+            // inside is to the right, so that is a left edge.
+            if (edges.ey[i] == 0 || (edges.ey[i] < 0) != left) continue;
+            const std::int64_t xa = edges.ox[i], ya = edges.oy[i], xb = xa + edges.ex[i],
+                               yb = ya + edges.ey[i];
+            if (edges.ey[i] > 0)
+                walkers[n_walkers++].start(grid, xa, ya, xb, yb, row_begin);
+            else
+                walkers[n_walkers++].start(grid, xb, yb, xa, ya, row_begin);
+            n_left += left;
+        }
+    const std::int64_t step[3] = {edges.step(0, grid), edges.step(1, grid), edges.step(2, grid)},
+                       row_step[3] = {edges.row_step(0, grid), edges.row_step(1, grid),
+                                      edges.row_step(2, grid)};
+    // E at the row's pixel 0, stepped from row to row, and at the span's first pixel one product
+    // more (not FixedEdges::at's four). No overflow: every value is an E at a pixel centre of the
+    // viewport (or of the row after it), below 2^62.01 (fixed_point.hpp), or x * step <= 2^61.
+    std::int64_t e_row[3] = {edges.at(0, grid, 0, row_begin), edges.at(1, grid, 0, row_begin),
+                             edges.at(2, grid, 0, row_begin)};
     for (int row = row_begin; row < row_end; ++row) {
         std::int64_t x_begin = 0, x_end = width;
-        for (int k = 0; k < n_walkers; ++k) {
-            const std::int64_t b = walkers[k].bound();
-            if (walkers[k].left)
-                x_begin = std::max(x_begin, b);
-            else
-                x_end = std::min(x_end, b);
-            walkers[k].next_row();
+        for (int k = 0; k < n_left; ++k)
+            x_begin = std::max(x_begin, walkers[k].bound()), walkers[k].next_row();
+        for (int k = n_left; k < n_walkers; ++k)
+            x_end = std::min(x_end, walkers[k].bound()), walkers[k].next_row();
+        if (x_begin < x_end) {
+            std::int64_t e[3] = {e_row[0] + x_begin * step[0], e_row[1] + x_begin * step[1],
+                                 e_row[2] + x_begin * step[2]};
+            span(row, x_begin, x_end, e, step);
         }
-        if (x_begin >= x_end) continue;
-        std::int64_t e[3] = {edges.at(0, grid, x_begin, row), edges.at(1, grid, x_begin, row),
-                             edges.at(2, grid, x_begin, row)};
-        span(row, x_begin, x_end, e, step);
+        for (int i = 0; i < 3; ++i) e_row[i] += row_step[i];
     }
 }
 
@@ -368,6 +377,37 @@ void box_kernel(const span::GouraudTriangle& g, const FixedEdges& edges, const f
     tested += n.tested, written += n.written;
 }
 
+// Stage 5 of a walked triangle written at once into 8 bits: the walk's spans, up to kRows of them
+// a kernel call (a call per span would set the triangle's constants up again on every row).
+template <typename Target>
+void span_rows(const span::GouraudTriangle& g, const FixedEdges& edges, const fixed::Grid& grid,
+               int row_begin, int row_end, Target& target, std::uint64_t& tested, std::uint64_t& written) {
+    constexpr int kRows = 32;
+    span::RowSpan spans[kRows];
+    const double step[3] = {double(edges.step(0, grid)), double(edges.step(1, grid)),
+                            double(edges.step(2, grid))};
+    const span::Kernels& kernels = span::kernels();
+    int n = 0, first = row_begin;
+    // Both targets store rows contiguously, `width` pixels apart (target.hpp, band_target.hpp).
+    auto draw = [&] {
+        written += kernels.rgba8_rows(g, step, spans, n, target.width(), target.depth_row(first),
+                                      target.color_u8_row(first));
+        n = 0;
+    };
+    walk_spans(
+        edges, grid, row_begin, row_end, target.width(),
+        [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
+            const std::int64_t(&)[3]) {
+            if (n == kRows) draw();
+            if (n == 0) first = row;
+            touch(target, row, x_begin, x_end);
+            tested += std::uint64_t(x_end - x_begin);
+            spans[n++] = {
+                {double(e[0]), double(e[1]), double(e[2])}, row - first, int(x_begin), int(x_end - x_begin)};
+        });
+    if (n > 0) draw();
+}
+
 template <bool kFloatEdges, typename R, typename S, typename Target>
 void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layout::varying_floats>& t,
                     const Viewport& vp, int row_begin, int row_end, Target& target, PipelineStats& stats,
@@ -577,6 +617,8 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                     if constexpr (DeferringTarget<Target>)
                         defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid,
                                     row_begin, row_end, target, tested, written);
+                } else if (S::format == ColorFormat::rgba8 && exact) {
+                    span_rows(gouraud, edges, grid, row_begin, row_end, target, tested, written);
                 } else {
                     const span::Kernels& kernels = span::kernels();
                     walk_spans(edges, grid, row_begin, row_end, width,

@@ -128,9 +128,11 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
 enum class Spread { wide, boxed, small };
 
 template <ColorFormat F>
-void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wide) {
+void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wide, int width = 97) {
     ScopedFloatEnvironment env;
-    constexpr int kW = 97, kH = 61;  // odd sizes: spans end at every lane position
+    // Odd sizes: spans end at every lane position. A width under 16 is narrower than a step of the
+    // widest kernels, which then take the rows span by span.
+    const int kW = width, kH = 61;
     std::mt19937 rng(seed);
     const Program program;
     const Program::Globals globals{};
@@ -207,6 +209,10 @@ bool chosen_isa_runs_here() {
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba8) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
     expect_kernel_matches_scalar<ColorFormat::rgba8>(1);
+}
+TEST(SpanKernel, EqualsTheScalarFragmentCodeOnNarrowImages) {
+    if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(5, Spread::wide, 7);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeInBoxes) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
