@@ -52,24 +52,22 @@ bool supported(Isa isa) {
     return false;
 }
 
+// The same members in the same order for each instruction set's namespace.
+#define SOFTVS_SPAN_KERNELS(ns)                                                                      \
+    Kernels {                                                                                        \
+        isa, ns::rgba8, ns::rgba8_box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
+            ns::color_rgba32f                                                                        \
+    }
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return {isa,           sse2::rgba8,      sse2::rgba8_box,   sse2::rgba8_rows,
-                    sse2::rgba32f, sse2::depth_only, sse2::color_rgba8, sse2::color_rgba32f};
+            return SOFTVS_SPAN_KERNELS(sse2);
         case Isa::avx2:
-            return {isa,           avx2::rgba8,      avx2::rgba8_box,   avx2::rgba8_rows,
-                    avx2::rgba32f, avx2::depth_only, avx2::color_rgba8, avx2::color_rgba32f};
+            return SOFTVS_SPAN_KERNELS(avx2);
         case Isa::avx512:
-            return {isa,
-                    avx512::rgba8,
-                    avx512::rgba8_box,
-                    avx512::rgba8_rows,
-                    avx512::rgba32f,
-                    avx512::depth_only,
-                    avx512::color_rgba8,
-                    avx512::color_rgba32f};
+            return SOFTVS_SPAN_KERNELS(avx512);
     }
+#undef SOFTVS_SPAN_KERNELS
     throw std::logic_error("unknown instruction set");
 }
 
