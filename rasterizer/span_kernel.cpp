@@ -328,30 +328,47 @@ BoxCounts rgba8_box_any(const Constants& g, const BoxStart& b, int first, int co
                           : rgba8_box_rows<kConstantAlpha>(g, b, first, count, rows, width, depth, color);
 }
 
-// The spans of a walked triangle, rgba8_span's steps without its tails' copies: as in the box, a
-// step that would pass the row's end is moved left to end there, the lanes outside the span masked.
-// A lane's E is E at the span's first pixel plus (its offset) * step, exact for every lane in the
-// span (an integer between 0 and area2, as in for_each_step); the others are masked off.
+// The spans of a walked triangle, rgba8_span's steps without its tail's copies: as in the box, a
+// last step that would pass the row's end is moved left to end there, the lanes outside the span
+// masked. E steps by adds within a span (every lane of a whole step is in it, so exact, as in
+// for_each_step); the last step's lanes are E at the span's first pixel plus (their offset) * step,
+// exact for every lane in the span (an integer between 0 and area2); the others are masked off.
 template <bool kConstantAlpha>
 std::uint64_t rgba8_rows_wide(const Constants& g, const double* step, const RowSpan* spans, int n, int width,
                               float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
+    f64h lane_step[3];
+    for (int i = 0; i < 3; ++i) lane_step[i] = (f64h{} + double(kLanes)) * step[i];
     i32v passed = {};
     for (const RowSpan* s = spans; s != spans + n; ++s) {
         float* const d = depth + std::ptrdiff_t(s->row) * width;
         std::uint8_t* const c = color + 4 * std::ptrdiff_t(s->row) * width;
-        const int end = s->x + s->count;
-        for (int x = s->x; x < end; x += kLanes) {
-            const int at = x + kLanes <= width ? x : width - kLanes;
+        auto lanes_at = [&](int at) {  // E at pixels at .. at + kLanes - 1
             const double offset = double(at - s->x);
             const f64h low = kLowLanes + offset, high = kHighLanes + offset;
             Edges e;
             for (int i = 0; i < 3; ++i) e[i] = {s->e[i] + low * step[i], s->e[i] + high * step[i]};
-            const i32v column = kLaneIndex + at;
-            const i32v pass = depth_step(g, e, (column >= x) & (column < end), d + at);
+            return e;
+        };
+        auto draw = [&](const Edges& e, i32v live, int at) {
+            const i32v pass = depth_step(g, e, live, d + at);
             store_where(c + 4 * at, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
             passed += pass;
+        };
+        const int end = s->x + s->count;
+        int x = s->x;
+        if (s->count >= kLanes) {
+            Edges e = lanes_at(x);
+            for (; x + kLanes <= end; x += kLanes) {
+                draw(e, ~i32v{}, x);
+                for (int i = 0; i < 3; ++i) e[i].low += lane_step[i], e[i].high += lane_step[i];
+            }
+        }
+        if (x < end) {
+            const int at = x + kLanes <= width ? x : width - kLanes;
+            const i32v column = kLaneIndex + at;
+            draw(lanes_at(at), (column >= x) & (column < end), at);
         }
     }
     return passed_lanes(passed);
