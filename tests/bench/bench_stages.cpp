@@ -375,7 +375,9 @@ void BM_FrameEndToEnd(benchmark::State& state) {
     const int width = int(state.range(0)), height = int(state.range(1));
     const Mesh mesh = scenes::make_uv_sphere(64, 32);
     const Program::Globals globals = make_globals<Program::Globals>(lpbench_state(width, height));
-    RenderTarget target(width, height, ColorFormat::rgba8);
+    // No depth kept, as `softvs bench` and lpbench (whose depth buffer is never read back): only the
+    // colour reaches memory.
+    RenderTarget target(width, height, ColorFormat::rgba8, false);
     ThreadPool pool(unsigned(state.range(2)));
     Frame frame(target, pool);  // kept across frames, as scenes::render does: buffers are reused
     DrawState raster;
@@ -403,7 +405,7 @@ BENCHMARK(BM_FrameEndToEnd)
 // the rate at which this machine takes the colour writes that no frame avoids.
 void BM_FrameClearOnly(benchmark::State& state) {
     const int width = int(state.range(0)), height = int(state.range(1));
-    RenderTarget target(width, height, ColorFormat::rgba8);
+    RenderTarget target(width, height, ColorFormat::rgba8, false);  // colour only, as BM_FrameEndToEnd
     ThreadPool pool(unsigned(state.range(2)));
     Frame frame(target, pool);
     for (auto _ : state) {
