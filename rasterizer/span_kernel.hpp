@@ -118,10 +118,10 @@ inline constexpr int kMaxBoxSide = 32;
 
 // The largest area2 for which the doubles are exact (see above).
 inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;
-// Spans shorter than this go to the scalar code, one kernel call a span (rgba32f, deferred depth, the
-// deferred colours): the call's set-up (broadcasting the triangle's constants, the tail's copies) is
-// not worth it for a pixel or two. A choice, not a measured optimum. rgba8_rows takes every span of
-// its triangle: it sets up once per call.
+// Where a kernel is called once per span (rgba32f, the deferred depth test, the deferred colours),
+// spans shorter than this go to the scalar code: the call's set-up (broadcasting the triangle's
+// constants, the tail's copies) is not worth it for a pixel or two. A choice, not a measured optimum.
+// rgba8_rows takes every span of its triangle: it sets up once for all of them.
 inline constexpr int kMinKernelSpan = 4;
 
 }  // namespace softvs::span
