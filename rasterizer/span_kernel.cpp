@@ -168,25 +168,31 @@ bool constant_alpha(const GouraudTriangle& t) {
            t.kw[2] >= kMinWeight;
 }
 
+// E at pixels x .. x + kLanes - 1 of a span whose first pixel has edge functions e and steps `step`:
+// every product and sum is an integer below 2^53 for pixels in the span (|x * step| <= |E(x) -
+// E(0)| <= area2), so exact, as stepping by adds (steps_of_lanes) is.
+inline Edges lanes_at(const double* e, const double* step, int x) {
+    Edges out;
+    for (int i = 0; i < 3; ++i)
+        out[i] = {e[i] + (kLowLanes + double(x)) * step[i], e[i] + (kHighLanes + double(x)) * step[i]};
+    return out;
+}
+// The step from one whole step's lanes to the next's: kLanes pixels.
+inline std::array<f64h, 3> steps_of_lanes(const double* step) {
+    std::array<f64h, 3> out;
+    for (int i = 0; i < 3; ++i) out[i] = (f64h{} + double(kLanes)) * step[i];
+    return out;
+}
+
 // Runs `body(e, live, a, b)` over the span, kLanes pixels a step, with a and b pointing at the step's
 // first pixel in two per-pixel buffers (kA and kB elements a pixel; kB = 0: no second buffer). The last,
 // partial step works on copies of the span's tail so that nothing past the span is read or written.
 template <int kA, int kB, typename A, typename B, typename Body>
 inline void for_each_step(const SpanStart& s, int count, A* a, B* b, Body&& body) {
-    // E at pixels x .. x + kLanes - 1: every product and sum is an integer below 2^53 for pixels in
-    // the span (|x * step| <= |E(x) - E(0)| <= area2), so exact, as stepping by adds is.
-    auto lanes_at = [&](int x) {
-        EdgeLanes e[3];
-        for (int i = 0; i < 3; ++i)
-            e[i] = {s.e[i] + (kLowLanes + double(x)) * s.step[i],
-                    s.e[i] + (kHighLanes + double(x)) * s.step[i]};
-        return std::to_array(e);
-    };
     int x = 0;
     if (count >= kLanes) {
-        auto e = lanes_at(0);
-        f64h step[3];
-        for (int i = 0; i < 3; ++i) step[i] = (f64h{} + double(kLanes)) * s.step[i];
+        Edges e = lanes_at(s.e, s.step, 0);
+        const std::array<f64h, 3> step = steps_of_lanes(s.step);
         for (; x + kLanes <= count; x += kLanes) {
             body(e, ~i32v{}, a + kA * x, b + kB * x);
             for (int i = 0; i < 3; ++i) e[i].low += step[i], e[i].high += step[i];
@@ -198,7 +204,7 @@ inline void for_each_step(const SpanStart& s, int count, A* a, B* b, Body&& body
     B b_tail[(kB > 0 ? kB : 1) * kLanes] = {};
     __builtin_memcpy(a_tail, a + kA * x, sizeof(A) * kA * tail);
     if constexpr (kB > 0) __builtin_memcpy(b_tail, b + kB * x, sizeof(B) * kB * tail);
-    body(lanes_at(x), kLaneIndex < int(tail), a_tail, b_tail);
+    body(lanes_at(s.e, s.step, x), kLaneIndex < int(tail), a_tail, b_tail);
     __builtin_memcpy(a + kA * x, a_tail, sizeof(A) * kA * tail);
     if constexpr (kB > 0) __builtin_memcpy(b + kB * x, b_tail, sizeof(B) * kB * tail);
 }
@@ -328,29 +334,19 @@ BoxCounts rgba8_box_any(const Constants& g, const BoxStart& b, int first, int co
                           : rgba8_box_rows<kConstantAlpha>(g, b, first, count, rows, width, depth, color);
 }
 
-// The spans of a walked triangle, rgba8_span's steps without its tail's copies: as in the box, a
+// The spans of a walked triangle, for_each_step's steps without its tail's copies: as in the box, a
 // last step that would pass the row's end is moved left to end there, the lanes outside the span
-// masked. E steps by adds within a span (every lane of a whole step is in it, so exact, as in
-// for_each_step); the last step's lanes are E at the span's first pixel plus (their offset) * step,
-// exact for every lane in the span (an integer between 0 and area2); the others are masked off.
+// masked (their E, from lanes_at at a negative offset, may be inexact; the span's lanes are exact).
 template <bool kConstantAlpha>
 std::uint64_t rgba8_rows_wide(const Constants& g, const double* step, const RowSpan* spans, int n, int width,
                               float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
-    f64h lane_step[3];
-    for (int i = 0; i < 3; ++i) lane_step[i] = (f64h{} + double(kLanes)) * step[i];
+    const std::array<f64h, 3> lane_step = steps_of_lanes(step);
     i32v passed = {};
     for (const RowSpan* s = spans; s != spans + n; ++s) {
         float* const d = depth + std::ptrdiff_t(s->row) * width;
         std::uint8_t* const c = color + 4 * std::ptrdiff_t(s->row) * width;
-        auto lanes_at = [&](int at) {  // E at pixels at .. at + kLanes - 1
-            const double offset = double(at - s->x);
-            const f64h low = kLowLanes + offset, high = kHighLanes + offset;
-            Edges e;
-            for (int i = 0; i < 3; ++i) e[i] = {s->e[i] + low * step[i], s->e[i] + high * step[i]};
-            return e;
-        };
         auto draw = [&](const Edges& e, i32v live, int at) {
             const i32v pass = depth_step(g, e, live, d + at);
             store_where(c + 4 * at, pass, rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
@@ -359,7 +355,7 @@ std::uint64_t rgba8_rows_wide(const Constants& g, const double* step, const RowS
         const int end = s->x + s->count;
         int x = s->x;
         if (s->count >= kLanes) {
-            Edges e = lanes_at(x);
+            Edges e = lanes_at(s->e, step, 0);
             for (; x + kLanes <= end; x += kLanes) {
                 draw(e, ~i32v{}, x);
                 for (int i = 0; i < 3; ++i) e[i].low += lane_step[i], e[i].high += lane_step[i];
@@ -368,7 +364,7 @@ std::uint64_t rgba8_rows_wide(const Constants& g, const double* step, const RowS
         if (x < end) {
             const int at = x + kLanes <= width ? x : width - kLanes;
             const i32v column = kLaneIndex + at;
-            draw(lanes_at(at), (column >= x) & (column < end), at);
+            draw(lanes_at(s->e, step, at - s->x), (column >= x) & (column < end), at);
         }
     }
     return passed_lanes(passed);

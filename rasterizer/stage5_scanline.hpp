@@ -619,23 +619,21 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                                     row_begin, row_end, target, tested, written);
                 } else if (S::format == ColorFormat::rgba8 && exact) {
                     span_rows(gouraud, edges, grid, row_begin, row_end, target, tested, written);
-                } else {
+                } else if (!exact) {
+                    walk_spans(edges, grid, row_begin, row_end, width, scalar_span);
+                } else if constexpr (S::format == ColorFormat::rgba32f) {
                     const span::Kernels& kernels = span::kernels();
                     walk_spans(edges, grid, row_begin, row_end, width,
                                [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                                    const std::int64_t(&step)[3]) {
                                    const int count = int(x_end - x_begin);
-                                   if (!exact || count < span::kMinKernelSpan)
+                                   if (count < span::kMinKernelSpan)
                                        return scalar_span(row, x_begin, x_end, e, step);
                                    tested += std::uint64_t(count);
                                    touch(target, row, x_begin, x_end);
-                                   float* depth = target.depth_row(row) + x_begin;
-                                   if constexpr (S::format == ColorFormat::rgba8)
-                                       written += kernels.rgba8(gouraud, span_start(e, step), count, depth,
-                                                                target.color_u8_row(row) + 4 * x_begin);
-                                   else
-                                       written += kernels.rgba32f(gouraud, span_start(e, step), count, depth,
-                                                                  target.color_f32_row(row) + 4 * x_begin);
+                                   written += kernels.rgba32f(gouraud, span_start(e, step), count,
+                                                              target.depth_row(row) + x_begin,
+                                                              target.color_f32_row(row) + 4 * x_begin);
                                });
                 }
             } else {
