@@ -27,6 +27,7 @@ softvs_test(programs_test)
 softvs_test(raster_rules_test)
 softvs_test(points_lines_test)
 softvs_test(pipeline_test)
+softvs_test(thread_pool_test)
 softvs_test(golden_test)
 softvs_test(llvmpipe_parity_test)
 # The shared models' JPEG textures load OpenImageIO's module into gltf_test itself; with its closure

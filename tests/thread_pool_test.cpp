@@ -1,0 +1,79 @@
+// thread_pool_test.cpp — parallel_for runs every index exactly once, on threads whose worker numbers
+// are within the pool's size, and returns only when every index has finished: over thousands of
+// calls back to back (the pipeline's pattern: a few dozen calls a frame, microseconds apart), with
+// jobs of every length from nothing to a few microseconds, at 1 to 4 threads.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "rasterizer/thread_pool.hpp"
+
+namespace {
+
+using softvs::ThreadPool;
+
+// `calls` parallel_for calls of n indices each (n cycling through `sizes`); each index spins for
+// about i % 4 microseconds so that threads finish out of order. Returns the calls where some index
+// ran other than once or a worker number was out of range.
+int bad_calls(ThreadPool& pool, const std::vector<std::size_t>& sizes, int calls) {
+    int bad = 0;
+    for (int call = 0; call < calls; ++call) {
+        const std::size_t n = sizes[std::size_t(call) % sizes.size()];
+        std::vector<std::atomic<int>> runs(n);
+        std::atomic<bool> worker_in_range{true};
+        pool.parallel_for(n, [&](std::size_t i, unsigned worker) {
+            if (worker >= pool.size()) worker_in_range = false;
+            const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(i % 4);
+            while (std::chrono::steady_clock::now() < until) {
+            }
+            runs[i].fetch_add(1, std::memory_order_relaxed);
+        });
+        // parallel_for has returned: every index must have run, and run once, by now.
+        bool once = true;
+        for (const std::atomic<int>& r : runs) once = once && r.load(std::memory_order_relaxed) == 1;
+        bad += !(once && worker_in_range);
+    }
+    return bad;
+}
+
+TEST(ThreadPool, RunsEveryIndexExactlyOnce) {
+    const std::vector<std::size_t> sizes = {1, 2, 3, 5, 8, 15, 16, 17, 64, 129};
+    for (unsigned threads : {1u, 2u, 3u, 4u}) {
+        ThreadPool pool(threads);
+        ASSERT_EQ(pool.size(), threads);
+        EXPECT_EQ(bad_calls(pool, sizes, 3000), 0) << threads << " threads";
+    }
+}
+
+TEST(ThreadPool, EveryThreadTakesPart) {
+    // With jobs long enough, each of the pool's threads runs some: the workers join the caller.
+    ThreadPool pool(2);
+    std::vector<std::atomic<int>> by_worker(pool.size());
+    for (int call = 0; call < 50; ++call)
+        pool.parallel_for(16, [&](std::size_t, unsigned worker) {
+            const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+            while (std::chrono::steady_clock::now() < until) {
+            }
+            by_worker[worker].fetch_add(1);
+        });
+    EXPECT_EQ(by_worker[0] + by_worker[1], 50 * 16);
+    EXPECT_GT(by_worker[1], 0) << "the worker never ran a job";
+}
+
+TEST(ThreadPool, SetsTheFloatEnvironmentInEveryThread) {
+    // A product below FLT_MIN is flushed to zero (FTZ) under Denormals::flush, and kept under
+    // Denormals::keep, in whichever thread computes it.
+    for (softvs::Denormals mode : {softvs::Denormals::flush, softvs::Denormals::keep}) {
+        ThreadPool pool(3, mode);
+        std::vector<float> out(256);
+        volatile float tiny = 1e-30f;
+        for (int call = 0; call < 20; ++call)
+            pool.parallel_for(out.size(), [&](std::size_t i, unsigned) { out[i] = tiny * 1e-10f; });
+        for (float v : out) EXPECT_EQ(v == 0.0f, mode == softvs::Denormals::flush);
+    }
+}
+
+}  // namespace
