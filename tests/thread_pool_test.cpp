@@ -49,18 +49,21 @@ TEST(ThreadPool, RunsEveryIndexExactlyOnce) {
 }
 
 TEST(ThreadPool, EveryThreadTakesPart) {
-    // With jobs long enough, each of the pool's threads runs some: the workers join the caller.
+    // With jobs long enough, the worker joins the caller: calls of 16 jobs of 200 us each until it
+    // has run one (on a machine busy with other tests it may not be scheduled for a while).
     ThreadPool pool(2);
+    ASSERT_EQ(pool.size(), 2u);
     std::vector<std::atomic<int>> by_worker(pool.size());
-    for (int call = 0; call < 50; ++call)
+    int calls = 0;
+    for (; calls < 2000 && by_worker[1] == 0; ++calls)
         pool.parallel_for(16, [&](std::size_t, unsigned worker) {
             const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
             while (std::chrono::steady_clock::now() < until) {
             }
             by_worker[worker].fetch_add(1);
         });
-    EXPECT_EQ(by_worker[0] + by_worker[1], 50 * 16);
-    EXPECT_GT(by_worker[1], 0) << "the worker never ran a job";
+    EXPECT_EQ(by_worker[0] + by_worker[1], calls * 16);
+    EXPECT_GT(by_worker[1], 0) << "the worker never ran a job in " << calls << " calls";
 }
 
 TEST(ThreadPool, SetsTheFloatEnvironmentInEveryThread) {
