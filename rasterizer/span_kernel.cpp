@@ -243,27 +243,17 @@ struct IntEdgeLanes {
 using IntEdges = std::array<IntEdgeLanes, 3>;
 
 struct IntBox {
-    std::uint32_t e[3], step[3], row_step[3];  // at the row's first column; per column; per row
-    u32v lane_offset[3];                       // lane * step
+    std::uint32_t e[3], step[3], row_step[3];  // at the box's first pixel; per column; per row
     i32v left[3];
     explicit IntBox(const BoxStart& b) {
         auto residue = [](double v) { return std::uint32_t(std::uint64_t(std::int64_t(v))); };
         for (int i = 0; i < 3; ++i) {
             e[i] = residue(b.e[i]), step[i] = residue(b.step[i]), row_step[i] = residue(b.row_step[i]);
-            lane_offset[i] = u32v(kLaneIndex) * step[i];
             left[i] = i32v{} + (b.right[i] ? 0 : -1);
         }
     }
-    IntEdges lanes(int column) const {  // E at columns first + column, ..., + kLanes - 1 of the row
-        IntEdges out;
-        for (int i = 0; i < 3; ++i) out[i].v = (e[i] + std::uint32_t(column) * step[i]) + lane_offset[i];
-        return out;
-    }
     i32v covered(const IntEdges& lanes) const {
         return (i32v(lanes[0].v) > left[0]) & (i32v(lanes[1].v) > left[1]) & (i32v(lanes[2].v) > left[2]);
-    }
-    void next_row() {
-        for (int i = 0; i < 3; ++i) e[i] += row_step[i];
     }
 };
 
@@ -271,28 +261,46 @@ struct IntBox {
 // off. A box is narrow, so most steps would be a span's partial last step (copied in and out);
 // instead every step reads and writes kLanes pixels of the row itself, moved left to end at the row's
 // end where it would pass it, the lanes outside the box masked (a lane outside it is written back as
-// it was read: the row is this thread's alone).
+// it was read: the row is this thread's alone). Every row has the same steps at the same columns, so
+// each step's E offsets and lanes in the box are set up once, and a row's E is the row before's plus
+// the row step: a step's E is then three adds (from scalars, with products and broadcasts, E and
+// the coverage test took about a third of a step's time).
 template <bool kConstantAlpha>
 BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
                          float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
+    constexpr int kMaxSteps = (kMaxBoxSide + 1 + kLanes - 1) / kLanes;  // a box has at most 33 columns
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
     i32v passed = {}, tested = {};
-    const int last = first + count - 1;
-    IntBox box(b);
-    for (int row = 0; row < rows; ++row, depth += width, color += 4 * width, box.next_row()) {
-        for (int x = first; x <= last; x += kLanes) {
-            const int at = x + kLanes <= width ? x : width - kLanes;
-            const IntEdges e = box.lanes(at - first);
-            const i32v column = kLaneIndex + at;
-            const i32v covered = box.covered(e) & (column >= x) & (column <= last);
+    const int last = first + count - 1, steps = (count + kLanes - 1) / kLanes;
+    const IntBox box(b);
+    int at[kMaxSteps];
+    u32v offset[kMaxSteps][3];  // E at the step's lanes minus E at the row's first column
+    i32v in_box[kMaxSteps];
+    for (int k = 0; k < steps; ++k) {
+        const int x = first + k * kLanes;
+        at[k] = x + kLanes <= width ? x : width - kLanes;
+        const i32v column = kLaneIndex + at[k];
+        in_box[k] = (column >= x) & (column <= last);
+        for (int i = 0; i < 3; ++i) offset[k][i] = u32v(column - first) * box.step[i];
+    }
+    u32v row_e[3], row_step[3];  // E at the row's first column, and its step to the next row
+    for (int i = 0; i < 3; ++i) row_e[i] = u32v{} + box.e[i], row_step[i] = u32v{} + box.row_step[i];
+    for (int row = 0; row < rows; ++row) {
+        float* const d = depth + std::ptrdiff_t(row) * width;
+        std::uint8_t* const c = color + 4 * std::ptrdiff_t(row) * width;
+        for (int k = 0; k < steps; ++k) {
+            IntEdges e;
+            for (int i = 0; i < 3; ++i) e[i].v = row_e[i] + offset[k][i];
+            const i32v covered = box.covered(e) & in_box[k];
             if (!any(covered)) continue;  // a triangle fills at most half its box: skip the division
             tested += covered;
-            const i32v pass = depth_step(g, e, covered, depth + at);
-            store_where(color + 4 * at, pass,
+            const i32v pass = depth_step(g, e, covered, d + at[k]);
+            store_where(c + 4 * at[k], pass,
                         rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
             passed += pass;
         }
+        for (int i = 0; i < 3; ++i) row_e[i] += row_step[i];
     }
     return {passed_lanes(tested), passed_lanes(passed)};
 }
