@@ -111,11 +111,13 @@ struct OutcodeAndWindow {
         store(windows[i], to_window(out.data(), vp), stream);
     }
     void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
-        const std::array<std::uint8_t, hlsl::kVertexLanes> c = outcode_lanes(position, guard);
-        WindowVertex w[hlsl::kVertexLanes];
-        to_window_lanes(position, vp, w);
-        for (std::size_t j = 0; j < n; ++j) codes[first + j] = c[j], store(windows[first + j], w[j], stream);
+        static_assert(hlsl::kVertexLanes == 4 && kClipPlaneCount == 7);  // the window kernel's
+        alignas(16) float x[4], y[4], z[4], w[4];
+        _mm_store_ps(x, position.x.v), _mm_store_ps(y, position.y.v), _mm_store_ps(z, position.z.v),
+            _mm_store_ps(w, position.w.v);
+        span::kernels().window_lanes(x, y, z, w, int(n), params, codes + first, windows + first, stream);
     }
+    span::WindowParams params = window_params(guard, vp);
 };
 
 // The vertex stage's output for one draw: each vertex's clip-space outputs, outcode and window

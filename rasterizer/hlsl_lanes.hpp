@@ -112,12 +112,6 @@ inline FloatLanes saturate(FloatLanes x) {
     return select(x.v > zero.v, select(x.v < one.v, x, one), zero);
 }
 
-// Lanes 2h and 2h + 1 widened to double (exactly), for the double arithmetic the vertex stage does
-// after a program (stage2_clip.hpp's outcode_lanes, stage3_setup.hpp's to_window_lanes).
-using Double2 = double __attribute__((vector_size(16)));
-using Double2Mask = std::int64_t __attribute__((vector_size(16)));  // -1 or 0 per lane
-inline Double2 widened_pair(FloatLanes l, int h) { return Double2{double(l[2 * h]), double(l[2 * h + 1])}; }
-
 // GLM's float vectors run its generic templates, the code FloatLanes' vectors run, only while its
 // aligned (SIMD) types are not the default.
 static_assert(!glm::detail::is_aligned<glm::defaultp>::value);

@@ -20,6 +20,8 @@ namespace softvs::span {
                              std::uint32_t);                                                                 \
     void color_rgba8(const GouraudTriangle&, const SpanStart&, int, std::uint8_t*);                          \
     void color_rgba32f(const GouraudTriangle&, const SpanStart&, int, float*);                               \
+    void window_lanes(const float*, const float*, const float*, const float*, int, const WindowParams&,      \
+                      std::uint8_t*, WindowVertex*, bool);                                                   \
     }
 SOFTVS_SPAN_DECLARE(sse2)
 SOFTVS_SPAN_DECLARE(avx2)
@@ -56,7 +58,7 @@ bool supported(Isa isa) {
 #define SOFTVS_SPAN_KERNELS(ns)                                                                      \
     Kernels {                                                                                        \
         isa, ns::rgba8, ns::rgba8_box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
-            ns::color_rgba32f                                                                        \
+            ns::color_rgba32f, ns::window_lanes                                                      \
     }
 Kernels kernels_for(Isa isa) {
     switch (isa) {

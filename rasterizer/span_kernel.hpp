@@ -27,6 +27,8 @@
 #include <cstdint>
 #include <string_view>
 
+#include "rasterizer/window_kernel.hpp"
+
 namespace softvs::span {
 
 // Per triangle: what the scalar fragment code reads from SetupTriangle, COLOR0's floats only.
@@ -99,6 +101,7 @@ struct Kernels {
     DepthKernel depth_only;
     ColorRgba8Kernel color_rgba8;
     ColorRgba32fKernel color_rgba32f;
+    WindowLanesKernel window_lanes;  // not a span's: the vertex stage's, dispatched with them
 };
 
 // Whether this CPU (and its OS) runs `isa`'s kernels.

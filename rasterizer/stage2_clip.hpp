@@ -53,8 +53,8 @@ inline constexpr int kClipPlaneCount = 7;
 static_assert(kClipPlaneCount <= 8, "outcodes are stored as one byte per vertex (stage1_vertex.hpp)");
 
 // Signed distance to plane `p` (>= 0 is inside), in double so that the intersection parameter
-// below is computed from exact products of the float inputs. D is double, or two vertices' doubles
-// (outcode_lanes).
+// below is computed from exact products of the float inputs. (The window kernel, window_kernel.cpp,
+// computes the same distances four vertices at a time.)
 template <typename D>
 D plane_distance(int p, D x, D y, D z, D w, const GuardBand& g) {
     switch (p) {
@@ -85,23 +85,6 @@ inline std::uint32_t outcode(const float* v, const GuardBand& g) {
     for (int p = 0; p < kClipPlaneCount; ++p)
         if (plane_distance(p, v, g) < 0) code |= 1u << p;
     return code;
-}
-
-// outcode() of four clip positions, lane k of x, y, z, w each (hlsl_lanes.hpp), two a step: the same
-// distances, in double vectors.
-inline std::array<std::uint8_t, 4> outcode_lanes(const glm::vec<4, hlsl::FloatLanes>& position,
-                                                 const GuardBand& g) {
-    using hlsl::Double2, hlsl::Double2Mask, hlsl::widened_pair;
-    std::array<std::uint8_t, 4> codes{};
-    for (int h = 0; h < 2; ++h) {
-        const Double2 x = widened_pair(position.x, h), y = widened_pair(position.y, h),
-                      z = widened_pair(position.z, h), w = widened_pair(position.w, h);
-        Double2Mask code = {};
-        for (int p = 0; p < kClipPlaneCount; ++p)
-            code |= (plane_distance(p, x, y, z, w, g) < Double2{}) & (Double2Mask{} + (1 << p));
-        for (int k = 0; k < 2; ++k) codes[std::size_t(2 * h + k)] = std::uint8_t(code[k]);
-    }
-    return codes;
 }
 
 // The point where the edge from `in` (distance d_in >= 0 to the plane) to `out` (d_out < 0) crosses

@@ -26,6 +26,8 @@
 #include "fixed_point.hpp"
 #include "rounding.hpp"
 #include "stage2_clip.hpp"
+#include "window_kernel.hpp"
+#include "window_vertex.hpp"
 
 namespace softvs {
 
@@ -72,19 +74,11 @@ inline bool culled(CullMode cull, bool clockwise) {
 }
 }  // namespace detail
 
-// A clip vertex after the divide by w and the viewport, snapped: what setup reads of a vertex, the
-// same for every triangle that shares it (so computed once per vertex, with its outcode, by the
-// vertex stage; see draw.hpp).
-struct alignas(16) WindowVertex {  // whole 16-byte blocks: the vertex stage may stream them
-    std::int32_t X, Y;             // fixed point, 1/2^B px (unset with float edges)
-    float fX, fY;                  // px, with float edges (unset otherwise)
-    float z;                       // z/w
-    float w;
-    bool valid;  // finite and within the grid's range, w > 0
-};
+// A WindowVertex (window_vertex.hpp) is what setup reads of a vertex, the same for every triangle
+// that shares it (so computed once per vertex, with its outcode, by the vertex stage; see draw.hpp;
+// four at a time by the window kernel, window_kernel.hpp).
 
-// The window position of clip position (x, y, z, w), in double: D is double, or two vertices'
-// doubles (to_window_lanes).
+// The window position of clip position (x, y, z, w), in double.
 template <typename D>
 struct WindowPosition {
     D x, y, z;
@@ -121,23 +115,11 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
     return snapped(wp.x, wp.y, wp.z, p[3], valid, vp);
 }
 
-// to_window() of four clip positions, lane k of x, y, z, w each (hlsl_lanes.hpp): the divisions and
-// the window transform two a step, in double vectors, then each vertex snapped as above.
-inline void to_window_lanes(const glm::vec<4, hlsl::FloatLanes>& position, const Viewport& vp,
-                            WindowVertex (&out)[hlsl::kVertexLanes]) {
-    using hlsl::Double2, hlsl::Double2Mask, hlsl::widened_pair;
-    const Double2 max = Double2{} + vp.grid.max_window, infinity = Double2{} + HUGE_VAL;
-    const Double2 sign = {-0.0, -0.0};
-    auto abs = [&](Double2 v) { return Double2(Double2Mask(v) & ~Double2Mask(sign)); };
-    for (int h = 0; h < 2; ++h) {
-        const Double2 w = widened_pair(position.w, h);
-        const WindowPosition<Double2> wp(widened_pair(position.x, h), widened_pair(position.y, h),
-                                         widened_pair(position.z, h), w, vp);
-        const Double2Mask valid =
-            (abs(wp.x) <= max) & (abs(wp.y) <= max) & (abs(wp.z) < infinity) & (w > Double2{});
-        for (int k = 0; k < 2; ++k)
-            out[2 * h + k] = snapped(wp.x[k], wp.y[k], wp.z[k], position.w[2 * h + k], valid[k] != 0, vp);
-    }
+// What the window kernel (window_kernel.hpp), which computes outcode() and to_window() four vertices
+// at a time, reads of a draw's guard band and viewport.
+inline span::WindowParams window_params(const GuardBand& g, const Viewport& vp) {
+    return {double(g.gx), double(g.gy), double(kMinW),       double(vp.width),   double(vp.height),
+            vp.sample_dx, vp.sample_dy, double(vp.grid.one), vp.grid.max_window, vp.float_edges};
 }
 
 namespace detail {

@@ -567,9 +567,10 @@ TEST(VertexLanes, EveryLaneProgramGivesTheBitsOfOneVertexAtATime) {
 }
 
 // Why: setup reads each vertex's outcode and snapped window position, which the vertex stage
-// computes four at a time for a program in lanes; they must be what the one-vertex functions give,
-// on the planes and the guard band's edges, for w at and below zero, NaN and the infinities, under
-// every grid and edge mode and with a sample offset.
+// computes four at a time for a program in lanes (the window kernel, window_kernel.hpp); on every
+// instruction set the CPU has, they must be what the one-vertex functions give, on the planes and
+// the guard band's edges, for w at and below zero, NaN and the infinities, under every grid and edge
+// mode and with a sample offset, streamed or not, for 1 to 4 vertices (and nothing written past them).
 TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
     const ScopedFloatEnvironment flush;
     std::uint32_t state = 21;
@@ -592,21 +593,35 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
                     p[0][0] = guard.gx * p[0][3], p[1][1] = -guard.gy * p[1][3], p[2][2] = p[2][3],
                     p[3][2] = 0;
                 }
-                glm::vec<4, FloatLanes> position;
-                for (int c = 0; c < 4; ++c)
-                    position[c] = FloatLanes(FloatLanes::Vector{p[0][c], p[1][c], p[2][c], p[3][c]});
-                const std::array<std::uint8_t, kVertexLanes> codes = outcode_lanes(position, guard);
-                WindowVertex windows[kVertexLanes];
-                to_window_lanes(position, vp, windows);
-                for (int k = 0; k < kVertexLanes; ++k) {
-                    EXPECT_EQ(codes[k], outcode(p[k], guard));
-                    const WindowVertex one = to_window(p[k], vp), &lane = windows[k];
-                    EXPECT_EQ(lane.valid, one.valid);
-                    EXPECT_EQ(lane.X, one.X);
-                    EXPECT_EQ(lane.Y, one.Y);
-                    for (auto [a, b] :
-                         {std::pair{lane.fX, one.fX}, {lane.fY, one.fY}, {lane.z, one.z}, {lane.w, one.w}})
-                        EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << a << " " << b;
+                float x[4], y[4], z[4], w[4];
+                for (int k = 0; k < 4; ++k) x[k] = p[k][0], y[k] = p[k][1], z[k] = p[k][2], w[k] = p[k][3];
+                for (const span::Isa isa : {span::Isa::sse2, span::Isa::avx2, span::Isa::avx512}) {
+                    if (!span::supported(isa)) continue;
+                    const int n = 1 + round % 4;  // the vertex stage's last lanes may be partial
+                    std::uint8_t codes[kVertexLanes] = {0xff, 0xff, 0xff, 0xff};
+                    WindowVertex windows[kVertexLanes];
+                    std::memset(windows, 0xa5, sizeof windows);
+                    span::kernels_for(isa).window_lanes(x, y, z, w, n, window_params(guard, vp), codes,
+                                                        windows, round % 2 == 0);
+                    _mm_sfence();
+                    for (int k = 0; k < kVertexLanes; ++k) {
+                        if (k >= n) {  // nothing written past the n vertices
+                            EXPECT_EQ(codes[k], 0xff);
+                            EXPECT_EQ(reinterpret_cast<const unsigned char*>(&windows[k])[0], 0xa5);
+                            continue;
+                        }
+                        EXPECT_EQ(codes[k], outcode(p[k], guard)) << span::to_string(isa);
+                        const WindowVertex one = to_window(p[k], vp), &lane = windows[k];
+                        EXPECT_EQ(lane.valid, one.valid) << span::to_string(isa);
+                        EXPECT_EQ(lane.X, one.X) << span::to_string(isa);
+                        EXPECT_EQ(lane.Y, one.Y) << span::to_string(isa);
+                        for (auto [a, b] : {std::pair{lane.fX, one.fX},
+                                            {lane.fY, one.fY},
+                                            {lane.z, one.z},
+                                            {lane.w, one.w}})
+                            EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0)
+                                << a << " " << b << " " << span::to_string(isa);
+                    }
                 }
             }
         }
