@@ -58,7 +58,8 @@ void window_lanes(const float* px, const float* py, const float* pz, const float
         (abs(xw) <= p.max_window) & (abs(yw) <= p.max_window) & (abs(zw) < __builtin_inf()) & (w > 0.0);
     const i32x4 valid = __builtin_convertvector(valid64, i32x4);  // -1 or 0
     const i32x4 zero = {};
-    // The fields of four WindowVertex, one vector each; an invalid vertex is all zeros but `valid`.
+    // The fields of four WindowVertex, one vector each; an invalid vertex is all zeros (`valid` false),
+    // as snapped() makes it.
     const i32x4 fixed_x = p.float_edges ? zero : round_to_int32(xw * p.one);
     const i32x4 fixed_y = p.float_edges ? zero : round_to_int32(yw * p.one);
     const i32x4 float_x = p.float_edges ? i32x4(__builtin_convertvector(xw, f32x4)) : zero;
