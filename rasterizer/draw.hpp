@@ -115,9 +115,10 @@ struct OutcodeAndWindow {
         alignas(16) float x[4], y[4], z[4], w[4];
         _mm_store_ps(x, position.x.v), _mm_store_ps(y, position.y.v), _mm_store_ps(z, position.z.v),
             _mm_store_ps(w, position.w.v);
-        span::kernels().window_lanes(x, y, z, w, int(n), params, codes + first, windows + first, stream);
+        window_lanes(x, y, z, w, int(n), params, codes + first, windows + first, stream);
     }
     span::WindowParams params = window_params(guard, vp);
+    span::WindowLanesKernel window_lanes = span::kernels().window_lanes;  // once per draw, not per call
 };
 
 // The vertex stage's output for one draw: each vertex's clip-space outputs, outcode and window

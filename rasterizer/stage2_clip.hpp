@@ -55,8 +55,7 @@ static_assert(kClipPlaneCount <= 8, "outcodes are stored as one byte per vertex 
 // Signed distance to plane `p` (>= 0 is inside), in double so that the intersection parameter
 // below is computed from exact products of the float inputs. (The window kernel, window_kernel.cpp,
 // computes the same distances four vertices at a time.)
-template <typename D>
-D plane_distance(int p, D x, D y, D z, D w, const GuardBand& g) {
+inline double plane_distance(int p, double x, double y, double z, double w, const GuardBand& g) {
     switch (p) {
         case 0:
             return w - double(kMinW);
@@ -75,7 +74,7 @@ D plane_distance(int p, D x, D y, D z, D w, const GuardBand& g) {
     }
 }
 inline double plane_distance(int p, const float* v, const GuardBand& g) {
-    return plane_distance<double>(p, v[0], v[1], v[2], v[3], g);
+    return plane_distance(p, v[0], v[1], v[2], v[3], g);
 }
 
 // Bit p is set when the vertex is outside plane p. NaN compares false, so a NaN vertex is "inside"

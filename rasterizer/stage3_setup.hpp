@@ -79,11 +79,10 @@ inline bool culled(CullMode cull, bool clockwise) {
 // four at a time by the window kernel, window_kernel.hpp).
 
 // The window position of clip position (x, y, z, w), in double.
-template <typename D>
 struct WindowPosition {
-    D x, y, z;
-    WindowPosition(D cx, D cy, D cz, D cw, const Viewport& vp) {
-        const D inv_w = 1.0 / cw;
+    double x, y, z;
+    WindowPosition(double cx, double cy, double cz, double cw, const Viewport& vp) {
+        const double inv_w = 1.0 / cw;
         // A sample offset (dx, dy) moves the geometry by (-dx, -dy): the pixel centres then sample
         // the image at centre + offset.
         x = (cx * inv_w + 1.0) * 0.5 * double(vp.width) - vp.sample_dx;
@@ -108,7 +107,7 @@ inline WindowVertex snapped(double xw, double yw, double zw, float w, bool valid
 }
 
 inline WindowVertex to_window(const float* p, const Viewport& vp) {
-    const WindowPosition<double> wp(p[0], p[1], p[2], p[3], vp);
+    const WindowPosition wp(p[0], p[1], p[2], p[3], vp);
     // The negated comparisons also catch NaN.
     const double max = vp.grid.max_window;
     const bool valid = std::fabs(wp.x) <= max && std::fabs(wp.y) <= max && std::isfinite(wp.z) && p[3] > 0;
