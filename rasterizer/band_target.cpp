@@ -1,6 +1,7 @@
 #include "band_target.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 
 #include <emmintrin.h>
@@ -8,33 +9,32 @@
 namespace softvs {
 
 namespace {
-// memcpy with non-temporal stores: the destination's cache lines are written without being read
-// first (a plain store reads each line for ownership: twice the memory traffic). The caller fences.
-void stream_copy(void* dst, const void* src, std::size_t bytes) {
-    auto* d = static_cast<std::uint8_t*>(dst);
-    const auto* s = static_cast<const std::uint8_t*>(src);
-    const std::size_t head = std::min(bytes, (16 - reinterpret_cast<std::uintptr_t>(d) % 16) % 16);
-    std::memcpy(d, s, head);
-    d += head, s += head, bytes -= head;
-    for (; bytes >= 16; d += 16, s += 16, bytes -= 16)
-        _mm_stream_si128(reinterpret_cast<__m128i*>(d), _mm_loadu_si128(reinterpret_cast<const __m128i*>(s)));
-    std::memcpy(d, s, bytes);
+// The target's rows are written by the CPU's string instructions (`rep movsb`, `rep stosd`): for
+// runs of a few KiB they write whole cache lines without reading them first, as non-temporal stores
+// do, but into the cache, and were the faster of the two on all but one workload (docs/performance.md,
+// item 22). They are ordinary stores to the memory model: the lock with which the pool learns that a
+// band is done orders them before it, with no fence of their own.
+void copy_bytes(void* dst, const void* src, std::size_t bytes) {
+    asm volatile("rep movsb" : "+D"(dst), "+S"(src), "+c"(bytes) : : "memory");
 }
 
-// Fills `bytes` at dst with copies of a pixel of `pixel_bytes` (4 or 16: a divisor of 16) using
-// non-temporal stores, as stream_copy. The caller fences.
-void stream_fill(void* dst, const void* pixel, std::size_t pixel_bytes, std::size_t bytes) {
-    auto* d = static_cast<std::uint8_t*>(dst);
-    alignas(16) std::uint8_t pattern[16];
-    for (std::size_t i = 0; i < 16; i += pixel_bytes) std::memcpy(pattern + i, pixel, pixel_bytes);
-    // Whole pixels up to a 16-byte boundary (pixels start at multiples of their size in the target).
-    while (bytes >= pixel_bytes && reinterpret_cast<std::uintptr_t>(d) % 16 != 0)
-        std::memcpy(d, pixel, pixel_bytes), d += pixel_bytes, bytes -= pixel_bytes;
-    if (reinterpret_cast<std::uintptr_t>(d) % 16 == 0) {
-        const __m128i v = _mm_load_si128(reinterpret_cast<const __m128i*>(pattern));
-        for (; bytes >= 16; d += 16, bytes -= 16) _mm_stream_si128(reinterpret_cast<__m128i*>(d), v);
+// `count` copies of a 4-byte value.
+void fill_u32(void* dst, std::uint32_t value, std::size_t count) {
+    asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
+}
+
+// The end of the run of `id` that starts at x, at most hi: eight ids a step.
+int run_end(const std::uint32_t* ids, int x, int hi, std::uint32_t id) {
+    const __m128i v = _mm_set1_epi32(int(id));
+    for (; x + 8 <= hi; x += 8) {
+        const __m128i a = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + x)), v);
+        const __m128i b = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ids + x + 4)), v);
+        const unsigned same = unsigned(_mm_movemask_ps(_mm_castsi128_ps(a))) |
+                              unsigned(_mm_movemask_ps(_mm_castsi128_ps(b))) << 4;
+        if (same != 0xFF) return x + std::countr_one(same);
     }
-    for (; bytes >= pixel_bytes; d += pixel_bytes, bytes -= pixel_bytes) std::memcpy(d, pixel, pixel_bytes);
+    while (x < hi && ids[x] == id) ++x;
+    return x;
 }
 
 // COLOR0 at one pixel in scalar code, for runs too short for a kernel: the scalar fragment code's
@@ -63,8 +63,7 @@ std::uint64_t BandTarget::resolve() {
         std::uint32_t* ids = id_row(row);
         for (int x = r.lo; x < r.hi;) {
             const std::uint32_t id = ids[x];
-            int end = x + 1;
-            while (end < r.hi && ids[end] == id) ++end;
+            const int end = run_end(ids, x + 1, r.hi, id);
             if (id != kNoTriangle) resolve_run(deferred_[id], row, x, end), colored += std::uint64_t(end - x);
             x = end;
         }
@@ -162,30 +161,37 @@ void BandTarget::clear_pixels(int y, int x0, int x1) {
 void BandTarget::end(RenderTarget& target) const {
     const bool f32 = format_ == ColorFormat::rgba32f;
     const std::size_t pixel = f32 ? 16 : 4;
-    const void* clear_pixel = clear_row_.data();  // its first pixel (read only when cleared)
+    std::uint32_t clear_u32 = 0, clear_depth = 0;  // the clear colour's rgba8 pixel and depth's bits
+    if (clear_) std::memcpy(&clear_u32, clear_row_.data(), 4), std::memcpy(&clear_depth, &clear_->depth, 4);
+    // Pixels [x0, x1) of a row as the clear colour: rgba8 as one value repeated, rgba32f from the
+    // clear row (a 16-byte pixel has no string instruction of its own).
+    const auto fill_clear = [&](std::uint8_t* colour, std::size_t x0, std::size_t x1) {
+        if (f32)
+            copy_bytes(colour + x0 * pixel, clear_row_.data() + x0 * pixel, (x1 - x0) * pixel);
+        else
+            fill_u32(colour + x0 * pixel, clear_u32, x1 - x0);
+    };
     for (int y = y0_; y < y1_; ++y) {
         const std::size_t row = std::size_t(y - y0_) * std::size_t(width_);
         const Range r = ready_[std::size_t(y - y0_)];
         const std::size_t lo = std::size_t(std::min(r.lo, width_)), hi = std::max(lo, std::size_t(r.hi));
-        auto* colour = f32 ? static_cast<void*>(target.color_f32_row(y)) : target.color_u8_row(y);
+        auto* colour = f32 ? static_cast<std::uint8_t*>(static_cast<void*>(target.color_f32_row(y)))
+                           : target.color_u8_row(y);
         auto* depth = target.keeps_depth() ? target.depth_row(y) : nullptr;
         const auto* band_colour =
             f32 ? static_cast<const std::uint8_t*>(static_cast<const void*>(color_f32_.data() + 4 * row))
                 : color_u8_.data() + 4 * row;
         if (lo > 0) {  // only a cleared band has pixels outside its ready range
-            stream_fill(colour, clear_pixel, pixel, lo * pixel);
-            if (depth) stream_fill(depth, &clear_->depth, 4, lo * 4);
+            fill_clear(colour, 0, lo);
+            if (depth) fill_u32(depth, clear_depth, lo);
         }
-        stream_copy(static_cast<std::uint8_t*>(colour) + lo * pixel, band_colour + lo * pixel,
-                    (hi - lo) * pixel);
-        if (depth) stream_copy(depth + lo, depth_.data() + row + lo, (hi - lo) * 4);
+        copy_bytes(colour + lo * pixel, band_colour + lo * pixel, (hi - lo) * pixel);
+        if (depth) copy_bytes(depth + lo, depth_.data() + row + lo, (hi - lo) * 4);
         if (hi < std::size_t(width_)) {
-            const std::size_t rest = std::size_t(width_) - hi;
-            stream_fill(static_cast<std::uint8_t*>(colour) + hi * pixel, clear_pixel, pixel, rest * pixel);
-            if (depth) stream_fill(depth + hi, &clear_->depth, 4, rest * 4);
+            fill_clear(colour, hi, std::size_t(width_));
+            if (depth) fill_u32(depth + hi, clear_depth, std::size_t(width_) - hi);
         }
     }
-    _mm_sfence();  // non-temporal stores are weakly ordered: visible before the band is reported done
 }
 
 }  // namespace softvs

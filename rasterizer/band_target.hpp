@@ -3,11 +3,12 @@
 // A frame's draws go through a band one after another (stage4_bin.hpp). Each worker keeps the band's
 // colour and depth in its own buffer, small enough to stay in its L2 (32 rows of 1920 px: 480 KiB),
 // and the target's memory is touched once per frame: the frame's clear is done in the buffer (it
-// never reaches memory as a pass of its own), the colour is streamed to the target at the end of the
-// band without being read first (non-temporal stores), and the depth only if the target keeps it.
+// never reaches memory as a pass of its own), the colour is written to the target at the end of the
+// band by the CPU's string instructions (whole cache lines, not read first), and the depth only if the
+// target keeps it.
 // On a 1080p frame that is 8 MiB of memory traffic instead of 64 (clear: 16 written and read for
 // ownership, then read back and written again by the draws). And the clear is lazy: a row's pixels
-// are cleared in the buffer when something first draws there (touch), and end() streams the clear
+// are cleared in the buffer when something first draws there (touch), and end() writes the clear
 // colour straight to the rest of the row, so a sphere over a quarter of the frame clears and copies
 // about a quarter of it.
 #pragma once

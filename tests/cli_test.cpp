@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -939,21 +940,27 @@ TEST(Cli, FailedWriteExitsOneAndKeepsTheOldFile) {
 }
 
 // SIGINT or SIGTERM at any moment, rendering or writing: exit 130 or 143 (or 0 when the image was
-// already in place), no temporary left, and the old file either untouched or wholly replaced.
+// already in place), no temporary left, and the old file either untouched or wholly replaced. The
+// moments are spread over an uninterrupted run's time on this machine, so that a faster renderer or
+// a slower machine (a sanitizer build) still has most runs interrupted.
 TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
     const fs::path dir = output_dir() / "cli_interrupt";
     fs::remove_all(dir);
     fs::create_directories(dir);
     const fs::path out = dir / "big.exr";
+    const std::string render = std::string(SOFTVS_BINARY) + " render " + scene("lpbench_sphere.json") +
+                               " -o " + out.string() +
+                               " --size 4096x4096 --threads 2 --repeat 24 2>/dev/null";
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_EQ(std::system(render.c_str()), 0);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     int interrupted = 0;
     for (int k = 0; k < 8; ++k) {
         std::ofstream(out) << "precious";
         const char* signal = k % 2 ? "TERM" : "INT";
-        const std::string delay = std::to_string(0.15 + 0.3 * k);
-        const std::string cmd = "sh -c '" + std::string(SOFTVS_BINARY) + " render " +
-                                scene("lpbench_sphere.json") + " -o " + out.string() +
-                                " --size 4096x4096 --threads 2 --repeat 24 2>/dev/null & p=$!; sleep " +
-                                delay + "; kill -" + signal + " $p; wait $p'";
+        const std::string delay = std::to_string(seconds * (0.05 + 0.85 * k / 7));
+        const std::string cmd =
+            "sh -c '" + render + " & p=$!; sleep " + delay + "; kill -" + signal + " $p; wait $p'";
         const int status = std::system(cmd.c_str());
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         EXPECT_TRUE(code == 0 || code == (k % 2 ? 143 : 130)) << "after " << delay << " s: exit " << code;
@@ -965,7 +972,7 @@ TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
             EXPECT_EQ(head, "precious") << "after " << delay << " s";
         EXPECT_FALSE(has_temporaries(dir)) << "after " << delay << " s";
     }
-    EXPECT_GE(interrupted, 4) << "the renders finished before the signals: make the image larger";
+    EXPECT_GE(interrupted, 4) << "the renders finished before the signals";
 }
 
 }  // namespace

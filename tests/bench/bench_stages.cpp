@@ -401,7 +401,7 @@ BENCHMARK(BM_FrameEndToEnd)
     ->Unit(benchmark::kMicrosecond);
 
 // The floor under every frame of that size: a cleared frame with no draw, whose colour still reaches
-// every pixel of the target (streamed, as a frame's untouched pixels are). Its bytes per second are
+// every pixel of the target (as a frame's untouched pixels do). Its bytes per second are
 // the rate at which this machine takes the colour writes that no frame avoids.
 void BM_FrameClearOnly(benchmark::State& state) {
     const int width = int(state.range(0)), height = int(state.range(1));
