@@ -157,41 +157,45 @@ void BandTarget::clear_pixels(int y, int x0, int x1) {
         std::memcpy(color_f32_row(y) + 4 * x0, &clear_row_[16 * std::size_t(x0)], 16 * std::size_t(x1 - x0));
 }
 
-// Each row: the touched range from the buffer, the rest of it the clear values (when cleared).
+// Each row: the touched range from the buffer, the rest of it the clear values (when cleared). The
+// target's rows are contiguous, so a row's untouched right part and the next row's untouched left part
+// are one run of memory, written by one string instruction: on a 1080p sphere frame that halves the
+// instructions, each of which costs tens of cycles to start.
 void BandTarget::end(RenderTarget& target) const {
     const bool f32 = format_ == ColorFormat::rgba32f;
-    const std::size_t pixel = f32 ? 16 : 4;
+    const std::size_t pixel = f32 ? 16 : 4, width = std::size_t(width_);
     std::uint32_t clear_u32 = 0, clear_depth = 0;  // the clear colour's rgba8 pixel and depth's bits
     if (clear_) std::memcpy(&clear_u32, clear_row_.data(), 4), std::memcpy(&clear_depth, &clear_->depth, 4);
-    // Pixels [x0, x1) of a row as the clear colour: rgba8 as one value repeated, rgba32f from the
-    // clear row (a 16-byte pixel has no string instruction of its own).
-    const auto fill_clear = [&](std::uint8_t* colour, std::size_t x0, std::size_t x1) {
-        if (f32)
-            copy_bytes(colour + x0 * pixel, clear_row_.data() + x0 * pixel, (x1 - x0) * pixel);
-        else
-            fill_u32(colour + x0 * pixel, clear_u32, x1 - x0);
+    // The band's pixel i is the target's pixel y0 * width + i.
+    auto* const colour = f32 ? static_cast<std::uint8_t*>(static_cast<void*>(target.color_f32_row(y0_)))
+                             : target.color_u8_row(y0_);
+    float* const depth = target.keeps_depth() ? target.depth_row(y0_) : nullptr;
+    const auto* const band_colour =
+        f32 ? static_cast<const std::uint8_t*>(static_cast<const void*>(color_f32_.data()))
+            : color_u8_.data();
+    // Pixels [from, to) as the clear values: rgba8 as one value repeated, rgba32f a row at a time from
+    // the clear row (a 16-byte pixel has no string instruction of its own).
+    const auto fill_clear = [&](std::size_t from, std::size_t to) {
+        if (from >= to) return;
+        if (depth) fill_u32(depth + from, clear_depth, to - from);
+        if (!f32) return fill_u32(colour + from * pixel, clear_u32, to - from);
+        for (std::size_t n = 0; from < to; from += n) {
+            n = std::min(to - from, width);
+            copy_bytes(colour + from * pixel, clear_row_.data(), n * pixel);
+        }
     };
+    std::size_t fill_from = 0;  // where the run of untouched pixels not yet written began
     for (int y = y0_; y < y1_; ++y) {
-        const std::size_t row = std::size_t(y - y0_) * std::size_t(width_);
+        const std::size_t row = std::size_t(y - y0_) * width;
         const Range r = ready_[std::size_t(y - y0_)];
         const std::size_t lo = std::size_t(std::min(r.lo, width_)), hi = std::max(lo, std::size_t(r.hi));
-        auto* colour = f32 ? static_cast<std::uint8_t*>(static_cast<void*>(target.color_f32_row(y)))
-                           : target.color_u8_row(y);
-        auto* depth = target.keeps_depth() ? target.depth_row(y) : nullptr;
-        const auto* band_colour =
-            f32 ? static_cast<const std::uint8_t*>(static_cast<const void*>(color_f32_.data() + 4 * row))
-                : color_u8_.data() + 4 * row;
-        if (lo > 0) {  // only a cleared band has pixels outside its ready range
-            fill_clear(colour, 0, lo);
-            if (depth) fill_u32(depth, clear_depth, lo);
-        }
-        copy_bytes(colour + lo * pixel, band_colour + lo * pixel, (hi - lo) * pixel);
-        if (depth) copy_bytes(depth + lo, depth_.data() + row + lo, (hi - lo) * 4);
-        if (hi < std::size_t(width_)) {
-            fill_clear(colour, hi, std::size_t(width_));
-            if (depth) fill_u32(depth + hi, clear_depth, std::size_t(width_) - hi);
-        }
+        if (lo == hi) continue;  // only a cleared band has pixels outside its ready range
+        fill_clear(fill_from, row + lo);
+        copy_bytes(colour + (row + lo) * pixel, band_colour + (row + lo) * pixel, (hi - lo) * pixel);
+        if (depth) copy_bytes(depth + row + lo, depth_.data() + row + lo, (hi - lo) * 4);
+        fill_from = row + hi;
     }
+    fill_clear(fill_from, std::size_t(y1_ - y0_) * width);
 }
 
 }  // namespace softvs
