@@ -55,19 +55,19 @@ bool supported(Isa isa) {
 }
 
 // The same members in the same order for each instruction set's namespace.
-#define SOFTVS_SPAN_KERNELS(ns)                                                                      \
+#define SOFTVS_SPAN_KERNELS(ns, box_side)                                                            \
     Kernels {                                                                                        \
         isa, ns::rgba8, ns::rgba8_box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
-            ns::color_rgba32f, ns::window_lanes                                                      \
+            ns::color_rgba32f, ns::window_lanes, box_side                                            \
     }
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return SOFTVS_SPAN_KERNELS(sse2);
+            return SOFTVS_SPAN_KERNELS(sse2, 32);
         case Isa::avx2:
-            return SOFTVS_SPAN_KERNELS(avx2);
+            return SOFTVS_SPAN_KERNELS(avx2, kMaxBoxSide);
         case Isa::avx512:
-            return SOFTVS_SPAN_KERNELS(avx512);
+            return SOFTVS_SPAN_KERNELS(avx512, kMaxBoxSide);
     }
 #undef SOFTVS_SPAN_KERNELS
     throw std::logic_error("unknown instruction set");

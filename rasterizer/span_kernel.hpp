@@ -43,10 +43,10 @@ struct SpanStart {
     double e[3], step[3];
 };
 
-// A triangle's pixel box, row by row (a triangle of a few dozen pixels, whose per-row span bounds
-// and kernel calls would cost more than its pixels): the edge functions at the box's first pixel
-// centre, their steps per pixel and per row, and which edges are right edges. A pixel is covered when
-// E_i >= 0 on every left or horizontal edge and > 0 on every right one: the walk's top-left rule
+// A triangle's pixel box, row by row (a triangle of up to a few thousand pixels, whose per-row span
+// bounds and kernel calls would cost more than the box's uncovered lanes): the edge functions at the box's
+// first pixel centre, their steps per pixel and per row, and which edges are right edges. A pixel is covered
+// when E_i >= 0 on every left or horizontal edge and > 0 on every right one: the walk's top-left rule
 // (stage5_scanline.hpp's cover_small). Every E_i of the box is below 2^31 in magnitude (kMaxBoxSide):
 // the kernel computes them in 32-bit integers.
 struct BoxStart {
@@ -102,6 +102,9 @@ struct Kernels {
     ColorRgba8Kernel color_rgba8;
     ColorRgba32fKernel color_rgba32f;
     WindowLanesKernel window_lanes;  // not a span's: the vertex stage's, dispatched with them
+    // The box kernel takes triangles at most this many pixels wide and tall (at most kMaxBoxSide):
+    // with 4 lanes a step, a large box's uncovered lanes cost more than the walk (docs/performance.md).
+    int box_side;
 };
 
 // Whether this CPU (and its OS) runs `isa`'s kernels.
@@ -113,11 +116,12 @@ Kernels kernels_for(Isa isa);
 // SOFTVS_SPAN_ISA names (sse2, avx2, avx512; for measuring one against another), chosen once.
 const Kernels& kernels();
 
-// Triangles at most this many pixels wide and tall go to the box kernel (when their colour is
-// written at once, under the default 8 subpixel bits): E over their box, |ex| |Py - Y1| + |ey| |Px -
-// X1|, stays below 2 * (33 * 256)^2 < 2^28 in 1/256 px units. A choice, measured on the sphere scenes
-// (docs/performance.md).
-inline constexpr int kMaxBoxSide = 32;
+// The box kernel takes triangles at most this many pixels wide and tall (Kernels::box_side, when
+// their colour is written at once, under the default 8 subpixel bits): E over their box, |ex| |Py - Y1| +
+// |ey| |Px - X1|, stays below 2 * (97 * 256)^2 < 1.24e9 < 2^31 in 1/256 px units (stage5_scanline.hpp's
+// box_kernel asserts it; the bound allows up to 126). A choice, measured on the sphere scenes
+// (docs/performance.md): 32, 48, 64, 96 and 126 px under AVX-512, 32 and 96 under AVX2 and SSE2.
+inline constexpr int kMaxBoxSide = 96;
 
 // The largest area2 for which the doubles are exact (see above).
 inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;

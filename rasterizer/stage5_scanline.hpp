@@ -152,10 +152,11 @@ inline bool small_triangle(const FixedEdges& edges, const fixed::Grid& grid, int
     return small_triangle(edges.x_min, edges.x_max, grid, row_begin, row_end);
 }
 
-// Whether the triangle is at most span::kMaxBoxSide pixels wide and tall (its vertices' extent,
-// whatever rows are being drawn), for the box kernel.
-inline bool fits_box_kernel(const FixedEdges& edges, const std::int32_t (&Y)[3], const fixed::Grid& grid) {
-    const std::int64_t side = std::int64_t(span::kMaxBoxSide) << grid.bits;
+// Whether the triangle is at most `box_side` (span::Kernels::box_side) pixels wide and tall (its
+// vertices' extent, whatever rows are being drawn), for the box kernel.
+inline bool fits_box_kernel(const FixedEdges& edges, const std::int32_t (&Y)[3], const fixed::Grid& grid,
+                            int box_side) {
+    const std::int64_t side = std::int64_t(box_side) << grid.bits;
     const auto y_min = std::min({Y[0], Y[1], Y[2]}), y_max = std::max({Y[0], Y[1], Y[2]});
     return std::int64_t(edges.x_max) - edges.x_min <= side && std::int64_t(y_max) - y_min <= side;
 }
@@ -611,7 +612,7 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                 const span::GouraudTriangle gouraud = gouraud_triangle<R>(t);
                 if constexpr (DeferringTarget<Target>) colors_deferred = target.overdrawn();
                 if (S::format == ColorFormat::rgba8 && !colors_deferred &&
-                    fits_box_kernel(edges, t.Y.fixed, grid)) {
+                    fits_box_kernel(edges, t.Y.fixed, grid, span::kernels().box_side)) {
                     box_kernel(gouraud, edges, grid, row_begin, row_end, target, tested, written);
                 } else if (colors_deferred) {
                     if constexpr (DeferringTarget<Target>)

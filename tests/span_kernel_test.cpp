@@ -120,30 +120,33 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
     return v;
 }
 
-// Where the random triangles lie. boxed: around a random point, at most 32 px wide and tall, most of
-// them for the box kernel (span_kernel.hpp), some at the viewport's edges. small: the same within about
-// 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's cover_small_rgba8), half of them drawn
-// over some of their rows only (as a band draws a triangle that crosses it), a third with their vertices
-// on the half-pixel grid, where edges pass through pixel centres (the top-left rule decides).
-enum class Spread { wide, boxed, small };
+// Where the random triangles lie. wide: anywhere, many of them walked (larger than the box kernel
+// takes). boxed: around a random point, within 0.3 of it in x/w and y/w, most of them for the box
+// kernel (span_kernel.hpp), some at the viewport's edges; large_boxed: the same within 0.9, up to 90
+// px wide in a 201 px image, near the box kernel's largest (kMaxBoxSide; SSE2's kernels walk them).
+// small: the same within about 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's
+// cover_small_rgba8), half of them drawn over some of their rows only (as a band draws a triangle
+// that crosses it), a third with their vertices on the half-pixel grid, where edges pass through
+// pixel centres (the top-left rule decides).
+enum class Spread { wide, boxed, large_boxed, small };
 
 template <ColorFormat F>
-void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wide, int width = 97) {
+void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, int height) {
     ScopedFloatEnvironment env;
     // Odd sizes: spans end at every lane position. A width under 16 is narrower than a step of the
     // widest kernels, which then take the rows span by span.
-    const int kW = width, kH = 61;
+    const int kW = width, kH = height;
     std::mt19937 rng(seed);
     const Program program;
     const Program::Globals globals{};
     const Viewport vp{kW, kH};
-    int drawn = 0, huge = 0, in_box = 0, small = 0;
+    int drawn = 0, huge = 0, in_box = 0, small = 0, walked = 0;
     std::uniform_real_distribution<float> centre(-1.1f, 1.1f);
     for (int trial = 0; trial < 1500; ++trial) {
         const double reach = trial % 10 == 0 ? 4e4 : trial % 3 == 0 ? 0.3 : 1.5;
         Vertex a = random_vertex(rng, reach), b = random_vertex(rng, reach), c = random_vertex(rng, reach);
         if (spread != Spread::wide) {  // boxed: within 0.3 of a centre in x/w and 0.5 in y/w, 29 x 30 px
-            const double r = spread == Spread::boxed ? 0.15 : 0.04;
+            const double r = spread == Spread::boxed ? 0.15 : spread == Spread::large_boxed ? 0.45 : 0.04;
             a = random_vertex(rng, r), b = random_vertex(rng, r), c = random_vertex(rng, r);
             const float cx = centre(rng), cy = centre(rng);
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
@@ -161,15 +164,18 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wi
         if (setup_triangle(a, b, c, vp, CullMode::none, t) != SetupResult::drawn) continue;
         ++drawn;
         const detail::FixedEdges edges(t.X.fixed, t.Y.fixed);
-        in_box += detail::fits_box_kernel(edges, t.Y.fixed, vp.grid);
+        in_box += detail::fits_box_kernel(edges, t.Y.fixed, vp.grid, span::kernels().box_side);
         int row_begin = t.row_begin, row_end = t.row_end;
         if (spread == Spread::small && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
             row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
             row_end = std::uniform_int_distribution<int>(row_begin + 1, t.row_end)(rng);
         }
         small += detail::small_triangle(edges, vp.grid, row_begin, row_end);
-        if (detail::signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) >= span::kMaxExactArea2)
-            ++huge;
+        const bool exact =
+            detail::signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
+        huge += !exact;
+        walked += exact && !detail::fits_box_kernel(edges, t.Y.fixed, vp.grid, span::kernels().box_side) &&
+                  !detail::small_triangle(edges, vp.grid, row_begin, row_end);
         RenderTarget kernel(kW, kH, F), scalar(kW, kH, F);
         std::vector<float> depth(std::size_t(kW) * kH);
         fill_depth(rng, depth);
@@ -191,10 +197,16 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread = Spread::wi
     EXPECT_GT(drawn, 1000);
     if (spread == Spread::boxed)
         EXPECT_GT(in_box, 1000);
-    else if (spread == Spread::small)
+    else if (spread == Spread::large_boxed) {
+        if (span::kernels().box_side >= 90) {  // else walked, and compared
+            EXPECT_GT(in_box, 1000);
+        }
+    } else if (spread == Spread::small)
         EXPECT_GT(small, 1000);
-    else
-        EXPECT_GT(huge, 10);  // the scalar fallback ran too
+    else {
+        EXPECT_GT(huge, 10);     // the scalar fallback ran too
+        EXPECT_GT(walked, 100);  // and the walk's kernels
+    }
 }
 
 // Under the kernels this process chose: ctest runs these once more per instruction set, with
@@ -208,22 +220,26 @@ bool chosen_isa_runs_here() {
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba8) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(1);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(1, Spread::wide, 197, 121);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeOnNarrowImages) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(5, Spread::wide, 7);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(5, Spread::wide, 7, 121);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeInBoxes) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(3, Spread::boxed);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(3, Spread::boxed, 97, 61);
+}
+TEST(SpanKernel, EqualsTheScalarFragmentCodeInLargeBoxes) {
+    if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(6, Spread::large_boxed, 201, 61);
 }
 TEST(SpanKernel, SmallTrianglesEqualTheScalarFragmentCode) {
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(4, Spread::small);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(4, Spread::small, 97, 61);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba32f) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba32f>(2);
+    expect_kernel_matches_scalar<ColorFormat::rgba32f>(2, Spread::wide, 197, 121);
 }
 
 // Deferred shading (band_target.hpp) against immediate shading: a frame of overlapping large,
