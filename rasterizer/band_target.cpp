@@ -159,8 +159,8 @@ void BandTarget::clear_pixels(int y, int x0, int x1) {
 
 // Each row: the touched range from the buffer, the rest of it the clear values (when cleared). The
 // target's rows are contiguous, so a row's untouched right part and the next row's untouched left part
-// are one run of memory, written by one string instruction: on a 1080p sphere frame that halves the
-// instructions, each of which costs tens of cycles to start.
+// are one run of memory, written by one string instruction instead of two (each costs tens of cycles
+// to start).
 void BandTarget::end(RenderTarget& target) const {
     const bool f32 = format_ == ColorFormat::rgba32f;
     const std::size_t pixel = f32 ? 16 : 4, width = std::size_t(width_);
@@ -189,7 +189,7 @@ void BandTarget::end(RenderTarget& target) const {
         const std::size_t row = std::size_t(y - y0_) * width;
         const Range r = ready_[std::size_t(y - y0_)];
         const std::size_t lo = std::size_t(std::min(r.lo, width_)), hi = std::max(lo, std::size_t(r.hi));
-        if (lo == hi) continue;  // only a cleared band has pixels outside its ready range
+        if (lo == hi) continue;  // untouched (only a cleared band has such rows): all of it in the run
         fill_clear(fill_from, row + lo);
         copy_bytes(colour + (row + lo) * pixel, band_colour + (row + lo) * pixel, (hi - lo) * pixel);
         if (depth) copy_bytes(depth + row + lo, depth_.data() + row + lo, (hi - lo) * 4);
