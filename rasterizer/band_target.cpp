@@ -9,18 +9,36 @@
 namespace softvs {
 
 namespace {
+// AddressSanitizer does not see inside asm: under it the same writes go through memcpy and
+// std::fill_n, whose ranges it checks.
+#if defined(__SANITIZE_ADDRESS__)
+#define SOFTVS_CHECKED_WRITES 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SOFTVS_CHECKED_WRITES 1
+#endif
+#endif
+
 // The target's rows are written by the CPU's string instructions (`rep movsb`, `rep stosd`): for
 // runs of a few KiB they write whole cache lines without reading them first, as non-temporal stores
 // do, but into the cache, and were the faster of the two on all but one workload (docs/performance.md,
 // item 22). They are ordinary stores to the memory model: the lock with which the pool learns that a
 // band is done orders them before it, with no fence of their own.
 void copy_bytes(void* dst, const void* src, std::size_t bytes) {
+#ifdef SOFTVS_CHECKED_WRITES
+    std::memcpy(dst, src, bytes);
+#else
     asm volatile("rep movsb" : "+D"(dst), "+S"(src), "+c"(bytes) : : "memory");
+#endif
 }
 
 // `count` copies of a 4-byte value.
 void fill_u32(void* dst, std::uint32_t value, std::size_t count) {
+#ifdef SOFTVS_CHECKED_WRITES
+    std::fill_n(static_cast<std::uint32_t*>(dst), count, value);
+#else
     asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
+#endif
 }
 
 // The end of the run of `id` that starts at x, at most hi: eight ids a step.
