@@ -54,6 +54,11 @@ bool supported(Isa isa) {
     return false;
 }
 
+// SSE2's box side: with 4 lanes a step, boxes larger than this measured slower than the walk
+// (docs/performance.md).
+constexpr int kSse2BoxSide = 32;
+static_assert(kSse2BoxSide <= kMaxBoxSide);
+
 // The same members in the same order for each instruction set's namespace.
 #define SOFTVS_SPAN_KERNELS(ns, box_side)                                                            \
     Kernels {                                                                                        \
@@ -63,7 +68,7 @@ bool supported(Isa isa) {
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return SOFTVS_SPAN_KERNELS(sse2, 32);
+            return SOFTVS_SPAN_KERNELS(sse2, kSse2BoxSide);
         case Isa::avx2:
             return SOFTVS_SPAN_KERNELS(avx2, kMaxBoxSide);
         case Isa::avx512:
