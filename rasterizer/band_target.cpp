@@ -9,8 +9,8 @@
 namespace softvs {
 
 namespace {
-// AddressSanitizer does not see inside asm: under it the same writes go through memcpy and
-// std::fill_n, whose ranges it checks.
+// AddressSanitizer does not see inside asm: under it the same writes go through memcpy, whose
+// ranges it checks.
 #if defined(__SANITIZE_ADDRESS__)
 #define SOFTVS_CHECKED_WRITES 1
 #elif defined(__has_feature)
@@ -21,9 +21,10 @@ namespace {
 
 // The target's rows are written by the CPU's string instructions (`rep movsb`, `rep stosd`): for
 // runs of a few KiB they write whole cache lines without reading them first, as non-temporal stores
-// do, but into the cache, and were the faster of the two on all but one workload (docs/performance.md,
-// item 22). They are ordinary stores to the memory model: the lock with which the pool learns that a
-// band is done orders them before it, with no fence of their own.
+// do, but into the cache: faster on frames that fit the L3, about 4 % slower on a 4K frame on one
+// thread (docs/performance.md, item 22). A string instruction's stores may be reordered among
+// themselves but not with later stores: the lock with which the pool learns that a band is done
+// orders them before it, with no fence of their own.
 void copy_bytes(void* dst, const void* src, std::size_t bytes) {
 #ifdef SOFTVS_CHECKED_WRITES
     std::memcpy(dst, src, bytes);
@@ -35,7 +36,7 @@ void copy_bytes(void* dst, const void* src, std::size_t bytes) {
 // `count` copies of a 4-byte value.
 void fill_u32(void* dst, std::uint32_t value, std::size_t count) {
 #ifdef SOFTVS_CHECKED_WRITES
-    std::fill_n(static_cast<std::uint32_t*>(dst), count, value);
+    for (auto* d = static_cast<std::uint8_t*>(dst); count > 0; --count, d += 4) std::memcpy(d, &value, 4);
 #else
     asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
 #endif

@@ -54,8 +54,8 @@ bool supported(Isa isa) {
     return false;
 }
 
-// SSE2's box side: with 4 lanes a step, boxes larger than this measured slower than the walk
-// (docs/performance.md).
+// SSE2's box side: with 4 lanes a step, the 4K sphere measured slower with boxes of up to 96 px
+// than with the walk above 32 (docs/performance.md, item 24).
 constexpr int kSse2BoxSide = 32;
 static_assert(kSse2BoxSide <= kMaxBoxSide);
 

@@ -269,7 +269,7 @@ template <bool kConstantAlpha>
 BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
                          float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
-    constexpr int kMaxSteps = (kMaxBoxSide + 1 + kLanes - 1) / kLanes;  // a box has at most 97 columns
+    constexpr int kMaxSteps = (kMaxBoxSide + 1 + kLanes - 1) / kLanes;  // at most kMaxBoxSide + 1 columns
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
     i32v passed = {}, tested = {};
     const int last = first + count - 1, steps = (count + kLanes - 1) / kLanes;

@@ -958,7 +958,8 @@ TEST(Cli, InterruptAtAnyMomentLeavesNoTemporaryAndNoHalfFile) {
     for (int k = 0; k < 8; ++k) {
         std::ofstream(out) << "precious";
         const char* signal = k % 2 ? "TERM" : "INT";
-        const std::string delay = std::to_string(seconds * (0.05 + 0.85 * k / 7));
+        // At least 0.15 s: before the scene is loaded the handlers are not installed yet.
+        const std::string delay = std::to_string(std::max(0.15, seconds * (0.05 + 0.85 * k / 7)));
         const std::string cmd =
             "sh -c '" + render + " & p=$!; sleep " + delay + "; kill -" + signal + " $p; wait $p'";
         const int status = std::system(cmd.c_str());

@@ -122,8 +122,9 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
 
 // Where the random triangles lie. wide: anywhere, many of them walked (larger than the box kernel
 // takes). boxed: around a random point, within 0.3 of it in x/w and y/w, most of them for the box
-// kernel (span_kernel.hpp), some at the viewport's edges; large_boxed: the same within 0.9, up to 90
-// px wide in a 201 px image, near the box kernel's largest (kMaxBoxSide; SSE2's kernels walk them).
+// kernel (span_kernel.hpp), some at the viewport's edges; large_boxed: the same within 0.7, up to 90
+// px wide and tall in a 256 × 256 image, and a tenth of them exactly the box kernel's largest
+// (kMaxBoxSide; SSE2's kernels walk them).
 // small: the same within about 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's
 // cover_small_rgba8), half of them drawn over some of their rows only (as a band draws a triangle
 // that crosses it), a third with their vertices on the half-pixel grid, where edges pass through
@@ -140,16 +141,31 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
     const Program program;
     const Program::Globals globals{};
     const Viewport vp{kW, kH};
-    int drawn = 0, huge = 0, in_box = 0, small = 0, walked = 0;
+    int drawn = 0, huge = 0, in_box = 0, small = 0, walked = 0, largest = 0;
     std::uniform_real_distribution<float> centre(-1.1f, 1.1f);
     for (int trial = 0; trial < 1500; ++trial) {
         const double reach = trial % 10 == 0 ? 4e4 : trial % 3 == 0 ? 0.3 : 1.5;
         Vertex a = random_vertex(rng, reach), b = random_vertex(rng, reach), c = random_vertex(rng, reach);
-        if (spread != Spread::wide) {  // boxed: within 0.3 of a centre in x/w and 0.5 in y/w, 29 x 30 px
-            const double r = spread == Spread::boxed ? 0.15 : spread == Spread::large_boxed ? 0.45 : 0.04;
+        if (spread != Spread::wide) {  // around a random centre (see Spread)
+            const double r = spread == Spread::boxed ? 0.15 : spread == Spread::large_boxed ? 0.35 : 0.04;
             a = random_vertex(rng, r), b = random_vertex(rng, r), c = random_vertex(rng, r);
             const float cx = centre(rng), cy = centre(rng);
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
+        }
+        if (spread == Spread::large_boxed && trial % 10 == 0) {  // the largest box: legs of kMaxBoxSide px
+            // on pixel centres, exact in a power-of-two image (97 columns and rows, a kernel's last step)
+            std::uniform_int_distribution<int> corner(0, kW - span::kMaxBoxSide - 1), power(-1, 1),
+                flip(0, 1);
+            const int x0 = corner(rng), y0 = corner(rng), side = span::kMaxBoxSide;
+            const int xs[3] = {x0, x0 + side, x0}, ys[3] = {y0, y0, y0 + side};
+            const bool mirrored = flip(rng) == 1;
+            Vertex* v[3] = {&a, &b, &c};
+            for (int k = 0; k < 3; ++k) {
+                const float w = std::ldexp(1.0f, power(rng));
+                const double x = (mirrored ? 2 * x0 + side - xs[k] : xs[k]) + 0.5, y = ys[k] + 0.5;
+                (*v[k])[0] = float(2 * x / kW - 1) * w, (*v[k])[1] = float(1 - 2 * y / kH) * w,
+                (*v[k])[3] = w;
+            }
         }
         if (spread == Spread::small && trial % 3 == 0) {  // on the half-pixel grid: edges through centres
             std::uniform_int_distribution<int> px(0, 2 * kW), py(0, 2 * kH), offset(-5, 5), power(-1, 1);
@@ -164,7 +180,10 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
         if (setup_triangle(a, b, c, vp, CullMode::none, t) != SetupResult::drawn) continue;
         ++drawn;
         const detail::FixedEdges edges(t.X.fixed, t.Y.fixed);
-        in_box += detail::fits_box_kernel(edges, t.Y.fixed, vp.grid, span::kernels().box_side);
+        const bool boxed = detail::fits_box_kernel(edges, t.Y.fixed, vp.grid, span::kernels().box_side);
+        in_box += boxed;
+        largest += boxed && std::int64_t(edges.x_max) - edges.x_min == std::int64_t(span::kMaxBoxSide)
+                                                                           << vp.grid.bits;
         int row_begin = t.row_begin, row_end = t.row_end;
         if (spread == Spread::small && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
             row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
@@ -198,8 +217,9 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
     if (spread == Spread::boxed)
         EXPECT_GT(in_box, 1000);
     else if (spread == Spread::large_boxed) {
-        if (span::kernels().box_side >= 90) {  // else walked, and compared
+        if (span::kernels().box_side == span::kMaxBoxSide) {  // else walked, and compared
             EXPECT_GT(in_box, 1000);
+            EXPECT_GT(largest, 100);  // boxes of kMaxBoxSide + 1 columns
         }
     } else if (spread == Spread::small)
         EXPECT_GT(small, 1000);
@@ -232,7 +252,7 @@ TEST(SpanKernel, EqualsTheScalarFragmentCodeInBoxes) {
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeInLargeBoxes) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
-    expect_kernel_matches_scalar<ColorFormat::rgba8>(6, Spread::large_boxed, 201, 61);
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(6, Spread::large_boxed, 256, 256);
 }
 TEST(SpanKernel, SmallTrianglesEqualTheScalarFragmentCode) {
     expect_kernel_matches_scalar<ColorFormat::rgba8>(4, Spread::small, 97, 61);
@@ -343,7 +363,7 @@ TEST(DeferredShading, GivesTheImmediateBytesRgba32f) {
 }
 
 // The band's lazy clear (band_target.hpp): pixels are cleared where something first draws, and the
-// rest of each row is streamed out as the clear values. A frame with a few triangles (most rows
+// rest of each row is written as the clear values. A frame with a few triangles (most rows
 // untouched or touched in part) and one with none give the bytes of a target cleared in full.
 TEST(LazyClear, GivesTheBytesOfAFullClear) {
     const float depth = 0.9999f;  // not 1: untouched depth must be the clear value, not a default
