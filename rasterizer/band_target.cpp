@@ -6,40 +6,31 @@
 
 #include <emmintrin.h>
 
+#include "sanitizers.hpp"
+
 namespace softvs {
 
 namespace {
-// AddressSanitizer does not see inside asm: under it the same writes go through memcpy, whose
-// ranges it checks.
-#if defined(__SANITIZE_ADDRESS__)
-#define SOFTVS_CHECKED_WRITES 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SOFTVS_CHECKED_WRITES 1
-#endif
-#endif
-
 // The target's rows are written by the CPU's string instructions (`rep movsb`, `rep stosd`): for
 // runs of a few KiB they write whole cache lines without reading them first, as non-temporal stores
 // do, but into the cache: faster on frames that fit the L3, about 4 % slower on a 4K frame on one
 // thread (docs/performance.md, item 22). A string instruction's stores may be reordered among
 // themselves but not with later stores: the lock with which the pool learns that a band is done
-// orders them before it, with no fence of their own.
+// orders them before it, with no fence of their own. AddressSanitizer does not see inside asm: under
+// it the same writes go through memcpy, whose ranges it checks.
 void copy_bytes(void* dst, const void* src, std::size_t bytes) {
-#ifdef SOFTVS_CHECKED_WRITES
-    std::memcpy(dst, src, bytes);
-#else
-    asm volatile("rep movsb" : "+D"(dst), "+S"(src), "+c"(bytes) : : "memory");
-#endif
+    if constexpr (kUnderAddressSanitizer)
+        std::memcpy(dst, src, bytes);
+    else
+        asm volatile("rep movsb" : "+D"(dst), "+S"(src), "+c"(bytes) : : "memory");
 }
 
 // `count` copies of a 4-byte value.
 void fill_u32(void* dst, std::uint32_t value, std::size_t count) {
-#ifdef SOFTVS_CHECKED_WRITES
-    for (auto* d = static_cast<std::uint8_t*>(dst); count > 0; --count, d += 4) std::memcpy(d, &value, 4);
-#else
-    asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
-#endif
+    if constexpr (kUnderAddressSanitizer)
+        for (auto* d = static_cast<std::uint8_t*>(dst); count > 0; --count, d += 4) std::memcpy(d, &value, 4);
+    else
+        asm volatile("rep stosl" : "+D"(dst), "+c"(count) : "a"(value) : "memory");
 }
 
 // The end of the run of `id` that starts at x, at most hi: eight ids a step.

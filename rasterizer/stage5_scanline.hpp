@@ -356,8 +356,9 @@ void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, cons
 // Stage 5 of a triangle that fits the box kernel (span_kernel.hpp), written at once: every row of its
 // pixel box in one kernel call, the uncovered pixels masked off by the walk's rule.
 template <typename Target>
-void box_kernel(const span::GouraudTriangle& g, const FixedEdges& edges, const fixed::Grid& grid,
-                int row_begin, int row_end, Target& target, std::uint64_t& tested, std::uint64_t& written) {
+void box_kernel(const span::Kernels& kernels, const span::GouraudTriangle& g, const FixedEdges& edges,
+                const fixed::Grid& grid, int row_begin, int row_end, Target& target, std::uint64_t& tested,
+                std::uint64_t& written) {
     // The kernel's edge functions are 32-bit: the kernels run under the default grid only
     // (span_kernel_runs), where a box's E stays below this.
     constexpr std::int64_t kBoxSide = std::int64_t(span::kMaxBoxSide + 1) << fixed::Grid{}.bits;
@@ -372,9 +373,9 @@ void box_kernel(const span::GouraudTriangle& g, const FixedEdges& edges, const f
     }
     for (int row = row_begin; row < row_end; ++row) touch(target, row, first, last + 1);
     // Both targets store rows contiguously, `width` pixels apart (target.hpp, band_target.hpp).
-    const span::BoxCounts n = span::kernels().rgba8_box(
-        g, b, int(first), int(last - first + 1), row_end - row_begin, target.width(),
-        target.depth_row(row_begin), target.color_u8_row(row_begin));
+    const span::BoxCounts n =
+        kernels.rgba8_box(g, b, int(first), int(last - first + 1), row_end - row_begin, target.width(),
+                          target.depth_row(row_begin), target.color_u8_row(row_begin));
     tested += n.tested, written += n.written;
 }
 
@@ -611,9 +612,10 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                     signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
                 const span::GouraudTriangle gouraud = gouraud_triangle<R>(t);
                 if constexpr (DeferringTarget<Target>) colors_deferred = target.overdrawn();
+                const span::Kernels& kernels = span::kernels();
                 if (S::format == ColorFormat::rgba8 && !colors_deferred &&
-                    fits_box_kernel(edges, t.Y.fixed, grid, span::kernels().box_side)) {
-                    box_kernel(gouraud, edges, grid, row_begin, row_end, target, tested, written);
+                    fits_box_kernel(edges, t.Y.fixed, grid, kernels.box_side)) {
+                    box_kernel(kernels, gouraud, edges, grid, row_begin, row_end, target, tested, written);
                 } else if (colors_deferred) {
                     if constexpr (DeferringTarget<Target>)
                         defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid,
@@ -623,7 +625,6 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                 } else if (!exact) {
                     walk_spans(edges, grid, row_begin, row_end, width, scalar_span);
                 } else if constexpr (S::format == ColorFormat::rgba32f) {
-                    const span::Kernels& kernels = span::kernels();
                     walk_spans(edges, grid, row_begin, row_end, width,
                                [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                                    const std::int64_t(&step)[3]) {

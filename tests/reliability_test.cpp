@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "rasterizer/sanitizers.hpp"
 #include "scenes/gltf_container.hpp"
 #include "scenes/json_locate.hpp"
 #include "scenes/render.hpp"
@@ -109,15 +110,6 @@ TEST(GlbContainer, EveryChunkHeaderIncludedMustLieInsideTheFile) {
     EXPECT_THROW(scenes::check_glb(glb(16, 16).substr(0, 19), "short.glb"), scenes::SceneError);
     EXPECT_THROW(scenes::check_glb("glTF" + std::string(16, '\0'), "v0.glb"), scenes::SceneError);
 }
-
-// GCC says so with __SANITIZE_ADDRESS__, Clang with __has_feature.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kUnderAddressSanitizer = true;
-#elif defined(__has_feature)
-constexpr bool kUnderAddressSanitizer = __has_feature(address_sanitizer);
-#else
-constexpr bool kUnderAddressSanitizer = false;
-#endif
 
 // Peak resident memory of a child process that loads and renders `scene`, in bytes above what a
 // child that only loads it uses.

@@ -153,7 +153,9 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
         }
         if (spread == Spread::large_boxed && trial % 10 == 0) {  // the largest box: legs of kMaxBoxSide px
-            // on pixel centres, exact in a power-of-two image (97 columns and rows, a kernel's last step)
+            // on pixel centres, exact in a power-of-two image: kMaxBoxSide + 1 columns and rows, every
+            // step the kernel's arrays hold (the last column itself is never covered: it is the
+            // triangle's right boundary)
             std::uniform_int_distribution<int> corner(0, kW - span::kMaxBoxSide - 1), power(-1, 1),
                 flip(0, 1);
             const int x0 = corner(rng), y0 = corner(rng), side = span::kMaxBoxSide;
@@ -189,12 +191,12 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
             row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
             row_end = std::uniform_int_distribution<int>(row_begin + 1, t.row_end)(rng);
         }
-        small += detail::small_triangle(edges, vp.grid, row_begin, row_end);
+        const bool is_small = detail::small_triangle(edges, vp.grid, row_begin, row_end);
+        small += is_small;
         const bool exact =
             detail::signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
         huge += !exact;
-        walked += exact && !detail::fits_box_kernel(edges, t.Y.fixed, vp.grid, span::kernels().box_side) &&
-                  !detail::small_triangle(edges, vp.grid, row_begin, row_end);
+        walked += exact && !boxed && !is_small;
         RenderTarget kernel(kW, kH, F), scalar(kW, kH, F);
         std::vector<float> depth(std::size_t(kW) * kH);
         fill_depth(rng, depth);
