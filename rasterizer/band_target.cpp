@@ -169,8 +169,8 @@ void BandTarget::clear_pixels(int y, int x0, int x1) {
 
 // Each row: the touched range from the buffer, the rest of it the clear values (when cleared). The
 // target's rows are contiguous, so a row's untouched right part and the next row's untouched left part
-// are one run of memory, written by one string instruction instead of two (each costs tens of cycles
-// to start).
+// are one run of memory, written by one string instruction instead of two (each costs about 35
+// cycles to start: docs/performance.md, item 22).
 void BandTarget::end(RenderTarget& target) const {
     const bool f32 = format_ == ColorFormat::rgba32f;
     const std::size_t pixel = f32 ? 16 : 4, width = std::size_t(width_);
