@@ -104,18 +104,17 @@ struct OutcodeAndWindow {
     const Viewport& vp;
     std::uint8_t* codes;
     WindowVertex* windows;
-    bool stream = false;  // windows past the caches (streaming.hpp), as the vertex stage's outputs
     template <std::size_t N>
     void operator()(std::size_t i, const ClipVertex<N>& out) const {
         codes[i] = std::uint8_t(outcode(out.data(), guard));
-        store(windows[i], to_window(out.data(), vp), stream);
+        windows[i] = to_window(out.data(), vp);
     }
     void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
         static_assert(hlsl::kVertexLanes == 4 && kClipPlaneCount == 7);  // the window kernel's
         alignas(16) float x[4], y[4], z[4], w[4];
         _mm_store_ps(x, position.x.v), _mm_store_ps(y, position.y.v), _mm_store_ps(z, position.z.v),
             _mm_store_ps(w, position.w.v);
-        window_lanes(x, y, z, w, int(n), params, codes + first, windows + first, stream);
+        window_lanes(x, y, z, w, int(n), params, codes + first, windows + first);
     }
     span::WindowParams params = window_params(guard, vp);
     span::WindowLanesKernel window_lanes = span::kernels().window_lanes;  // once per draw, not per call
@@ -210,7 +209,7 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
-        chunk.reset(band_count(vp.height), streams_between(pool.size()));
+        chunk.reset(band_count(vp.height));
         const std::size_t begin = c * chunk_size, end = std::min(primitives, begin + chunk_size);
         std::visit(
             [&](const auto& ib) {
@@ -221,7 +220,6 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
                 if (!ok) bad_index[c] = 1;
             },
             mesh.indices);
-        if (chunk.streamed) _mm_sfence();  // its triangles (stage4_bin.hpp) before the pass ends
         per_worker[worker] += st;
     });
     return std::find(bad_index.begin(), bad_index.end(), 1) == bad_index.end();
@@ -436,9 +434,7 @@ class Frame {
         v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
         run_vertex_stage(program, globals, mesh, v.shaded, pool_,
-                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data(),
-                                                  streams_between(pool_.size())},
-                         state.deform);
+                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data()}, state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(

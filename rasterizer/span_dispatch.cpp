@@ -21,7 +21,7 @@ namespace softvs::span {
     void color_rgba8(const GouraudTriangle&, const SpanStart&, int, std::uint8_t*);                          \
     void color_rgba32f(const GouraudTriangle&, const SpanStart&, int, float*);                               \
     void window_lanes(const float*, const float*, const float*, const float*, int, const WindowParams&,      \
-                      std::uint8_t*, WindowVertex*, bool);                                                   \
+                      std::uint8_t*, WindowVertex*);                                                         \
     }
 SOFTVS_SPAN_DECLARE(sse2)
 SOFTVS_SPAN_DECLARE(avx2)

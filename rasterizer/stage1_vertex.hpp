@@ -14,14 +14,13 @@
 
 #include "program.hpp"
 #include "stage2_clip.hpp"
-#include "streaming.hpp"
 #include "thread_pool.hpp"
 #include "vertex_lanes.hpp"
 
 namespace softvs {
 
-// Shades every vertex of `mesh` into `out` (with two or more threads, past the caches:
-// streaming.hpp), then calls after(i, out[i]) for each, in the same parallel pass, while the vertex
+// Shades every vertex of `mesh` into `out`, then calls after(i, out[i]) for each, in the same
+// parallel pass, while the vertex
 // is in cache (draw.hpp computes what setup needs of it there); or, for a program run in lanes,
 // after.lanes(i, n, position) for vertices i .. i + n - 1 when `after` has that form, with their
 // SV_Position in lanes.
@@ -83,7 +82,6 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     out.resize(n);
     [[maybe_unused]] const auto lane_globals = globals_in_lanes<P>(globals);
     using Floats = ClipVertex<OutputLayout<typename P::Out>::floats>;
-    const bool stream = streams_between(pool.size());  // setup reads them on any thread
     pool.parallel_for((n + chunk_size - 1) / chunk_size, [&](std::size_t chunk, unsigned) {
         const std::size_t end = std::min(n, (chunk + 1) * chunk_size);
         // Input assembly for a batch of vertices, then the program over the batch: the program (a
@@ -98,7 +96,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
                 const std::size_t i = first + k;
                 Floats v[hlsl::kVertexLanes];
                 for (std::size_t j = 0; j < live; ++j)
-                    store(out[i + j], v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]), stream);
+                    out[i + j] = v[j] = OutputLayout<typename P::Out>::to_floats(outs[j]);
                 if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
                     after.lanes(i, live, lane_out.SV_Position);
                 else
@@ -121,12 +119,11 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
             } else {
                 for (std::size_t k = 0, i = first; k < count; ++k, ++i) {
                     const Floats v = OutputLayout<typename P::Out>::to_floats(program(in[k], globals));
-                    store(out[i], v, stream);
+                    out[i] = v;
                     after(i, v);
                 }
             }
         }
-        if (stream) _mm_sfence();  // before setup reads them, on any thread
     });
 }
 

@@ -42,8 +42,8 @@ struct Viewport {
 // Everything the scanline stage needs about one triangle, oriented so that area2 > 0. Positions
 // are snapped fixed point (exact int64 edge arithmetic), or float window positions with the
 // float-edges knob (RasterConfig): the draw says which member of X and Y is set.
-template <std::size_t V>            // V = number of varying floats
-struct alignas(16) SetupTriangle {  // whole 16-byte blocks: binning streams them (stage4_bin.hpp)
+template <std::size_t V>  // V = number of varying floats
+struct SetupTriangle {
     union Coords {
         std::int32_t fixed[3];  // 1/2^B px
         float window[3];        // px

@@ -10,14 +10,9 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
-#include <new>
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 #include "stage3_setup.hpp"
-#include "streaming.hpp"
 
 namespace softvs {
 
@@ -25,44 +20,19 @@ inline constexpr int kBandRows = 32;
 
 inline int band_count(int height) { return (height + kBandRows - 1) / kBandRows; }
 
-// An allocator whose resize() leaves new elements uninitialised (default-initialised), for a buffer
-// about to be written whole.
-template <typename T>
-struct UninitializedAllocator : std::allocator<T> {
-    template <typename U>
-    struct rebind {
-        using other = UninitializedAllocator<U>;
-    };
-    UninitializedAllocator() = default;
-    template <typename U>
-    UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
-    template <typename U>
-    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-        ::new (static_cast<void*>(p)) U;
-    }
-    template <typename U, typename... Args>
-    void construct(U* p, Args&&... args) {
-        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-    }
-};
-
 // Aligned to a cache line: two threads setting up neighbouring chunks push to their own vectors,
 // and with the vectors' ends on one line every push would move that line between the cores (this
 // alone took setup of workload (b) from about 1.1x to about 1.5x faster on two threads than on one).
 template <std::size_t V>
 struct alignas(64) BinnedChunk {
-    // In submission order (clipped fans in order), streamed (streaming.hpp) when `streamed`: the
-    // thread that set them up then calls _mm_sfence before another reads them.
-    std::vector<SetupTriangle<V>, UninitializedAllocator<SetupTriangle<V>>> triangles;
-    bool streamed = false;
+    std::vector<SetupTriangle<V>> triangles;        // in submission order (clipped fans in order)
     std::vector<std::vector<std::uint32_t>> bands;  // bands[b] = indices into `triangles`
     std::vector<std::uint32_t> sources;             // each one's index-buffer triangle, when traced
 
     // Empties the chunk for reuse, keeping its memory: a frame drawn again allocates nothing (and
     // takes no page faults, which two threads would serialise on in the kernel).
-    void reset(int band_count, bool stream) {
+    void reset(int band_count) {
         triangles.clear(), sources.clear();
-        streamed = stream;
         bands.resize(std::size_t(band_count));
         for (auto& b : bands) b.clear();
     }
@@ -71,7 +41,7 @@ struct alignas(64) BinnedChunk {
     bool add(const SetupTriangle<V>& t) {
         if (t.row_begin >= t.row_end) return false;
         const auto index = std::uint32_t(triangles.size());
-        store(triangles.emplace_back(), t, streamed);  // uninitialised: written whole here
+        triangles.push_back(t);
         // Setup clamps the rows to the viewport's, so they are not negative: a shift divides them.
         const unsigned last = unsigned(t.row_end - 1) / kBandRows;
         for (unsigned b = unsigned(t.row_begin) / kBandRows; b <= last; ++b) bands[b].push_back(index);

@@ -41,7 +41,7 @@ f64x4 abs(f64x4 v) { return f64x4(i64x4(v) & 0x7fff'ffff'ffff'ffff); }  // the s
 }  // namespace
 
 void window_lanes(const float* px, const float* py, const float* pz, const float* pw, int n,
-                  const WindowParams& p, std::uint8_t* codes, WindowVertex* windows, bool stream) {
+                  const WindowParams& p, std::uint8_t* codes, WindowVertex* windows) {
     const f32x4 wf = load4(pw);
     const f64x4 x = __builtin_convertvector(load4(px), f64x4), y = __builtin_convertvector(load4(py), f64x4),
                 z = __builtin_convertvector(load4(pz), f64x4), w = __builtin_convertvector(wf, f64x4);
@@ -73,10 +73,7 @@ void window_lanes(const float* px, const float* py, const float* pz, const float
     const __m128 first[4] = {r0, r1, r2, r3}, second[4] = {r4, r5, r6, r7};
     for (int k = 0; k < n; ++k) {
         auto* out = reinterpret_cast<__m128i*>(windows + k);
-        if (stream)
-            _mm_stream_si128(out, __m128i(first[k])), _mm_stream_si128(out + 1, __m128i(second[k]));
-        else
-            _mm_store_si128(out, __m128i(first[k])), _mm_store_si128(out + 1, __m128i(second[k]));
+        _mm_store_si128(out, __m128i(first[k])), _mm_store_si128(out + 1, __m128i(second[k]));
         codes[k] = std::uint8_t(code[k]);
     }
 }

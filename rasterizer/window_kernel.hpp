@@ -19,9 +19,8 @@ struct WindowParams {
 };
 
 // Vertices 0 .. n - 1 (n <= 4) of the clip positions (x[k], y[k], z[k], w[k]): their outcodes into
-// codes[k] and window vertices into windows[k], streamed past the caches when `stream` (streaming.hpp).
+// codes[k] and window vertices into windows[k].
 using WindowLanesKernel = void (*)(const float* x, const float* y, const float* z, const float* w, int n,
-                                   const WindowParams& p, std::uint8_t* codes, WindowVertex* windows,
-                                   bool stream);
+                                   const WindowParams& p, std::uint8_t* codes, WindowVertex* windows);
 
 }  // namespace softvs::span

@@ -7,7 +7,7 @@
 
 namespace softvs {
 
-struct alignas(16) WindowVertex {  // whole 16-byte blocks: the vertex stage may stream them
+struct alignas(16) WindowVertex {  // whole 16-byte blocks: the window kernel stores two a vertex
     std::int32_t X, Y;             // fixed point, 1/2^B px (unset with float edges)
     float fX, fY;                  // px, with float edges (unset otherwise)
     float z;                       // z/w

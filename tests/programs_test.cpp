@@ -570,7 +570,7 @@ TEST(VertexLanes, EveryLaneProgramGivesTheBitsOfOneVertexAtATime) {
 // computes four at a time for a program in lanes (the window kernel, window_kernel.hpp); on every
 // instruction set the CPU has, they must be what the one-vertex functions give, on the planes and
 // the guard band's edges, for w at and below zero, NaN and the infinities, under every grid and edge
-// mode and with a sample offset, streamed or not, for 1 to 4 vertices (and nothing written past them).
+// mode and with a sample offset, for 1 to 4 vertices (and nothing written past them).
 TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
     const ScopedFloatEnvironment flush;
     std::uint32_t state = 21;
@@ -602,8 +602,7 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
                     WindowVertex windows[kVertexLanes];
                     std::memset(windows, 0xa5, sizeof windows);
                     span::kernels_for(isa).window_lanes(x, y, z, w, n, window_params(guard, vp), codes,
-                                                        windows, round % 2 == 0);
-                    _mm_sfence();
+                                                        windows);
                     for (int k = 0; k < kVertexLanes; ++k) {
                         if (k >= n) {  // nothing written past the n vertices
                             EXPECT_EQ(codes[k], 0xff);

@@ -275,7 +275,7 @@ void BM_Bin(benchmark::State& state) {
     const SphereData& d = sphere_for(state);
     BinnedChunk<Layout::varying_floats> chunk;
     for (auto _ : state) {
-        chunk.reset(band_count(kHeight), false);  // through the cache, as with one thread
+        chunk.reset(band_count(kHeight));
         for (const Triangle& t : d.drawn) chunk.add(t);
         benchmark::DoNotOptimize(chunk.triangles.data());
         benchmark::DoNotOptimize(chunk.bands.data());
