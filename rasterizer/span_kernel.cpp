@@ -265,18 +265,23 @@ struct IntBox {
 // each step's E offsets and lanes in the box are set up once, and a row's E is the row before's plus
 // the row step: a step's E is then three adds (from scalars, with products and broadcasts, E and
 // the coverage test took about a third of a step's time).
-template <bool kConstantAlpha>
-BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
-                         float* depth, std::uint8_t* color) {
+//
+// kSteps > 0: the box is that many steps wide, known when compiled. Most boxes are one step (87 % in
+// the 640x480 sphere), and with one the step's offsets and lanes in the box stay in registers
+// instead of arrays on the stack read every row.
+template <bool kConstantAlpha, int kSteps>
+BoxCounts rgba8_box_steps(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
+                          float* depth, std::uint8_t* color) {
     constexpr int kChannels = kConstantAlpha ? 3 : 4;
     constexpr int kMaxSteps = (kMaxBoxSide + 1 + kLanes - 1) / kLanes;  // at most kMaxBoxSide + 1 columns
     const i32v alpha = to_unorm8(g.c0[3]) << 24;
     i32v passed = {}, tested = {};
-    const int last = first + count - 1, steps = (count + kLanes - 1) / kLanes;
+    const int last = first + count - 1, steps = kSteps > 0 ? kSteps : (count + kLanes - 1) / kLanes;
     const IntBox box(b);
-    int at[kMaxSteps];
-    u32v offset[kMaxSteps][3];  // E at the step's lanes minus E at the row's first column
-    i32v in_box[kMaxSteps];
+    int at[kSteps > 0 ? kSteps : kMaxSteps];
+    u32v offset[kSteps > 0 ? kSteps : kMaxSteps]
+               [3];  // E at the step's lanes minus E at the row's first column
+    i32v in_box[kSteps > 0 ? kSteps : kMaxSteps];
     for (int k = 0; k < steps; ++k) {
         const int x = first + k * kLanes;
         at[k] = x + kLanes <= width ? x : width - kLanes;
@@ -303,6 +308,14 @@ BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int c
         for (int i = 0; i < 3; ++i) row_e[i] += row_step[i];
     }
     return {passed_lanes(tested), passed_lanes(passed)};
+}
+
+template <bool kConstantAlpha>
+BoxCounts rgba8_box_rows(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
+                         float* depth, std::uint8_t* color) {
+    if (count <= kLanes)
+        return rgba8_box_steps<kConstantAlpha, 1>(g, b, first, count, rows, width, depth, color);
+    return rgba8_box_steps<kConstantAlpha, 0>(g, b, first, count, rows, width, depth, color);
 }
 
 // A box in rows narrower than a step (an image narrower than kLanes): each row a span's, with its
