@@ -278,10 +278,10 @@ BoxCounts rgba8_box_steps(const Constants& g, const BoxStart& b, int first, int 
     i32v passed = {}, tested = {};
     const int last = first + count - 1, steps = kSteps > 0 ? kSteps : (count + kLanes - 1) / kLanes;
     const IntBox box(b);
-    int at[kSteps > 0 ? kSteps : kMaxSteps];
-    u32v offset[kSteps > 0 ? kSteps : kMaxSteps]
-               [3];  // E at the step's lanes minus E at the row's first column
-    i32v in_box[kSteps > 0 ? kSteps : kMaxSteps];
+    constexpr int kArraySteps = kSteps > 0 ? kSteps : kMaxSteps;
+    int at[kArraySteps];
+    u32v offset[kArraySteps][3];  // E at the step's lanes minus E at the row's first column
+    i32v in_box[kArraySteps];
     for (int k = 0; k < steps; ++k) {
         const int x = first + k * kLanes;
         at[k] = x + kLanes <= width ? x : width - kLanes;

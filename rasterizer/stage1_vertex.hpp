@@ -20,10 +20,9 @@
 namespace softvs {
 
 // Shades every vertex of `mesh` into `out`, then calls after(i, out[i]) for each, in the same
-// parallel pass, while the vertex
-// is in cache (draw.hpp computes what setup needs of it there); or, for a program run in lanes,
-// after.lanes(i, n, position) for vertices i .. i + n - 1 when `after` has that form, with their
-// SV_Position in lanes.
+// parallel pass, while the vertex is in cache (draw.hpp computes what setup needs of it there); or,
+// for a program run in lanes, after.lanes(i, n, position) for vertices i .. i + n - 1 when `after`
+// has that form, with their SV_Position in lanes.
 struct NothingAfter {
     template <typename V>
     void operator()(std::size_t, const V&) const {}
