@@ -266,9 +266,9 @@ struct IntBox {
 // the row step: a step's E is then three adds (from scalars, with products and broadcasts, E and
 // the coverage test took about a third of a step's time).
 //
-// kSteps > 0: the box is that many steps wide, known when compiled. Most boxes are one step (87 % in
-// the 640x480 sphere), and with one the step's offsets and lanes in the box stay in registers
-// instead of arrays on the stack read every row.
+// kSteps > 0: the box is that many steps wide, known when compiled. Most boxes are one step (87 % of
+// the 640x480 sphere's with 16 lanes), and with one the step's offsets and lanes in the box stay in
+// registers instead of arrays on the stack read every row.
 template <bool kConstantAlpha, int kSteps>
 BoxCounts rgba8_box_steps(const Constants& g, const BoxStart& b, int first, int count, int rows, int width,
                           float* depth, std::uint8_t* color) {

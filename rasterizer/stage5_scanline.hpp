@@ -326,11 +326,10 @@ inline DeferredTriangle deferred_triangle(const span::GouraudTriangle& g, const 
 // Stage 5 of a deferred triangle: the depth test and write of each covered pixel, recording the
 // triangle's id where it passes (the fragment code's depth operations, in kernels or scalar code).
 template <typename Target>
-void defer_spans(const span::GouraudTriangle& g, const DeferredTriangle& d, const FixedEdges& edges,
-                 const fixed::Grid& grid, int row_begin, int row_end, Target& target, std::uint64_t& tested,
-                 std::uint64_t& written) {
+void defer_spans(const span::Kernels& kernels, const span::GouraudTriangle& g, const DeferredTriangle& d,
+                 const FixedEdges& edges, const fixed::Grid& grid, int row_begin, int row_end, Target& target,
+                 std::uint64_t& tested, std::uint64_t& written) {
     const std::uint32_t id = target.defer(d);
-    const span::Kernels& kernels = span::kernels();
     walk_spans(edges, grid, row_begin, row_end, target.width(),
                [&](int row, std::int64_t x_begin, std::int64_t x_end, std::int64_t(&e)[3],
                    const std::int64_t(&step)[3]) {
@@ -382,13 +381,13 @@ void box_kernel(const span::Kernels& kernels, const span::GouraudTriangle& g, co
 // Stage 5 of a walked triangle written at once into 8 bits: the walk's spans, up to kRows of them
 // a kernel call (a call per span would set the triangle's constants up again on every row).
 template <typename Target>
-void span_rows(const span::GouraudTriangle& g, const FixedEdges& edges, const fixed::Grid& grid,
-               int row_begin, int row_end, Target& target, std::uint64_t& tested, std::uint64_t& written) {
+void span_rows(const span::Kernels& kernels, const span::GouraudTriangle& g, const FixedEdges& edges,
+               const fixed::Grid& grid, int row_begin, int row_end, Target& target, std::uint64_t& tested,
+               std::uint64_t& written) {
     constexpr int kRows = 32;
     span::RowSpan spans[kRows];
     const double step[3] = {double(edges.step(0, grid)), double(edges.step(1, grid)),
                             double(edges.step(2, grid))};
-    const span::Kernels& kernels = span::kernels();
     int n = 0, first = row_begin;
     // Both targets store rows contiguously, `width` pixels apart (target.hpp, band_target.hpp).
     auto draw = [&] {
@@ -612,16 +611,16 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                     signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
                 const span::GouraudTriangle gouraud = gouraud_triangle<R>(t);
                 if constexpr (DeferringTarget<Target>) colors_deferred = target.overdrawn();
-                const span::Kernels& kernels = span::kernels();
+                const span::Kernels& kernels = span::kernels();  // an out-of-line call: once a triangle
                 if (S::format == ColorFormat::rgba8 && !colors_deferred &&
                     fits_box_kernel(edges, t.Y.fixed, grid, kernels.box_side)) {
                     box_kernel(kernels, gouraud, edges, grid, row_begin, row_end, target, tested, written);
                 } else if (colors_deferred) {
                     if constexpr (DeferringTarget<Target>)
-                        defer_spans(gouraud, deferred_triangle(gouraud, edges, grid, exact), edges, grid,
-                                    row_begin, row_end, target, tested, written);
+                        defer_spans(kernels, gouraud, deferred_triangle(gouraud, edges, grid, exact), edges,
+                                    grid, row_begin, row_end, target, tested, written);
                 } else if (S::format == ColorFormat::rgba8 && exact) {
-                    span_rows(gouraud, edges, grid, row_begin, row_end, target, tested, written);
+                    span_rows(kernels, gouraud, edges, grid, row_begin, row_end, target, tested, written);
                 } else if (!exact) {
                     walk_spans(edges, grid, row_begin, row_end, width, scalar_span);
                 } else if constexpr (S::format == ColorFormat::rgba32f) {
