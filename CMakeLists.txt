@@ -41,8 +41,9 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 
 # ---- the pipeline, in the order data flows through it ---------------------------------------------
-# The span kernels (rasterizer/span_kernel.hpp) and the vertex stage's window kernel
-# (rasterizer/window_kernel.hpp), one object per instruction set; the widest the CPU
+# The span kernels (rasterizer/span_kernel.hpp), the vertex stage's window kernel
+# (rasterizer/window_kernel.hpp) and setup's triage kernel (rasterizer/triage_kernel.hpp), one object
+# per instruction set; the widest the CPU
 # supports is chosen at run time (rasterizer/span_dispatch.cpp). -Wno-psabi: the vectors never cross
 # a function boundary between units compiled for different instruction sets. -Wno-maybe-uninitialized:
 # GCC 12's own avx512fintrin.h warns about its _mm512_undefined_* placeholders when inlined.
@@ -53,7 +54,8 @@ set(SOFTVS_SPAN_FLAGS_avx512 -mavx512f -mavx512vl -mavx512dq -mavx512bw -DSOFTVS
     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 set(SOFTVS_SPAN_OBJECTS)
 foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
-  add_library(softvs_span_${isa} OBJECT rasterizer/span_kernel.cpp rasterizer/window_kernel.cpp)
+  add_library(softvs_span_${isa} OBJECT rasterizer/span_kernel.cpp rasterizer/window_kernel.cpp
+              rasterizer/triage_kernel.cpp)
   target_compile_definitions(softvs_span_${isa} PRIVATE SOFTVS_SPAN_NS=${isa})
   target_compile_options(softvs_span_${isa} PRIVATE ${SOFTVS_SPAN_FLAGS_${isa}} -Wno-psabi)
   target_include_directories(softvs_span_${isa} PRIVATE ${PROJECT_SOURCE_DIR})

@@ -102,19 +102,17 @@ void BinnedDrawOf<R, S>::raster_band(int band, BandTarget& target, PipelineStats
 struct OutcodeAndWindow {
     const GuardBand& guard;
     const Viewport& vp;
-    std::uint8_t* codes;
     WindowVertex* windows;
     template <std::size_t N>
     void operator()(std::size_t i, const ClipVertex<N>& out) const {
-        codes[i] = std::uint8_t(outcode(out.data(), guard));
-        windows[i] = to_window(out.data(), vp);
+        windows[i] = vertex_window(out.data(), guard, vp);
     }
     void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
         static_assert(hlsl::kVertexLanes == 4 && kClipPlaneCount == 7);  // the window kernel's
         alignas(16) float x[4], y[4], z[4], w[4];
         _mm_store_ps(x, position.x.v), _mm_store_ps(y, position.y.v), _mm_store_ps(z, position.z.v),
             _mm_store_ps(w, position.w.v);
-        window_lanes(x, y, z, w, int(n), params, codes + first, windows + first);
+        window_lanes(x, y, z, w, int(n), params, windows + first);
     }
     span::WindowParams params = window_params(guard, vp);
     span::WindowLanesKernel window_lanes = span::kernels().window_lanes;  // once per draw, not per call
@@ -129,7 +127,6 @@ struct VertexScratchBase {
 template <std::size_t N>
 struct VertexScratch : VertexScratchBase {
     std::vector<ClipVertex<N>> shaded;
-    std::vector<std::uint8_t> codes;
     std::vector<WindowVertex> windows;
 };
 
@@ -146,16 +143,15 @@ struct SetupAndBin {
     static constexpr bool kTestCentres = !kKeepSources;
     struct Inputs {  // the vertex stage's outputs and the draw's state
         const std::vector<ClipVertex<N>>& shaded;
-        const std::vector<std::uint8_t>& codes;
         const std::vector<WindowVertex>& windows;
         const GuardBand& guard;
         CullMode cull, back_faces;
         const Viewport& vp;
     };
-    static bool run(const std::vector<ClipVertex<N>>& shaded, const std::vector<std::uint8_t>& codes,
-                    const std::vector<WindowVertex>& windows, const GuardBand& guard, const Mesh& mesh,
-                    CullMode cull, CullMode back_faces, const Viewport& vp, ThreadPool& pool,
-                    std::vector<BinnedChunk<V>>& chunks, std::vector<PipelineStats>& per_worker);
+    static bool run(const std::vector<ClipVertex<N>>& shaded, const std::vector<WindowVertex>& windows,
+                    const GuardBand& guard, const Mesh& mesh, CullMode cull, CullMode back_faces,
+                    const Viewport& vp, ThreadPool& pool, std::vector<BinnedChunk<V>>& chunks,
+                    std::vector<PipelineStats>& per_worker);
 
     // Primitives [begin, end) of one chunk, by topology; each returns false for an index past the
     // last vertex. The counters are the triangles' for lines and points too (stats.hpp).
@@ -169,6 +165,20 @@ struct SetupAndBin {
     static bool points(const Inputs& in, const Indices& ib, std::size_t begin, std::size_t end,
                        BinnedChunk<V>& chunk, PipelineStats& st);
 
+    // Setup of triangle `tri`, which the triage kernel found drawn and covering a centre.
+    static void setup_drawn(const Inputs& in, const std::uint32_t* indices, std::size_t tri, bool clockwise,
+                            SetupTriangle<V>& t) {
+        const std::uint32_t ia = indices[3 * tri], ib = indices[3 * tri + 1], ic = indices[3 * tri + 2];
+        const ClipVertex<N>*a = &in.shaded[ia], *b = &in.shaded[ib], *c = &in.shaded[ic];
+        const WindowVertex *wa = &in.windows[ia], *wb = &in.windows[ib], *wc = &in.windows[ic];
+        const double area2 = double(fixed_area2(*wa, *wb, *wc));
+        const bool back = Layout::back_face_floats > 0 && culled(in.back_faces, clockwise);
+        // The centre test is passed already; vertex 0 stays the provoking vertex.
+        if (clockwise)
+            setup_oriented<Layout::back_face_floats>({a, b, c}, {wa, wb, wc}, area2, back, in.vp, t, false);
+        else
+            setup_oriented<Layout::back_face_floats>({a, c, b}, {wa, wc, wb}, -area2, back, in.vp, t, false);
+    }
     // Keeps t (when it covers a row) with its source.
     static void keep(const SetupTriangle<V>& t, std::size_t source, BinnedChunk<V>& chunk) {
         if (chunk.add(t) && kKeepSources) chunk.sources.push_back(std::uint32_t(source));
@@ -193,7 +203,6 @@ struct SetupAndBin {
 
 template <typename Layout, bool kKeepSources>
 bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& shaded,
-                                            const std::vector<std::uint8_t>& codes,
                                             const std::vector<WindowVertex>& windows, const GuardBand& guard,
                                             const Mesh& mesh, CullMode cull, CullMode back_faces,
                                             const Viewport& vp, ThreadPool& pool,
@@ -205,7 +214,7 @@ bool SetupAndBin<Layout, kKeepSources>::run(const std::vector<ClipVertex<N>>& sh
     const std::size_t chunk_size = std::clamp<std::size_t>(primitives / (8 * pool.size()), 256, 4096);
     chunks.resize((primitives + chunk_size - 1) / chunk_size);
     std::vector<std::uint8_t> bad_index(chunks.size(), 0);  // per chunk: one writer each
-    const Inputs in{shaded, codes, windows, guard, cull, back_faces, vp};
+    const Inputs in{shaded, windows, guard, cull, back_faces, vp};
     pool.parallel_for(chunks.size(), [&](std::size_t c, unsigned worker) {
         PipelineStats st;  // local, added to the worker's total once (no shared cache lines)
         BinnedChunk<V>& chunk = chunks[c];
@@ -232,7 +241,6 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
     const std::size_t vertices = in.shaded.size();
     // Read once: the compiler cannot keep them in registers itself across the stores to t and chunk.
     const ClipVertex<N>* shaded = in.shaded.data();
-    const std::uint8_t* codes = in.codes.data();
     const WindowVertex* windows = in.windows.data();
     const auto indices = detail::index_data(ib);
     const Viewport vp = in.vp;
@@ -242,25 +250,25 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
     ClipPolygon<N> poly;
     PipelineStats counts;  // in registers, added to st once: st could be any of the stores' targets
     counts.triangles_in = end - begin;
-    for (std::size_t tri = begin; tri < end; ++tri) {
+    auto setup = [&](std::size_t tri) __attribute__((always_inline)) {
         const std::uint32_t ia = detail::index_at(indices, 3 * tri),
                             ibb = detail::index_at(indices, 3 * tri + 1),
                             id = detail::index_at(indices, 3 * tri + 2);
         if (ia >= vertices || ibb >= vertices || id >= vertices) {
             ok = false;
-            continue;
+            return;
         }
         const auto &a = shaded[ia], &b = shaded[ibb], &d = shaded[id];
-        const std::uint32_t ca = codes[ia], cb = codes[ibb], cc = codes[id];
+        const std::uint32_t ca = windows[ia].code, cb = windows[ibb].code, cc = windows[id].code;
         if (ca & cb & cc) {
             ++counts.triangles_outside;
-            continue;
+            return;
         }
         if ((ca | cb | cc) == 0) {
             count(setup_triangle<Layout::back_face_floats>(a, b, d, windows[ia], windows[ibb], windows[id],
                                                            vp, cull, t, back_faces, kTestCentres),
                   t, tri, chunk, counts);
-            continue;
+            return;
         }
         ++counts.triangles_clipped;
         clip_triangle<Layout>(a, b, d, ca | cb | cc, in.guard, poly);
@@ -268,7 +276,49 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
             count(setup_triangle<Layout::back_face_floats>(poly.v[0], poly.v[k], poly.v[k + 1], vp, cull, t,
                                                            back_faces, kTestCentres),
                   t, tri, chunk, counts);
+    };
+    const span::TriageKernel triage = span::kernels().triage;
+    if constexpr (kTestCentres && std::is_same_v<Indices, std::vector<std::uint32_t>>) {
+        if (triage && !vp.float_edges && vertices <= span::kMaxTriageVertices) {
+            const span::TriageParams params{indices,
+                                            windows,
+                                            std::uint32_t(vertices),
+                                            cull == CullMode::clockwise,
+                                            cull == CullMode::counter_clockwise,
+                                            vp.grid.bits,
+                                            vp.width,
+                                            vp.height};
+            constexpr std::size_t kBlock = 64;  // classes a call: in registers' reach, on the stack
+            span::Triage classes[kBlock];
+            for (std::size_t block = begin; block < end; block += kBlock) {
+                const std::size_t n = std::min(kBlock, end - block);
+                triage(params, block, n, classes);
+                for (std::size_t k = 0; k < n; ++k) {
+                    const std::size_t tri = block + k;
+                    switch (classes[k]) {
+                        case span::Triage::setup:
+                            setup(tri);
+                            break;
+                        case span::Triage::culled:
+                            ++counts.triangles_culled;
+                            break;
+                        case span::Triage::nothing:
+                            ++counts.triangles_drawn;
+                            break;
+                        case span::Triage::clockwise:
+                        case span::Triage::counter_clockwise:
+                            setup_drawn(in, indices, tri, classes[k] == span::Triage::clockwise, t);
+                            ++counts.triangles_drawn;
+                            keep(t, tri, chunk);
+                            break;
+                    }
+                }
+            }
+            st += counts;
+            return ok;
+        }
     }
+    for (std::size_t tri = begin; tri < end; ++tri) setup(tri);
     st += counts;
     return ok;
 }
@@ -288,7 +338,7 @@ bool SetupAndBin<Layout, kKeepSources>::lines(const Inputs& in, const Indices& i
             ok = false;
             continue;
         }
-        const std::uint32_t ca = in.codes[ia], cb = in.codes[ibb];
+        const std::uint32_t ca = in.windows[ia].code, cb = in.windows[ibb].code;
         if (ca & cb) {
             ++st.triangles_outside;
             continue;
@@ -321,7 +371,7 @@ bool SetupAndBin<Layout, kKeepSources>::points(const Inputs& in, const Indices& 
             ok = false;
             continue;
         }
-        if (in.codes[ia] != 0) {  // a point is not cut: outside any plane, it is discarded
+        if (in.windows[ia].code != 0) {  // a point is not cut: outside any plane, it is discarded
             ++st.triangles_outside;
             continue;
         }
@@ -431,15 +481,14 @@ class Frame {
         d.topology = mesh.topology;
         const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
         auto& v = scratch<OutputLayout<typename P::Out>::floats>();
-        v.codes.resize(mesh.vertex_count()), v.windows.resize(mesh.vertex_count());
+        v.windows.resize(mesh.vertex_count());
         // Each vertex's outcode and window position once, not once per triangle that shares it.
         run_vertex_stage(program, globals, mesh, v.shaded, pool_,
-                         detail::OutcodeAndWindow{guard, vp, v.codes.data(), v.windows.data()}, state.deform);
+                         detail::OutcodeAndWindow{guard, vp, v.windows.data()}, state.deform);
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(
-                v.shaded, v.codes, v.windows, guard, mesh, state.cull, state.back_faces, vp, pool_, d.chunks,
-                stats)) {
+                v.shaded, v.windows, guard, mesh, state.cull, state.back_faces, vp, pool_, d.chunks, stats)) {
             --used_;  // an index past the last vertex: the draw is dropped, its counts too
             throw std::invalid_argument(validate(mesh));
         }

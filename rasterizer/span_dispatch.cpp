@@ -21,12 +21,15 @@ namespace softvs::span {
     void color_rgba8(const GouraudTriangle&, const SpanStart&, int, std::uint8_t*);                          \
     void color_rgba32f(const GouraudTriangle&, const SpanStart&, int, float*);                               \
     void window_lanes(const float*, const float*, const float*, const float*, int, const WindowParams&,      \
-                      std::uint8_t*, WindowVertex*);                                                         \
+                      WindowVertex*);                                                                        \
     }
 SOFTVS_SPAN_DECLARE(sse2)
 SOFTVS_SPAN_DECLARE(avx2)
 SOFTVS_SPAN_DECLARE(avx512)
 #undef SOFTVS_SPAN_DECLARE
+namespace avx512 {
+void triage(const TriageParams&, std::size_t, std::size_t, Triage*);  // AVX-512's alone
+}
 
 std::string_view to_string(Isa isa) {
     switch (isa) {
@@ -60,19 +63,19 @@ constexpr int kSse2BoxSide = 32;
 static_assert(kSse2BoxSide <= kMaxBoxSide);
 
 // The same members in the same order for each instruction set's namespace.
-#define SOFTVS_SPAN_KERNELS(ns, box_side)                                                            \
+#define SOFTVS_SPAN_KERNELS(ns, box_side, triage)                                                    \
     Kernels {                                                                                        \
         isa, ns::rgba8, ns::rgba8_box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
-            ns::color_rgba32f, ns::window_lanes, box_side                                            \
+            ns::color_rgba32f, ns::window_lanes, triage, box_side                                    \
     }
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return SOFTVS_SPAN_KERNELS(sse2, kSse2BoxSide);
+            return SOFTVS_SPAN_KERNELS(sse2, kSse2BoxSide, nullptr);
         case Isa::avx2:
-            return SOFTVS_SPAN_KERNELS(avx2, kMaxBoxSide);
+            return SOFTVS_SPAN_KERNELS(avx2, kMaxBoxSide, nullptr);
         case Isa::avx512:
-            return SOFTVS_SPAN_KERNELS(avx512, kMaxBoxSide);
+            return SOFTVS_SPAN_KERNELS(avx512, kMaxBoxSide, avx512::triage);
     }
 #undef SOFTVS_SPAN_KERNELS
     throw std::logic_error("unknown instruction set");

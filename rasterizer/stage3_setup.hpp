@@ -114,7 +114,16 @@ inline WindowVertex to_window(const float* p, const Viewport& vp) {
     return snapped(wp.x, wp.y, wp.z, p[3], valid, vp);
 }
 
-// What the window kernel (window_kernel.hpp), which computes outcode() and to_window() four vertices
+// The vertex stage's window vertex of clip position p: to_window's, with its outcode, and X set to
+// kUnreadyX when the vertex is outside a clip plane or not valid (window_vertex.hpp).
+inline WindowVertex vertex_window(const float* p, const GuardBand& g, const Viewport& vp) {
+    WindowVertex v = to_window(p, vp);
+    v.code = std::uint8_t(outcode(p, g));
+    if (v.code != 0 || !v.valid) v.X = kUnreadyX;
+    return v;
+}
+
+// What the window kernel (window_kernel.hpp), which computes vertex_window four vertices
 // at a time, reads of a draw's guard band and viewport.
 inline span::WindowParams window_params(const GuardBand& g, const Viewport& vp) {
     return {double(g.gx), double(g.gy), double(kMinW),       double(vp.width),   double(vp.height),

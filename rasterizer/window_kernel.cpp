@@ -5,12 +5,17 @@
 
 #include <immintrin.h>
 
+#include <cstddef>
+
 #ifndef SOFTVS_SPAN_NS
 #error "SOFTVS_SPAN_NS names the instruction set this unit is compiled for"
 #endif
 
 namespace softvs::span::SOFTVS_SPAN_NS {
 namespace {
+
+// The second 16-byte block's third word holds `valid` in its low byte and `code` in the next.
+static_assert(offsetof(WindowVertex, valid) == 24 && offsetof(WindowVertex, code) == 25);
 
 using f64x4 = double __attribute__((vector_size(32)));  // two SSE2 registers, or one AVX register
 using i64x4 = std::int64_t __attribute__((vector_size(32)));
@@ -41,7 +46,7 @@ f64x4 abs(f64x4 v) { return f64x4(i64x4(v) & 0x7fff'ffff'ffff'ffff); }  // the s
 }  // namespace
 
 void window_lanes(const float* px, const float* py, const float* pz, const float* pw, int n,
-                  const WindowParams& p, std::uint8_t* codes, WindowVertex* windows) {
+                  const WindowParams& p, WindowVertex* windows) {
     const f32x4 wf = load4(pw);
     const f64x4 x = __builtin_convertvector(load4(px), f64x4), y = __builtin_convertvector(load4(py), f64x4),
                 z = __builtin_convertvector(load4(pz), f64x4), w = __builtin_convertvector(wf, f64x4);
@@ -64,17 +69,20 @@ void window_lanes(const float* px, const float* py, const float* pz, const float
     const i32x4 fixed_y = p.float_edges ? zero : round_to_int32(yw * p.one);
     const i32x4 float_x = p.float_edges ? i32x4(__builtin_convertvector(xw, f32x4)) : zero;
     const i32x4 float_y = p.float_edges ? i32x4(__builtin_convertvector(yw, f32x4)) : zero;
-    __m128 r0 = __m128(fixed_x & valid), r1 = __m128(fixed_y & valid), r2 = __m128(float_x & valid),
-           r3 = __m128(float_y & valid);
+    // The outcode is kept for an invalid vertex too: clipping reads it. X is kUnreadyX unless valid
+    // and inside every plane.
+    const i32x4 code32 = __builtin_convertvector(code, i32x4);
+    const i32x4 ready = valid & (code32 == 0);
+    __m128 r0 = __m128((fixed_x & ready) | (kUnreadyX & ~ready)), r1 = __m128(fixed_y & valid),
+           r2 = __m128(float_x & valid), r3 = __m128(float_y & valid);
     __m128 r4 = __m128(i32x4(__builtin_convertvector(zw, f32x4)) & valid), r5 = __m128(i32x4(wf) & valid),
-           r6 = __m128(valid & 1), r7 = __m128(zero);  // valid: bool true, then padding
+           r6 = __m128((valid & 1) | (code32 << 8)), r7 = __m128(zero);  // valid, code, then padding
     _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
     _MM_TRANSPOSE4_PS(r4, r5, r6, r7);
     const __m128 first[4] = {r0, r1, r2, r3}, second[4] = {r4, r5, r6, r7};
     for (int k = 0; k < n; ++k) {
         auto* out = reinterpret_cast<__m128i*>(windows + k);
         _mm_store_si128(out, __m128i(first[k])), _mm_store_si128(out + 1, __m128i(second[k]));
-        codes[k] = std::uint8_t(code[k]);
     }
 }
 

@@ -1,5 +1,5 @@
-// window_kernel.hpp — the vertex stage's last step, four vertices at once: each vertex's outcode
-// (stage2_clip.hpp's outcode) and window position (stage3_setup.hpp's to_window), the same double
+// window_kernel.hpp — the vertex stage's last step, four vertices at once: each vertex's window
+// vertex (stage3_setup.hpp's vertex_window: its outcode and window position), the same double
 // operations in the same order, four doubles a vector where the CPU has AVX. Compiled once per
 // instruction set with the span kernels (span_kernel.hpp's Kernels::window_lanes).
 #pragma once
@@ -18,9 +18,9 @@ struct WindowParams {
     bool float_edges;
 };
 
-// Vertices 0 .. n - 1 (n <= 4) of the clip positions (x[k], y[k], z[k], w[k]): their outcodes into
-// codes[k] and window vertices into windows[k].
+// Vertices 0 .. n - 1 (n <= 4) of the clip positions (x[k], y[k], z[k], w[k]): their window vertices,
+// outcodes included, into windows[k].
 using WindowLanesKernel = void (*)(const float* x, const float* y, const float* z, const float* w, int n,
-                                   const WindowParams& p, std::uint8_t* codes, WindowVertex* windows);
+                                   const WindowParams& p, WindowVertex* windows);
 
 }  // namespace softvs::span

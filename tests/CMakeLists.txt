@@ -55,6 +55,7 @@ softvs_test(explain_test)
 target_link_libraries(explain_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>
 softvs_test(texture_test)
 softvs_test(span_kernel_test)
+softvs_test(triage_kernel_test)
 # The kernel-against-scalar tests once more under each instruction set's kernels.
 foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
   add_test(NAME SpanKernel.EqualsTheScalarFragmentCode.${isa}

@@ -598,19 +598,17 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
                 for (const span::Isa isa : {span::Isa::sse2, span::Isa::avx2, span::Isa::avx512}) {
                     if (!span::supported(isa)) continue;
                     const int n = 1 + round % 4;  // the vertex stage's last lanes may be partial
-                    std::uint8_t codes[kVertexLanes] = {0xff, 0xff, 0xff, 0xff};
                     WindowVertex windows[kVertexLanes];
                     std::memset(windows, 0xa5, sizeof windows);
-                    span::kernels_for(isa).window_lanes(x, y, z, w, n, window_params(guard, vp), codes,
-                                                        windows);
+                    span::kernels_for(isa).window_lanes(x, y, z, w, n, window_params(guard, vp), windows);
                     for (int k = 0; k < kVertexLanes; ++k) {
                         if (k >= n) {  // nothing written past the n vertices
-                            EXPECT_EQ(codes[k], 0xff);
                             EXPECT_EQ(reinterpret_cast<const unsigned char*>(&windows[k])[0], 0xa5);
+                            EXPECT_EQ(windows[k].code, 0xa5);
                             continue;
                         }
-                        EXPECT_EQ(codes[k], outcode(p[k], guard)) << span::to_string(isa);
-                        const WindowVertex one = to_window(p[k], vp), &lane = windows[k];
+                        EXPECT_EQ(windows[k].code, outcode(p[k], guard)) << span::to_string(isa);
+                        const WindowVertex one = vertex_window(p[k], guard, vp), &lane = windows[k];
                         EXPECT_EQ(lane.valid, one.valid) << span::to_string(isa);
                         EXPECT_EQ(lane.X, one.X) << span::to_string(isa);
                         EXPECT_EQ(lane.Y, one.Y) << span::to_string(isa);
@@ -649,10 +647,9 @@ TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
     ThreadPool pool(2);
     std::vector<ClipVertex<OutputLayout<LambertWit::Out>::floats>> out;
-    std::vector<std::uint8_t> codes(mesh.vertex_count());
     std::vector<WindowVertex> windows(mesh.vertex_count());
     run_vertex_stage(LambertWit{}, g, mesh, out, pool,
-                     softvs::detail::OutcodeAndWindow{guard, vp, codes.data(), windows.data()});
+                     softvs::detail::OutcodeAndWindow{guard, vp, windows.data()});
     ASSERT_EQ(out.size(), mesh.vertex_count());
     const ScopedFloatEnvironment flush;
     std::size_t outside = 0;
@@ -660,13 +657,13 @@ TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
         const auto one =
             OutputLayout<LambertWit::Out>::to_floats(LambertWit{}(fetch_vertex<LambertWit::In>(mesh, i), g));
         ASSERT_EQ(std::memcmp(one.data(), out[i].data(), sizeof(one)), 0) << "vertex " << i;
-        ASSERT_EQ(codes[i], outcode(one.data(), guard)) << "vertex " << i;
-        const WindowVertex w = to_window(one.data(), vp);
+        ASSERT_EQ(windows[i].code, outcode(one.data(), guard)) << "vertex " << i;
+        const WindowVertex w = vertex_window(one.data(), guard, vp);
         ASSERT_TRUE(windows[i].valid == w.valid && windows[i].X == w.X && windows[i].Y == w.Y &&
                     std::memcmp(&windows[i].z, &w.z, sizeof w.z) == 0 &&
                     std::memcmp(&windows[i].w, &w.w, sizeof w.w) == 0)
             << "vertex " << i;
-        outside += codes[i] != 0;
+        outside += windows[i].code != 0;
     }
     EXPECT_GT(outside, 0u);  // the outcodes were put to the test
     EXPECT_LT(outside, out.size());
