@@ -62,6 +62,15 @@ foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
   target_link_libraries(softvs_span_${isa} PRIVATE softvs_flags)
   list(APPEND SOFTVS_SPAN_OBJECTS $<TARGET_OBJECTS:softvs_span_${isa}>)
 endforeach()
+# AVX-512's box kernel for boxes at most 8 px wide: the span kernels again, 8 lanes a step in AVX-512
+# registers of 256 bits (span_dispatch.cpp says why).
+add_library(softvs_span_avx512_8 OBJECT rasterizer/span_kernel.cpp)
+target_compile_definitions(softvs_span_avx512_8 PRIVATE SOFTVS_SPAN_NS=avx512_8)
+target_compile_options(softvs_span_avx512_8 PRIVATE -mavx512f -mavx512vl -mavx512dq -mavx512bw
+                       -DSOFTVS_SPAN_LANES=8 $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> -Wno-psabi)
+target_include_directories(softvs_span_avx512_8 PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(softvs_span_avx512_8 PRIVATE softvs_flags)
+list(APPEND SOFTVS_SPAN_OBJECTS $<TARGET_OBJECTS:softvs_span_avx512_8>)
 
 add_library(softvs_rasterizer
   rasterizer/band_target.cpp

@@ -30,6 +30,18 @@ SOFTVS_SPAN_DECLARE(avx512)
 namespace avx512 {
 void triage(const TriageParams&, std::size_t, std::size_t, Triage*);  // AVX-512's alone
 }
+namespace avx512_8 {  // the span kernels with 8 lanes a step, in AVX-512's 256-bit registers
+BoxCounts rgba8_box(const GouraudTriangle&, const BoxStart&, int, int, int, int, float*, std::uint8_t*);
+}
+namespace avx512 {
+// A box at most 8 px wide takes steps of 8 lanes: where the CPU splits a 512-bit operation in two
+// 256-bit ones (AMD's Zen 4), a step of 16 lanes costs two of 8, half of them on pixels past the box.
+BoxCounts rgba8_box_by_width(const GouraudTriangle& t, const BoxStart& b, int first, int count, int rows,
+                             int width, float* depth, std::uint8_t* color) {
+    return count <= 8 ? avx512_8::rgba8_box(t, b, first, count, rows, width, depth, color)
+                      : avx512::rgba8_box(t, b, first, count, rows, width, depth, color);
+}
+}  // namespace avx512
 
 std::string_view to_string(Isa isa) {
     switch (isa) {
@@ -63,19 +75,19 @@ constexpr int kSse2BoxSide = 32;
 static_assert(kSse2BoxSide <= kMaxBoxSide);
 
 // The same members in the same order for each instruction set's namespace.
-#define SOFTVS_SPAN_KERNELS(ns, box_side, triage)                                                    \
-    Kernels {                                                                                        \
-        isa, ns::rgba8, ns::rgba8_box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
-            ns::color_rgba32f, ns::window_lanes, triage, box_side                                    \
+#define SOFTVS_SPAN_KERNELS(ns, box, box_side, triage)                                     \
+    Kernels {                                                                              \
+        isa, ns::rgba8, box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
+            ns::color_rgba32f, ns::window_lanes, triage, box_side                          \
     }
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return SOFTVS_SPAN_KERNELS(sse2, kSse2BoxSide, nullptr);
+            return SOFTVS_SPAN_KERNELS(sse2, sse2::rgba8_box, kSse2BoxSide, nullptr);
         case Isa::avx2:
-            return SOFTVS_SPAN_KERNELS(avx2, kMaxBoxSide, nullptr);
+            return SOFTVS_SPAN_KERNELS(avx2, avx2::rgba8_box, kMaxBoxSide, nullptr);
         case Isa::avx512:
-            return SOFTVS_SPAN_KERNELS(avx512, kMaxBoxSide, avx512::triage);
+            return SOFTVS_SPAN_KERNELS(avx512, avx512::rgba8_box_by_width, kMaxBoxSide, avx512::triage);
     }
 #undef SOFTVS_SPAN_KERNELS
     throw std::logic_error("unknown instruction set");

@@ -67,6 +67,8 @@ template <typename V, typename T>
 inline void store_where(T* p, i32v m, V v) {
 #if SOFTVS_SPAN_LANES == 16
     _mm512_mask_storeu_epi32(p, _mm512_movepi32_mask(__m512i(m)), __m512i(v));
+#elif SOFTVS_SPAN_LANES == 8 && defined(__AVX512VL__)
+    _mm256_mask_storeu_epi32(p, _mm256_movepi32_mask(__m256i(m)), __m256i(v));
 #else
     store(p, select(m, v, load<V>(p)));
 #endif
