@@ -27,8 +27,12 @@ SOFTVS_SPAN_DECLARE(sse2)
 SOFTVS_SPAN_DECLARE(avx2)
 SOFTVS_SPAN_DECLARE(avx512)
 #undef SOFTVS_SPAN_DECLARE
+// Setup's triage kernel: AVX2's and AVX-512's (SSE2 has no 32 x 32 -> 64-bit multiply of its own).
+namespace avx2 {
+void triage(const TriageParams&, std::size_t, std::size_t, Triage*);
+}
 namespace avx512 {
-void triage(const TriageParams&, std::size_t, std::size_t, Triage*);  // AVX-512's alone
+void triage(const TriageParams&, std::size_t, std::size_t, Triage*);
 }
 namespace avx512_8 {  // the span kernels with 8 lanes a step, in AVX-512's 256-bit registers
 BoxCounts rgba8_box(const GouraudTriangle&, const BoxStart&, int, int, int, int, float*, std::uint8_t*);
@@ -85,7 +89,7 @@ Kernels kernels_for(Isa isa) {
         case Isa::sse2:
             return SOFTVS_SPAN_KERNELS(sse2, sse2::rgba8_box, kSse2BoxSide, nullptr);
         case Isa::avx2:
-            return SOFTVS_SPAN_KERNELS(avx2, avx2::rgba8_box, kMaxBoxSide, nullptr);
+            return SOFTVS_SPAN_KERNELS(avx2, avx2::rgba8_box, kMaxBoxSide, avx2::triage);
         case Isa::avx512:
             return SOFTVS_SPAN_KERNELS(avx512, avx512::rgba8_box_by_width, kMaxBoxSide, avx512::triage);
     }

@@ -103,7 +103,7 @@ struct Kernels {
     ColorRgba8Kernel color_rgba8;
     ColorRgba32fKernel color_rgba32f;
     WindowLanesKernel window_lanes;  // not a span's: the vertex stage's, dispatched with them
-    TriageKernel triage;             // setup's; null where the set has none (AVX-512's alone)
+    TriageKernel triage;             // setup's; null where the set has none (SSE2's)
     // The box kernel takes triangles at most this many pixels wide and tall (at most kMaxBoxSide):
     // with 4 lanes a step, a large box's uncovered lanes cost more than the walk (docs/performance.md).
     int box_side;

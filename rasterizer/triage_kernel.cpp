@@ -166,4 +166,145 @@ void triage(const TriageParams& p, std::size_t first, std::size_t count, Triage*
 }
 
 }  // namespace softvs::span::SOFTVS_SPAN_NS
+
+#elif SOFTVS_SPAN_LANES == 8 && !defined(__AVX512F__)
+// AVX2: 8 triangles a step. It has no 64-bit multiply, minimum or arithmetic shift, but a ready
+// vertex's coordinates are within the guard band (|X|, |Y| <= 2^29 + 1/2 px, fixed_point.hpp), so
+// their differences, the box and the offsets from a pixel centre fit int32, and the products that
+// need 64 bits are vpmuldq's, signed 32 x 32 -> 64, four lanes at a time.
+namespace softvs::span::SOFTVS_SPAN_NS {
+namespace {
+
+static_assert(sizeof(WindowVertex) == 32 && offsetof(WindowVertex, X) == 0 && offsetof(WindowVertex, Y) == 4);
+
+constexpr std::int32_t kTinyExtent = 8;  // coverage.hpp's (see the AVX-512 code above)
+
+__m256i min3(__m256i a, __m256i b, __m256i c) { return _mm256_min_epi32(a, _mm256_min_epi32(b, c)); }
+__m256i max3(__m256i a, __m256i b, __m256i c) { return _mm256_max_epi32(a, _mm256_max_epi32(b, c)); }
+__m256i first_centre(__m256i v, __m256i half, __m128i bits) {
+    return _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_sra_epi32(_mm256_sub_epi32(half, v), bits));
+}
+// Lanes 4h .. 4h + 3 of 32-bit v, sign-extended to 64 bits.
+__m256i widen(__m256i v, int h) {
+    return _mm256_cvtepi32_epi64(h == 0 ? _mm256_castsi256_si128(v) : _mm256_extracti128_si256(v, 1));
+}
+// a * b - c * d per 64-bit lane, from 32-bit values (sign-extended).
+__m256i cross(__m256i a, __m256i b, __m256i c, __m256i d) {
+    return _mm256_sub_epi64(_mm256_mul_epi32(a, b), _mm256_mul_epi32(c, d));
+}
+// Two masks of four 64-bit lanes as one of eight 32-bit lanes.
+__m256i narrow(__m256i low, __m256i high) {
+    const __m256 packed = _mm256_shuffle_ps(_mm256_castsi256_ps(low), _mm256_castsi256_ps(high), 0x88);
+    return _mm256_permutevar8x32_epi32(_mm256_castps_si256(packed),
+                                       _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7));
+}
+
+// The classes of 8 triangles (vertex v's coordinates in X[v], Y[v]), as the AVX-512 classify.
+void classify(const TriageParams& p, const __m256i (&X)[3], const __m256i (&Y)[3], std::int64_t* out) {
+    const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
+    const __m256i unready = _mm256_set1_epi32(kUnreadyX);
+    const __m256i ready = _mm256_andnot_si256(
+        _mm256_or_si256(
+            _mm256_cmpeq_epi32(X[0], unready),
+            _mm256_or_si256(_mm256_cmpeq_epi32(X[1], unready), _mm256_cmpeq_epi32(X[2], unready))),
+        _mm256_set1_epi32(-1));
+    // The facing test on the exact area2, four triangles at a time.
+    const __m256i d1x = _mm256_sub_epi32(X[1], X[0]), d2y = _mm256_sub_epi32(Y[2], Y[0]);
+    const __m256i d2x = _mm256_sub_epi32(X[2], X[0]), d1y = _mm256_sub_epi32(Y[1], Y[0]);
+    __m256i clockwise64[2], counter64[2];
+    for (int h = 0; h < 2; ++h) {
+        const __m256i area2 = cross(widen(d1x, h), widen(d2y, h), widen(d2x, h), widen(d1y, h));
+        clockwise64[h] = _mm256_cmpgt_epi64(area2, zero), counter64[h] = _mm256_cmpgt_epi64(zero, area2);
+    }
+    const __m256i clockwise = narrow(clockwise64[0], clockwise64[1]);
+    const __m256i counter = narrow(counter64[0], counter64[1]);
+    __m256i culled = _mm256_andnot_si256(_mm256_or_si256(clockwise, counter), _mm256_set1_epi32(-1));
+    if (p.cull_clockwise) culled = _mm256_or_si256(culled, clockwise);
+    if (p.cull_counter_clockwise) culled = _mm256_or_si256(culled, counter);
+    // The rows and columns whose centres the box can hold, clamped to the viewport.
+    const __m128i bits = _mm_cvtsi32_si128(p.bits);
+    const __m256i half = _mm256_set1_epi32(1 << (p.bits - 1));
+    const __m256i x_min = min3(X[0], X[1], X[2]), x_max = max3(X[0], X[1], X[2]);
+    const __m256i y_min = min3(Y[0], Y[1], Y[2]), y_max = max3(Y[0], Y[1], Y[2]);
+    const __m256i row_begin = _mm256_max_epi32(zero, first_centre(y_min, half, bits));
+    const __m256i row_end = _mm256_min_epi32(_mm256_set1_epi32(p.height), first_centre(y_max, half, bits));
+    const __m256i first = _mm256_max_epi32(zero, first_centre(x_min, half, bits));
+    const __m256i end =
+        _mm256_min_epi32(_mm256_set1_epi32(p.width), first_centre(_mm256_add_epi32(x_max, one), half, bits));
+    const __m256i columns = _mm256_sub_epi32(end, first), rows = _mm256_sub_epi32(row_end, row_begin);
+    const __m256i empty = _mm256_or_si256(_mm256_cmpgt_epi32(one, columns), _mm256_cmpgt_epi32(one, rows));
+    // A box of one or two centres of a tiny triangle (then columns and rows are below 10: no overflow).
+    const __m256i two = _mm256_set1_epi32(2), tiny = _mm256_set1_epi32(kTinyExtent << p.bits);
+    const __m256i small =
+        _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_mullo_epi32(columns, rows), two),
+                            _mm256_and_si256(_mm256_cmpgt_epi32(tiny, _mm256_sub_epi32(x_max, x_min)),
+                                             _mm256_cmpgt_epi32(tiny, _mm256_sub_epi32(y_max, y_min))));
+    // Oriented as setup orients it; the offsets from the box's first centre (within 2^28 + 2^29).
+    const __m256i px = _mm256_add_epi32(_mm256_sll_epi32(first, bits), half);
+    const __m256i py = _mm256_add_epi32(_mm256_sll_epi32(row_begin, bits), half);
+    const __m256i dx[3] = {_mm256_sub_epi32(X[0], px),
+                           _mm256_sub_epi32(_mm256_blendv_epi8(X[1], X[2], counter), px),
+                           _mm256_sub_epi32(_mm256_blendv_epi8(X[2], X[1], counter), px)};
+    const __m256i dy[3] = {_mm256_sub_epi32(Y[0], py),
+                           _mm256_sub_epi32(_mm256_blendv_epi8(Y[1], Y[2], counter), py),
+                           _mm256_sub_epi32(_mm256_blendv_epi8(Y[2], Y[1], counter), py)};
+    const __m256i next_x = _mm256_cmpeq_epi32(columns, two), next_y = _mm256_cmpeq_epi32(rows, two);
+    __m256i uncovered64[2];
+    for (int h = 0; h < 2; ++h) {
+        __m256i here = _mm256_setzero_si256(), there = _mm256_setzero_si256();
+        const __m256i nx = widen(next_x, h), ny = widen(next_y, h);
+        for (int i = 0; i < 3; ++i) {
+            const int ia = (i + 1) % 3, ib = (i + 2) % 3;
+            const __m256i xa = widen(dx[ia], h), xb = widen(dx[ib], h), ya = widen(dy[ia], h),
+                          yb = widen(dy[ib], h);
+            const __m256i ex = _mm256_sub_epi64(xb, xa), ey = _mm256_sub_epi64(yb, ya);
+            // f = E + centre_bias(ey) - 1: E less one on right edges (ey > 0; the mask is -1).
+            const __m256i f = _mm256_add_epi64(cross(xa, yb, xb, ya), _mm256_cmpgt_epi64(ey, zero));
+            here = _mm256_or_si256(here, f);
+            const __m256i step = _mm256_sub_epi64(_mm256_and_si256(ex, ny), _mm256_and_si256(ey, nx));
+            there = _mm256_or_si256(there, _mm256_add_epi64(f, _mm256_sll_epi64(step, bits)));
+        }
+        uncovered64[h] = _mm256_cmpgt_epi64(zero, _mm256_and_si256(here, there));
+    }
+    const __m256i uncovered = _mm256_and_si256(small, narrow(uncovered64[0], uncovered64[1]));
+    // The class, the first that applies.
+    __m256i cls = _mm256_blendv_epi8(_mm256_set1_epi32(int(Triage::clockwise)),
+                                     _mm256_set1_epi32(int(Triage::counter_clockwise)), counter);
+    cls = _mm256_blendv_epi8(cls, _mm256_set1_epi32(int(Triage::nothing)), _mm256_or_si256(empty, uncovered));
+    cls = _mm256_blendv_epi8(cls, _mm256_set1_epi32(int(Triage::culled)), culled);
+    cls = _mm256_blendv_epi8(_mm256_set1_epi32(int(Triage::setup)), cls, ready);
+    alignas(32) std::int32_t classes[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(classes), cls);
+    for (int k = 0; k < 8; ++k) out[k] = classes[k];
+}
+
+}  // namespace
+
+void triage(const TriageParams& p, std::size_t first, std::size_t count, Triage* out) {
+    const std::uint32_t* indices = p.indices + 3 * first;
+    for (std::size_t done = 0; done < count; done += 8, indices += 24, out += 8) {
+        const int n = count - done < 8 ? int(count - done) : 8;
+        // The positions by scalar loads; a triangle past the count or with an index past the end
+        // gets unready vertices (class setup), and the class of one past the count is not stored.
+        alignas(32) std::int32_t xs[3][8], ys[3][8];
+        for (int k = 0; k < 8; ++k) {
+            const bool live = k < n && indices[3 * k] < p.vertices && indices[3 * k + 1] < p.vertices &&
+                              indices[3 * k + 2] < p.vertices;
+            for (int v = 0; v < 3; ++v) {
+                std::int32_t xy[2] = {kUnreadyX, 0};
+                if (live) __builtin_memcpy(xy, &p.windows[indices[3 * k + v]], 8);
+                xs[v][k] = xy[0], ys[v][k] = xy[1];
+            }
+        }
+        __m256i X[3], Y[3];
+        for (int v = 0; v < 3; ++v)
+            X[v] = _mm256_load_si256(reinterpret_cast<const __m256i*>(xs[v])),
+            Y[v] = _mm256_load_si256(reinterpret_cast<const __m256i*>(ys[v]));
+        std::int64_t classes[8];
+        classify(p, X, Y, classes);
+        for (int k = 0; k < n; ++k) out[k] = Triage(classes[k]);
+    }
+}
+
+}  // namespace softvs::span::SOFTVS_SPAN_NS
 #endif

@@ -1,5 +1,5 @@
-// triage_kernel_test.cpp — the triage kernel decides each triangle as setup does: random index
-// lists over window vertices of every kind (tiny triangles about the pixel centres, ties on them,
+// triage_kernel_test.cpp — the triage kernels (AVX2's, AVX-512's) decide each triangle as setup does: random
+// index lists over window vertices of every kind (tiny triangles about the pixel centres, ties on them,
 // degenerate and huge ones up to the guard band, vertices outside a plane or not valid, indices past
 // the end), under every grid, culling and a few viewports, for every count and start of a call.
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "rasterizer/coverage.hpp"
@@ -98,18 +99,29 @@ std::vector<std::uint32_t> random_indices(std::mt19937& rng, std::uint32_t verti
     return indices;
 }
 
-const span::Kernels* avx512_kernels() {
-    static const span::Kernels kernels = span::kernels_for(span::Isa::avx512);
-    return span::supported(span::Isa::avx512) ? &kernels : nullptr;
+// The triage kernels of the instruction sets this CPU has (AVX2's and AVX-512's; SSE2 has none).
+std::vector<span::Kernels> triage_kernels() {
+    std::vector<span::Kernels> out;
+    for (const span::Isa isa : {span::Isa::sse2, span::Isa::avx2, span::Isa::avx512}) {
+        if (!span::supported(isa)) {
+            std::printf("SKIPPED: this CPU has no %s\n", std::string(span::to_string(isa)).c_str());
+            continue;
+        }
+        const span::Kernels k = span::kernels_for(isa);
+        EXPECT_EQ(k.triage == nullptr, isa == span::Isa::sse2) << span::to_string(isa);
+        if (k.triage) out.push_back(k);
+    }
+    return out;
 }
+#define SOFTVS_NEEDS_TRIAGE_KERNELS(kernels) \
+    if (kernels.empty()) GTEST_SKIP() << "SKIPPED: this CPU has neither AVX2 nor AVX-512"
 
 // Why: the kernel's classes stand for setup's own decisions, so each triangle's must be the one
 // setup reaches (or `setup`, for setup to decide); all five classes must occur, every grid, every
 // culling.
 TEST(TriageKernel, GivesSetupsDecisionForEveryTriangle) {
-    const span::Kernels* kernels = avx512_kernels();
-    if (!kernels) GTEST_SKIP() << "SKIPPED: this CPU has no AVX-512";
-    ASSERT_NE(kernels->triage, nullptr);
+    const auto kernels = triage_kernels();
+    SOFTVS_NEEDS_TRIAGE_KERNELS(kernels);
     std::mt19937 rng(7);
     std::array<std::size_t, 5> seen{};
     for (const int bits : {4, 8, 12, 16})
@@ -126,14 +138,17 @@ TEST(TriageKernel, GivesSetupsDecisionForEveryTriangle) {
                                            bits,
                                            width,
                                            height};
-                std::vector<Triage> classes(indices.size() / 3);
-                kernels->triage(p, 0, classes.size(), classes.data());
-                for (std::size_t t = 0; t < classes.size(); ++t) {
-                    const Triage want = expected_class(windows, indices[3 * t], indices[3 * t + 1],
-                                                       indices[3 * t + 2], vp, cull);
-                    ASSERT_EQ(int(classes[t]), int(want)) << "triangle " << t << ", " << bits << " bits, "
-                                                          << width << "x" << height << ", cull " << int(cull);
-                    ++seen[std::size_t(want)];
+                for (const span::Kernels& k : kernels) {
+                    std::vector<Triage> classes(indices.size() / 3);
+                    k.triage(p, 0, classes.size(), classes.data());
+                    for (std::size_t t = 0; t < classes.size(); ++t) {
+                        const Triage want = expected_class(windows, indices[3 * t], indices[3 * t + 1],
+                                                           indices[3 * t + 2], vp, cull);
+                        ASSERT_EQ(int(classes[t]), int(want))
+                            << span::to_string(k.isa) << ", triangle " << t << ", " << bits << " bits, "
+                            << width << "x" << height << ", cull " << int(cull);
+                        ++seen[std::size_t(want)];
+                    }
                 }
             }
     for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_GT(seen[k], 100u) << "class " << k;
@@ -144,8 +159,8 @@ TEST(TriageKernel, GivesSetupsDecisionForEveryTriangle) {
 // setup's centre test drops it when it is less than kTinyExtent px wide, and sets it up (the test
 // answers "covers" for anything wider) when it is exactly that wide; so must the kernel.
 TEST(TriageKernel, TheCentreTestStopsAtTheTinyExtent) {
-    const span::Kernels* kernels = avx512_kernels();
-    if (!kernels) GTEST_SKIP() << "SKIPPED: this CPU has no AVX-512";
+    const auto kernels = triage_kernels();
+    SOFTVS_NEEDS_TRIAGE_KERNELS(kernels);
     const Viewport vp{640, 480};
     const std::int64_t one = vp.grid.one, extent = detail::kTinyExtent * one;
     for (const std::int64_t width : {extent - 1, extent}) {
@@ -158,14 +173,17 @@ TEST(TriageKernel, TheCentreTestStopsAtTheTinyExtent) {
         const std::vector<std::uint32_t> indices = {0, 1, 2, 0, 2, 1};  // both windings
         const span::TriageParams p{indices.data(), windows.data(), 3,        false,
                                    false,          vp.grid.bits,   vp.width, vp.height};
-        Triage classes[2];
-        kernels->triage(p, 0, 2, classes);
-        for (int t = 0; t < 2; ++t) {
-            const Triage want = expected_class(windows, indices[3 * t], indices[3 * t + 1],
-                                               indices[3 * t + 2], vp, CullMode::none);
-            EXPECT_EQ(want == Triage::nothing, width < extent)
-                << "the sliver is not the case it is meant to be";
-            EXPECT_EQ(int(classes[t]), int(want)) << "width " << width << ", triangle " << t;
+        for (const span::Kernels& k : kernels) {
+            Triage classes[2];
+            k.triage(p, 0, 2, classes);
+            for (int t = 0; t < 2; ++t) {
+                const Triage want = expected_class(windows, indices[3 * t], indices[3 * t + 1],
+                                                   indices[3 * t + 2], vp, CullMode::none);
+                EXPECT_EQ(want == Triage::nothing, width < extent)
+                    << "the sliver is not the case it is meant to be";
+                EXPECT_EQ(int(classes[t]), int(want))
+                    << span::to_string(k.isa) << ", width " << width << ", triangle " << t;
+            }
         }
     }
 }
@@ -173,8 +191,8 @@ TEST(TriageKernel, TheCentreTestStopsAtTheTinyExtent) {
 // Why: setup calls the kernel for blocks of any length from any triangle on; it must read and
 // write those triangles only (the classes past them are left as they were).
 TEST(TriageKernel, DecidesExactlyTheTrianglesAsked) {
-    const span::Kernels* kernels = avx512_kernels();
-    if (!kernels) GTEST_SKIP() << "SKIPPED: this CPU has no AVX-512";
+    const auto kernels = triage_kernels();
+    SOFTVS_NEEDS_TRIAGE_KERNELS(kernels);
     std::mt19937 rng(3);
     const Viewport vp{64, 48};
     const auto windows = random_windows(rng, vp.grid, vp.width, vp.height, 120);
@@ -184,21 +202,24 @@ TEST(TriageKernel, DecidesExactlyTheTrianglesAsked) {
                                vp.width,       vp.height};
     for (std::size_t first = 0; first < 40; first += 13)
         for (std::size_t count = 1; count <= 40; ++count) {
-            // The index list ends right after the last triangle asked for: reading past it would be
-            // caught by AddressSanitizer.
+            // The index list ends right after the last triangle asked for (AddressSanitizer sees a
+            // scalar read past it; AVX-512's masked loads do not read there).
             const std::vector<std::uint32_t> exact(indices.begin(), indices.begin() + 3 * (first + count));
             span::TriageParams q = p;
             q.indices = exact.data();
-            std::vector<Triage> classes(count + 20, Triage(0xee));
-            kernels->triage(q, first, count, classes.data());
-            for (std::size_t k = 0; k < count; ++k) {
-                const std::size_t t = first + k;
-                ASSERT_EQ(int(classes[k]),
-                          int(expected_class(windows, indices[3 * t], indices[3 * t + 1], indices[3 * t + 2],
-                                             vp, CullMode::counter_clockwise)))
-                    << "first " << first << ", count " << count << ", triangle " << k;
+            for (const span::Kernels& kernel : kernels) {
+                std::vector<Triage> classes(count + 20, Triage(0xee));
+                kernel.triage(q, first, count, classes.data());
+                for (std::size_t k = 0; k < count; ++k) {
+                    const std::size_t t = first + k;
+                    ASSERT_EQ(int(classes[k]),
+                              int(expected_class(windows, indices[3 * t], indices[3 * t + 1],
+                                                 indices[3 * t + 2], vp, CullMode::counter_clockwise)))
+                        << span::to_string(kernel.isa) << ", first " << first << ", count " << count
+                        << ", triangle " << k;
+                }
+                for (std::size_t k = count; k < classes.size(); ++k) ASSERT_EQ(int(classes[k]), 0xee);
             }
-            for (std::size_t k = count; k < classes.size(); ++k) ASSERT_EQ(int(classes[k]), 0xee);
         }
 }
 
