@@ -1,7 +1,7 @@
 // triage_kernel.cpp — the triage kernel (triage_kernel.hpp), compiled once per instruction set as the
 // span kernels are (span_kernel.cpp: everything here is in that set's namespace or file-local, and
-// nothing from a header but the plain WindowVertex is used). Only AVX-512 defines it: it needs
-// 64-bit multiplies, shifts and minima in vectors, which AVX2 and SSE2 lack.
+// nothing from a header but the plain WindowVertex is used). AVX-512 and AVX2 define it; SSE2 has no
+// signed 32 x 32 -> 64-bit multiply for the areas.
 #include "rasterizer/triage_kernel.hpp"
 
 #include <immintrin.h>

@@ -1,11 +1,11 @@
-// triage_kernel.hpp — setup's first look at an indexed triangle list, sixteen triangles at a time
-// where the CPU has AVX-512: which triangles setup must see and which it can count and forget. In
-// a closed mesh half the triangles face away, and of a fine mesh's front faces most cover no pixel
+// triage_kernel.hpp — setup's first look at an indexed triangle list, 16 triangles at a time with
+// AVX-512 and 8 with AVX2: which triangles setup must see and which it can count and forget. In a
+// closed mesh half the triangles face away, and of a fine mesh's front faces most cover no pixel
 // centre; the triage kernel decides both, exactly as setup would (stage3_setup.hpp's facing test,
-// row and column range and covers_centre, coverage.hpp), in int64 lanes. Setup then sets up only
+// row and column range and covers_centre, coverage.hpp), in integer lanes. Setup then sets up only
 // the triangles that draw something, and every triangle the kernel is unsure of (an index past the
-// last vertex, a vertex outside a clip plane or not valid) takes setup's own path, the one every
-// other instruction set takes for all of them.
+// last vertex, a vertex outside a clip plane or not valid) takes setup's own path, the one SSE2
+// takes for all of them.
 #pragma once
 
 #include <cstddef>
