@@ -165,6 +165,12 @@ struct SetupAndBin {
     static bool points(const Inputs& in, const Indices& ib, std::size_t begin, std::size_t end,
                        BinnedChunk<V>& chunk, PipelineStats& st);
 
+    // Triangles [begin, end) of a 32-bit index list, triaged by the kernel (triage_kernel.hpp) in
+    // blocks: counted, set up by setup_drawn, or handed to `setup` (the one-triangle path) as it says.
+    template <typename Setup>
+    static void triaged(span::TriageKernel triage, const Inputs& in, const std::uint32_t* indices,
+                        std::size_t begin, std::size_t end, BinnedChunk<V>& chunk, PipelineStats& counts,
+                        Setup& setup);
     // Setup of triangle `tri`, which the triage kernel found drawn and covering a centre.
     static void setup_drawn(const Inputs& in, const std::uint32_t* indices, std::size_t tri, bool clockwise,
                             SetupTriangle<V>& t) {
@@ -277,43 +283,10 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
                                                            back_faces, kTestCentres),
                   t, tri, chunk, counts);
     };
-    const span::TriageKernel triage = span::kernels().triage;
     if constexpr (kTestCentres && std::is_same_v<Indices, std::vector<std::uint32_t>>) {
+        const span::TriageKernel triage = span::kernels().triage;
         if (triage && !vp.float_edges && vertices <= span::kMaxTriageVertices) {
-            const span::TriageParams params{indices,
-                                            windows,
-                                            std::uint32_t(vertices),
-                                            cull == CullMode::clockwise,
-                                            cull == CullMode::counter_clockwise,
-                                            vp.grid.bits,
-                                            vp.width,
-                                            vp.height};
-            constexpr std::size_t kBlock = 64;  // classes a call: in registers' reach, on the stack
-            span::Triage classes[kBlock];
-            for (std::size_t block = begin; block < end; block += kBlock) {
-                const std::size_t n = std::min(kBlock, end - block);
-                triage(params, block, n, classes);
-                for (std::size_t k = 0; k < n; ++k) {
-                    const std::size_t tri = block + k;
-                    switch (classes[k]) {
-                        case span::Triage::setup:
-                            setup(tri);
-                            break;
-                        case span::Triage::culled:
-                            ++counts.triangles_culled;
-                            break;
-                        case span::Triage::nothing:
-                            ++counts.triangles_drawn;
-                            break;
-                        case span::Triage::clockwise:
-                        case span::Triage::counter_clockwise:
-                            setup_drawn(in, indices, tri, classes[k] == span::Triage::clockwise, t);
-                            ++counts.triangles_drawn;
-                            keep(t, tri, chunk);
-                            break;
-                    }
-                }
-            }
+            triaged(triage, in, indices, begin, end, chunk, counts, setup);
             st += counts;
             return ok;
         }
@@ -321,6 +294,50 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
     for (std::size_t tri = begin; tri < end; ++tri) setup(tri);
     st += counts;
     return ok;
+}
+
+template <typename Layout, bool kKeepSources>
+template <typename Setup>
+void SetupAndBin<Layout, kKeepSources>::triaged(span::TriageKernel triage, const Inputs& in,
+                                                const std::uint32_t* indices, std::size_t begin,
+                                                std::size_t end, BinnedChunk<V>& chunk, PipelineStats& counts,
+                                                Setup& setup) {
+    const Viewport& vp = in.vp;
+    const span::TriageParams params{indices,
+                                    in.windows.data(),
+                                    std::uint32_t(in.windows.size()),
+                                    in.cull == CullMode::clockwise,
+                                    in.cull == CullMode::counter_clockwise,
+                                    vp.grid.bits,
+                                    vp.width,
+                                    vp.height};
+    constexpr std::size_t kBlock = 64;  // triangles a kernel call (256 measured no different)
+    span::Triage classes[kBlock];
+    SetupTriangle<V> t;
+    for (std::size_t block = begin; block < end; block += kBlock) {
+        const std::size_t n = std::min(kBlock, end - block);
+        triage(params, block, n, classes);
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t tri = block + k;
+            switch (classes[k]) {
+                case span::Triage::setup:
+                    setup(tri);
+                    break;
+                case span::Triage::culled:
+                    ++counts.triangles_culled;
+                    break;
+                case span::Triage::nothing:
+                    ++counts.triangles_drawn;
+                    break;
+                case span::Triage::clockwise:
+                case span::Triage::counter_clockwise:
+                    setup_drawn(in, indices, tri, classes[k] == span::Triage::clockwise, t);
+                    ++counts.triangles_drawn;
+                    keep(t, tri, chunk);
+                    break;
+            }
+        }
+    }
 }
 
 template <typename Layout, bool kKeepSources>
