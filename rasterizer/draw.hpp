@@ -285,7 +285,7 @@ bool SetupAndBin<Layout, kKeepSources>::triangles(const Inputs& in, const Indice
     };
     if constexpr (kTestCentres && std::is_same_v<Indices, std::vector<std::uint32_t>>) {
         const span::TriageKernel triage = span::kernels().triage;
-        if (triage && !vp.float_edges && vertices <= span::kMaxTriageVertices) {
+        if (triage && !vp.float_edges && vertices > 0 && vertices <= span::kMaxTriageVertices) {
             triaged(triage, in, indices, begin, end, chunk, counts, setup);
             st += counts;
             return ok;

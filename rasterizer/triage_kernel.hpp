@@ -28,7 +28,7 @@ enum class Triage : std::uint8_t {
 struct TriageParams {
     const std::uint32_t* indices;  // three a triangle
     const WindowVertex* windows;
-    std::uint32_t vertices;  // at most kMaxTriageVertices
+    std::uint32_t vertices;  // 1 .. kMaxTriageVertices (an index out of range reads vertex 0 instead)
     bool cull_clockwise, cull_counter_clockwise;
     int bits;           // the grid's subpixel bits (fixed_point.hpp)
     int width, height;  // the viewport

@@ -296,6 +296,21 @@ TEST(Validation, BadMeshesAreRejectedBeforeDrawing) {
         programs::find("ambient_emissive")->draw(ObjectState{}, no_normals, DrawState{}, t, pool));
 }
 
+// Why: in a mesh with no vertices every index is past the end; setup (and its triage kernel, which
+// reads a vertex for each index in range) must refuse the draw without reading any.
+TEST(Validation, IndicesIntoAMeshWithoutVerticesAreRejected) {
+    Mesh m;  // no streams at all: a program that reads POSITION alone draws it
+    std::vector<std::uint32_t> indices;
+    for (std::uint32_t k = 0; k < 300; ++k) indices.insert(indices.end(), {k, k + 1, k + 2});
+    m.indices = indices;
+    RenderTarget t(16, 16, ColorFormat::rgba32f);
+    t.clear({0, 0, 0, 0});
+    ThreadPool pool(2);
+    EXPECT_THROW(programs::find("ambient_emissive")->draw(ObjectState{}, m, DrawState{}, t, pool),
+                 std::invalid_argument);
+    EXPECT_EQ(count_pixels_with(t, 0.0f), 16 * 16);
+}
+
 // Indices are checked in setup's parallel pass: a draw found bad there is dropped whole, counts and
 // all, and the frame's other draws are as if it had never been made.
 TEST(Validation, ADrawWithABadIndexLeavesTheFrameAsItWas) {
