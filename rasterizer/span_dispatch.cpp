@@ -38,8 +38,9 @@ namespace avx512_8 {  // the span kernels with 8 lanes a step, in AVX-512's 256-
 BoxCounts rgba8_box(const GouraudTriangle&, const BoxStart&, int, int, int, int, float*, std::uint8_t*);
 }
 namespace avx512 {
-// A box at most 8 px wide takes steps of 8 lanes: where the CPU splits a 512-bit operation in two
-// 256-bit ones (AMD's Zen 4), a step of 16 lanes costs two of 8, half of them on pixels past the box.
+// A box at most 8 px wide takes steps of 8 lanes: a 16-lane step would spend half its lanes on
+// pixels past the box. Measured faster on the AMD EPYC this was tuned on (docs/performance.md), whose
+// 512-bit operations may cost more than two 256-bit ones; why, this VM's lack of counters hides.
 BoxCounts rgba8_box_by_width(const GouraudTriangle& t, const BoxStart& b, int first, int count, int rows,
                              int width, float* depth, std::uint8_t* color) {
     return count <= 8 ? avx512_8::rgba8_box(t, b, first, count, rows, width, depth, color)

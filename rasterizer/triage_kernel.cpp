@@ -10,15 +10,19 @@
 #error "SOFTVS_SPAN_NS names the instruction set this unit is compiled for"
 #endif
 
+namespace softvs::span::SOFTVS_SPAN_NS {
+namespace {
+// Both kernels read a vertex's X and Y as one 8-byte pair, 32 bytes apart.
+static_assert(sizeof(WindowVertex) == 32 && offsetof(WindowVertex, X) == 0 && offsetof(WindowVertex, Y) == 4);
+// coverage.hpp's kTinyExtent: the centre test decides for triangles less than this many pixels
+// wide and tall (a copy: this unit includes no other header; triage_kernel_test probes both sides of it).
+[[maybe_unused]] constexpr int kTinyExtent = 8;
+}  // namespace
+}  // namespace softvs::span::SOFTVS_SPAN_NS
+
 #if SOFTVS_SPAN_LANES == 16
 namespace softvs::span::SOFTVS_SPAN_NS {
 namespace {
-
-static_assert(sizeof(WindowVertex) == 32 && offsetof(WindowVertex, X) == 0 && offsetof(WindowVertex, Y) == 4);
-
-// coverage.hpp's kTinyExtent: the centre test decides for triangles less than this many pixels
-// wide and tall (a copy: this unit includes no other header; triage_kernel_test probes both sides of it).
-constexpr std::int64_t kTinyExtent = 8;
 
 // The first n of 16 lanes (none for n <= 0).
 __mmask16 first_lanes(int n) { return __mmask16(n >= 16 ? 0xffff : (1u << (n < 0 ? 0 : n)) - 1); }
@@ -106,7 +110,7 @@ __m512i classify(const TriageParams& p, Vertex8 a, Vertex8 b, Vertex8 c) {
     const __m512i columns = _mm512_sub_epi64(end, first), rows = _mm512_sub_epi64(row_end, row_begin);
     const __mmask8 empty = _mm512_cmple_epi64_mask(columns, zero) | _mm512_cmple_epi64_mask(rows, zero);
     // A box of one or two centres, of a triangle less than kTinyExtent px wide and tall: the centre test.
-    const __m512i two = _mm512_set1_epi64(2), tiny = _mm512_set1_epi64(kTinyExtent << p.bits);
+    const __m512i two = _mm512_set1_epi64(2), tiny = _mm512_set1_epi64(std::int64_t(kTinyExtent) << p.bits);
     const __mmask8 small = _mm512_cmple_epi64_mask(_mm512_mullo_epi64(columns, rows), two) &
                            _mm512_cmplt_epi64_mask(_mm512_sub_epi64(x_max, x_min), tiny) &
                            _mm512_cmplt_epi64_mask(_mm512_sub_epi64(y_max, y_min), tiny);
@@ -174,10 +178,6 @@ void triage(const TriageParams& p, std::size_t first, std::size_t count, Triage*
 // need 64 bits are vpmuldq's, signed 32 x 32 -> 64, four lanes at a time.
 namespace softvs::span::SOFTVS_SPAN_NS {
 namespace {
-
-static_assert(sizeof(WindowVertex) == 32 && offsetof(WindowVertex, X) == 0 && offsetof(WindowVertex, Y) == 4);
-
-constexpr std::int32_t kTinyExtent = 8;  // coverage.hpp's (see the AVX-512 code above)
 
 __m256i min3(__m256i a, __m256i b, __m256i c) { return _mm256_min_epi32(a, _mm256_min_epi32(b, c)); }
 __m256i max3(__m256i a, __m256i b, __m256i c) { return _mm256_max_epi32(a, _mm256_max_epi32(b, c)); }
