@@ -4,7 +4,9 @@
 # before main, so `<name> programs` lists them and scene files name them.
 #
 # The sources are compiled into the executable itself, not into a library: a static library's
-# registering object would be dropped by the linker, since nothing refers to it.
+# registering object would be dropped by the linker, since nothing refers to it. An object library's
+# objects, $<TARGET_OBJECTS:lib>, are linked whole, so the same registration can serve this and a
+# test executable with one compile.
 function(softvs_add_cli name)
   if(ARGC LESS 2)
     message(FATAL_ERROR "softvs_add_cli(${name}): give the sources that register the programs")

@@ -2,12 +2,24 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One gtest executable per area; every TEST becomes its own ctest test (gtest_discover_tests).
-# softvs_test(name [LABEL extra_label] [ENVIRONMENT VAR=value]): the executable's name is always a
-# label too.
+# softvs_test(name [RUNS_LONG] [LABEL extra_label] [ENVIRONMENT VAR=value]): the executable's name is
+# always a label too.
+#
+# The test units' optimisation is their own (the library's is the build type's): most of their
+# time is compiling the pipeline for the programs they draw, not running it. GCC's -O3 took 51 s over
+# programs_test.cpp and -O2 11 s, so the release build's tests are -O2. Under the sanitizers, where
+# instrumented code compiles slowest, they are -O0 (explain_test's unit 87 s at -O1, 37 s at -O0),
+# but for those marked RUNS_LONG, whose own code (reference draws, JSON, images) ran 1.4 to 4 times as
+# long at -O0, more than their compile saved.
 function(softvs_test name)
-  cmake_parse_arguments(ARG "" "LABEL;ENVIRONMENT" "" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_LONG" "LABEL;ENVIRONMENT" "" ${ARGN})
   add_executable(${name} ${name}.cpp ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE softvs_scenes GTest::gtest_main ZLIB::ZLIB)
+  if(SOFTVS_SANITIZE AND NOT ARG_RUNS_LONG)
+    target_compile_options(${name} PRIVATE -O0)
+  elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O2)
+  endif()
   target_compile_definitions(${name} PRIVATE
     SOFTVS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SOFTVS_SHARED_DIR="${SOFTVS_SHARED_DIR}"
@@ -35,7 +47,7 @@ softvs_test(llvmpipe_parity_test)
 # the subprocesses that write through the module do (kNoLeakTracer, test_util.hpp): ASan still checks
 # every access, leaks are not looked for.
 softvs_test(gltf_test ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
-softvs_test(cli_test)
+softvs_test(cli_test RUNS_LONG)
 # A one-node Slurm cluster started on this machine runs a batch as a job array (tests/slurm_test.sh);
 # exit 77 (SKIPPED LOUDLY) without Slurm's packages or root.
 add_test(NAME SlurmJobArray COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:softvs>
@@ -49,12 +61,12 @@ softvs_test(library_test)
 target_link_libraries(library_test PRIVATE softvs_library softvs_oiio_api)  # image_buf: softvs/oiio.hpp
 softvs_test(animation_test)
 softvs_test(lesson_test)
-softvs_test(views_test)
+softvs_test(views_test RUNS_LONG)
 target_link_libraries(views_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>
 softvs_test(explain_test)
 target_link_libraries(explain_test PRIVATE softvs_library)  # the user program: <softvs/softvs.hpp>
 softvs_test(texture_test)
-softvs_test(span_kernel_test)
+softvs_test(span_kernel_test RUNS_LONG)
 softvs_test(triage_kernel_test)
 # The kernel-against-scalar tests once more under each instruction set's kernels.
 foreach(isa IN LISTS SOFTVS_SPAN_ISAS)
@@ -86,7 +98,7 @@ set_tests_properties(SceneSchema PROPERTIES LABELS schema)
 # Bit-identical images for any thread count, every run, with every core kept busy: ctest -L stress.
 add_test(NAME DeterminismUnderStress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stress_determinism.sh $<TARGET_FILE:softvs> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/stress)
 set_tests_properties(DeterminismUnderStress PROPERTIES LABELS "stress" RUN_SERIAL TRUE TIMEOUT 900)
-softvs_test(bad_input_test)
+softvs_test(bad_input_test RUNS_LONG)
 add_dependencies(bad_input_test softvs)
 
 # softvs as an installed package: installs this build into a fresh prefix and builds and runs

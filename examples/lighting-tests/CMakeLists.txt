@@ -10,10 +10,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 enable_testing()
 
-# `lighting-softvs programs` lists blinn_phong; `lighting-softvs render` draws scene files naming it.
-softvs_add_cli(lighting-softvs register_blinn_phong.cpp)
+# The program's registration, compiled once for both executables below (it instantiates the whole
+# pipeline for the program: most of this project's build time).
+add_library(blinn_phong OBJECT register_blinn_phong.cpp)
+target_link_libraries(blinn_phong PRIVATE softvs::softvs)
 
-add_executable(lighting_test lighting_test.cpp register_blinn_phong.cpp)
+# `lighting-softvs programs` lists blinn_phong; `lighting-softvs render` draws scene files naming it.
+softvs_add_cli(lighting-softvs $<TARGET_OBJECTS:blinn_phong>)
+
+add_executable(lighting_test lighting_test.cpp $<TARGET_OBJECTS:blinn_phong>)
 target_link_libraries(lighting_test PRIVATE softvs::testing softvs::oiio GTest::gtest_main)
 target_compile_definitions(lighting_test PRIVATE
   LIGHTING_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
