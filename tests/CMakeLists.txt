@@ -95,6 +95,18 @@ add_test(NAME SceneSchema COMMAND ${SOFTVS_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURC
          ${CMAKE_SOURCE_DIR} $<TARGET_FILE:softvs>)
 set_tests_properties(SceneSchema PROPERTIES LABELS schema)
 
+# tools/ab_bench.py: a line a workload from two binaries (here the same one twice), and a path that is
+# not a binary refused by name with exit status 1.
+add_test(NAME AbBench.ComparesTwoBinariesLineByLine
+         COMMAND ${SOFTVS_DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/ab_bench.py --rounds 2 --frames 2
+                 --workloads d,a $<TARGET_FILE:softvs> $<TARGET_FILE:softvs>)
+set_tests_properties(AbBench.ComparesTwoBinariesLineByLine PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION
+  "new_over_old,rounds\nsphere_64x32_g1-640x480,1,[0-9.]+,[0-9.]+,[0-9.]+,2\nsphere_64x32_g1-1920x1080,1,[0-9.]+,[0-9.]+,[0-9.]+,2\n")
+add_test(NAME AbBench.RefusesAPathThatIsNotABinary
+         COMMAND bash -c "out=$(\"$0\" \"$1\" \"$2\" /nonexistent 2>&1); rc=$?; echo \"$out\"; [[ $rc -eq 1 && $out == *'/nonexistent: not an executable file'* ]]"
+                 ${SOFTVS_DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/ab_bench.py $<TARGET_FILE:softvs>)
+set_tests_properties(AbBench.RefusesAPathThatIsNotABinary PROPERTIES LABELS bench)
+
 # Bit-identical images for any thread count, every run, with every core kept busy: ctest -L stress.
 add_test(NAME DeterminismUnderStress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stress_determinism.sh $<TARGET_FILE:softvs> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output/stress)
 set_tests_properties(DeterminismUnderStress PROPERTIES LABELS "stress" RUN_SERIAL TRUE TIMEOUT 900)
