@@ -7,7 +7,7 @@ usage: tools/ab_bench.py [--workloads "a d s"] [--rounds N] [--frames F] [--thre
 Runs `softvs bench --workload W --threads T --frames F` of each binary as separate processes, one
 workload a process, N rounds. Round r runs OLD then NEW when r is odd and NEW then OLD when it is
 even (ABBA): in this VM, which of two back-to-back processes runs first moved workload (d) by a
-quarter either way (docs/performance.md, "How it is measured"), so a fixed order measures the order.
+quarter or more either way (docs/performance.md, "How it is measured"), so a fixed order measures the order.
 Each process reports its median frame; the table gives the median of those per binary and their
 ratio. --cpu pins every process to that CPU (`taskset -c`; the VM's vCPUs differ in speed), which
 is what one-thread A/Bs want.
@@ -17,23 +17,18 @@ Progress goes to stderr. Python 3 standard library only.
 """
 import argparse
 import os
-import subprocess
 import sys
 from statistics import median
 
+import bench_run  # beside this script
+
 
 def bench(binary, workload, args):
-    """One process: the CSV line's mesh-size key and its median ms."""
+    """One process: the workload's mesh-size key and its median ms."""
     command = [binary, "bench", "--workload", workload, "--threads", str(args.threads), "--frames", str(args.frames)]
     if args.cpu is not None:
         command = ["taskset", "-c", str(args.cpu)] + command
-    run = subprocess.run(command, capture_output=True, text=True)
-    if run.returncode != 0:
-        sys.exit(f"ab_bench.py: {' '.join(command)} failed ({run.returncode}): {run.stderr.strip()}")
-    lines = [l for l in run.stdout.splitlines() if l and not l.startswith("driver")]
-    if len(lines) != 1:
-        sys.exit(f"ab_bench.py: {' '.join(command)} printed {len(lines)} result lines, not 1")
-    f = lines[0].split(",")  # driver,threads,mesh,tris,width,height,lighting,ms_per_frame_median,...
+    f, _ = bench_run.run(command, "ab_bench.py")
     return f"{f[2]}-{f[4]}x{f[5]}", float(f[7])
 
 

@@ -21,13 +21,13 @@ import argparse
 import json
 import os
 import re
-import subprocess
 import sys
 import tempfile
 from statistics import median
 
+import bench_run  # beside this script
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-RSS = re.compile(r"peak RSS ([0-9.]+) MiB(?: \(([0-9.]+) MiB before it loaded\))?")
 
 
 def pairs(text, what):
@@ -54,15 +54,8 @@ def bench(args, bench_args):
     cmd = [args.softvs, "bench", "--scenes", os.path.join(REPO, "scenes"), "--frames", str(args.frames)]
     if args.threads:
         cmd += ["--threads", str(args.threads)]
-    r = subprocess.run(cmd + bench_args, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"error: {' '.join(cmd + bench_args)} exited {r.returncode}: {r.stderr.strip()}")
-    line = [l for l in r.stdout.splitlines() if l.startswith("softvs,")]
-    if len(line) != 1:
-        sys.exit(f"error: expected one CSV line from {' '.join(cmd + bench_args)}, got: {r.stdout!r}")
-    f = line[0].split(",")
-    rss = RSS.search(r.stderr)
-    return float(f[7]), int(f[3]), (float(rss[1]), float(rss[2] or "nan")) if rss else None
+    f, rss = bench_run.run(cmd + bench_args, "cost_fit.py")
+    return float(f[7]), int(f[3]), rss
 
 
 def sphere_scene(directory, u, v):
