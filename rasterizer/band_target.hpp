@@ -62,6 +62,12 @@ class BandTarget {
         const Range& r = ready_[std::size_t(y - y0_)];
         if (x0 < r.lo || x1 > r.hi) widen(y, x0, x1);
     }
+    // The same for pixels [x0, x1) of each of rows [y_begin, y_end).
+    void touch_rows(int y_begin, int y_end, int x0, int x1) {
+        const Range* r = ready_.data() + (y_begin - y0_);
+        for (int y = y_begin; y < y_end; ++y, ++r)
+            if (x0 < r->lo || x1 > r->hi) widen(y, x0, x1);
+    }
 
     // The RenderTarget interface the scanline stage writes through (rows in the target's numbering).
     int width() const { return width_; }

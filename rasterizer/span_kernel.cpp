@@ -248,9 +248,9 @@ struct IntBox {
     std::uint32_t e[3], step[3], row_step[3];  // at the box's first pixel; per column; per row
     i32v left[3];
     explicit IntBox(const BoxStart& b) {
-        auto residue = [](double v) { return std::uint32_t(std::uint64_t(std::int64_t(v))); };
         for (int i = 0; i < 3; ++i) {
-            e[i] = residue(b.e[i]), step[i] = residue(b.step[i]), row_step[i] = residue(b.row_step[i]);
+            e[i] = std::uint32_t(b.e[i]), step[i] = std::uint32_t(b.step[i]),
+            row_step[i] = std::uint32_t(b.row_step[i]);
             left[i] = i32v{} + (b.right[i] ? 0 : -1);
         }
     }
@@ -309,7 +309,7 @@ BoxCounts rgba8_box_steps(const Constants& g, const BoxStart& b, int first, int 
         }
         for (int i = 0; i < 3; ++i) row_e[i] += row_step[i];
     }
-    return {passed_lanes(tested), passed_lanes(passed)};
+    return {std::uint32_t(passed_lanes(tested)), std::uint32_t(passed_lanes(passed))};
 }
 
 template <bool kConstantAlpha>
@@ -330,7 +330,8 @@ BoxCounts rgba8_box_narrow(const Constants& g, const BoxStart& b, int first, int
     i32v left[3];
     for (int i = 0; i < 3; ++i) left[i] = i32v{} + (b.right[i] ? 0 : -1);
     i32v passed = {}, tested = {};
-    SpanStart s{{b.e[0], b.e[1], b.e[2]}, {b.step[0], b.step[1], b.step[2]}};
+    SpanStart s{{double(b.e[0]), double(b.e[1]), double(b.e[2])},
+                {double(b.step[0]), double(b.step[1]), double(b.step[2])}};
     for (int row = 0; row < rows; ++row, depth += width, color += 4 * width) {
         for_each_step<1, 4>(s, count, depth + first, color + 4 * first,
                             [&](const Edges& e, i32v live, float* d, std::uint8_t* c) {
@@ -345,9 +346,9 @@ BoxCounts rgba8_box_narrow(const Constants& g, const BoxStart& b, int first, int
                                             rgba8_pixels<kConstantAlpha>(color_step<kChannels>(g, e), alpha));
                                 passed += pass;
                             });
-        for (int i = 0; i < 3; ++i) s.e[i] += b.row_step[i];
+        for (int i = 0; i < 3; ++i) s.e[i] += double(b.row_step[i]);
     }
-    return {passed_lanes(tested), passed_lanes(passed)};
+    return {std::uint32_t(passed_lanes(tested)), std::uint32_t(passed_lanes(passed))};
 }
 
 template <bool kConstantAlpha>

@@ -48,10 +48,10 @@ struct SpanStart {
 // bounds and kernel calls would cost more than the box's uncovered lanes): the edge functions at the box's
 // first pixel centre, their steps per pixel and per row, and which edges are right edges. A pixel is covered
 // when E_i >= 0 on every left or horizontal edge and > 0 on every right one: the walk's top-left rule
-// (stage5_scanline.hpp's cover_small). Every E_i of the box is below 2^31 in magnitude (kMaxBoxSide):
-// the kernel computes them in 32-bit integers.
+// (stage5_scanline.hpp's cover_small). Every E_i of the box is below 2^31 in magnitude (kMaxBoxSide),
+// and so are its steps: the kernel computes them in 32-bit integers.
 struct BoxStart {
-    double e[3], step[3], row_step[3];
+    std::int32_t e[3], step[3], row_step[3];
     bool right[3];
 };
 // A row of a walked triangle too large for the box kernel: its span's first pixel and length, E at
@@ -60,8 +60,11 @@ struct RowSpan {
     double e[3];
     int row, x, count;
 };
+// A box's pixels covered (depth-tested) and written: at most 97 * 97 each. 32 bits, so that the pair
+// comes back in one register: two 64-bit ones were stored to the stack and reloaded as one 16-byte
+// vector by the caller, which the CPU cannot forward from the two stores (it waits for them).
 struct BoxCounts {
-    std::uint64_t tested, written;  // covered (depth-tested) and written
+    std::uint32_t tested, written;
 };
 
 // One span of `count` pixels: depth and colour point at its first pixel. Returns the fragments that
@@ -121,7 +124,7 @@ const Kernels& kernels();
 // The box kernel takes triangles at most this many pixels wide and tall (Kernels::box_side, when
 // their colour is written at once, under the default 8 subpixel bits): E over their box, |ex| |Py - Y1| +
 // |ey| |Px - X1|, stays below 2 * (97 * 256)^2 < 1.24e9 < 2^31 in 1/256 px units (stage5_scanline.hpp's
-// box_kernel asserts it; the bound allows up to 126). A choice, measured on the sphere scenes
+// box_rgba8 asserts it; the bound allows up to 126). A choice, measured on the sphere scenes
 // (docs/performance.md): 32, 48, 64, 96 and 126 px under AVX-512, 32 and 96 under AVX2 and SSE2.
 inline constexpr int kMaxBoxSide = 96;
 

@@ -84,10 +84,10 @@ consteval bool span_kernel_runs() {
     }
 }
 
-// The span kernel's per-triangle constants: COLOR0's floats of t.
-template <typename R, std::size_t V>
+// The span kernel's per-triangle constants: COLOR0's floats of t (COLOR0 is output kColor0).
+template <std::size_t kColor0, std::size_t V>
 span::GouraudTriangle gouraud_triangle(const SetupTriangle<V>& t) {
-    constexpr std::size_t k0 = R::color0 - 4;  // among the varyings
+    constexpr std::size_t k0 = kColor0 - 4;  // among the varyings
     span::GouraudTriangle g{t.inv_area2, t.z0, t.dz1, t.dz2, {t.kw[0], t.kw[1], t.kw[2]}, {}, {}, {}};
     for (std::size_t ch = 0; ch < 4; ++ch)
         g.c0[ch] = t.a0[k0 + ch], g.dc1[ch] = t.da1[k0 + ch], g.dc2[ch] = t.da2[k0 + ch];
@@ -189,6 +189,12 @@ void cover_small(const FixedEdges& edges, const fixed::Grid& grid, int row_begin
 template <typename Target>
 void touch(Target& target, int row, std::int64_t x0, std::int64_t x1) {
     if constexpr (requires { target.touch(row, 0, 0); }) target.touch(row, int(x0), int(x1));
+}
+// The same for pixels [x0, x1) of each of rows [row_begin, row_end).
+template <typename Target>
+void touch_rows(Target& target, int row_begin, int row_end, std::int64_t x0, std::int64_t x1) {
+    if constexpr (requires { target.touch_rows(0, 0, 0, 0); })
+        target.touch_rows(row_begin, row_end, int(x0), int(x1));
 }
 
 inline span::SpanStart span_start(const std::int64_t (&e)[3], const std::int64_t (&step)[3]) {
@@ -311,6 +317,48 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     return true;
 }
 
+// Stage 5 of a triangle that fits the box kernel (span_kernel.hpp), for the pixel stages and states
+// that take cover_small_rgba8 (small_kernel_runs): every row of its pixel box in one kernel call, the
+// uncovered pixels masked off by the walk's rule, the colour written at once. Returns false, having
+// done nothing, when the triangle does not fit or the band defers colour (overdrawn: it has no
+// colour of its own to write then). Flattened, as cover_small_rgba8: the triangle's edges and
+// constants go from registers to the kernel's arguments, not through FixedEdges in memory.
+template <std::size_t kColor0, std::size_t V, typename Target>
+[[gnu::flatten]] bool box_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
+                                PipelineStats& stats) {
+    static constexpr fixed::Grid grid{};
+    // The kernel's edge functions are 32-bit: a box's E stays below this under the default grid.
+    constexpr std::int64_t kBoxSide = std::int64_t(span::kMaxBoxSide + 1) << grid.bits;
+    static_assert(2 * kBoxSide * kBoxSide < (std::int64_t(1) << 31));
+    if constexpr (DeferringTarget<Target>)
+        if (target.overdrawn()) return false;
+    const span::Kernels& kernels = span::kernels();  // an out-of-line call: once a triangle
+    const FixedEdges edges(t.X.fixed, t.Y.fixed);
+    if (!fits_box_kernel(edges, t.Y.fixed, grid, kernels.box_side)) return false;
+    const auto [first, last] = box_columns(edges, grid, target.width());
+    std::uint64_t tested = 0, written = 0;
+    if (first <= last && row_begin < row_end) {
+        span::BoxStart b;
+        for (int i = 0; i < 3; ++i) {
+            b.e[i] = std::int32_t(edges.at(i, grid, first, row_begin));
+            b.step[i] = std::int32_t(edges.step(i, grid)),
+            b.row_step[i] = std::int32_t(edges.row_step(i, grid));
+            b.right[i] = edges.ey[i] > 0;
+        }
+        touch_rows(target, row_begin, row_end, first, last + 1);
+        // Both targets store rows contiguously, `width` pixels apart (target.hpp, band_target.hpp).
+        const span::BoxCounts n = kernels.rgba8_box(
+            gouraud_triangle<kColor0>(t), b, int(first), int(last - first + 1), row_end - row_begin,
+            target.width(), target.depth_row(row_begin), target.color_u8_row(row_begin));
+        tested = n.tested, written = n.written;
+    }
+    stats.colors_computed += written;
+    if constexpr (DeferringTarget<Target>) target.count_written(written);
+    stats.fragments_tested += tested;
+    stats.fragments_written += written;
+    return true;
+}
+
 // The deferred triangle of a set-up triangle: its edge functions as planes in x and row, from
 // FixedEdges::at: E_i = ex*(one*row + half - oy) - ey*(one*x + half - ox).
 inline DeferredTriangle deferred_triangle(const span::GouraudTriangle& g, const FixedEdges& edges,
@@ -350,32 +398,6 @@ void defer_spans(const span::Kernels& kernels, const span::GouraudTriangle& g, c
                        if (z < depth[x]) depth[x] = z, ids[x] = id, ++written;
                    }
                });
-}
-
-// Stage 5 of a triangle that fits the box kernel (span_kernel.hpp), written at once: every row of its
-// pixel box in one kernel call, the uncovered pixels masked off by the walk's rule.
-template <typename Target>
-void box_kernel(const span::Kernels& kernels, const span::GouraudTriangle& g, const FixedEdges& edges,
-                const fixed::Grid& grid, int row_begin, int row_end, Target& target, std::uint64_t& tested,
-                std::uint64_t& written) {
-    // The kernel's edge functions are 32-bit: the kernels run under the default grid only
-    // (span_kernel_runs), where a box's E stays below this.
-    constexpr std::int64_t kBoxSide = std::int64_t(span::kMaxBoxSide + 1) << fixed::Grid{}.bits;
-    static_assert(2 * kBoxSide * kBoxSide < (std::int64_t(1) << 31));
-    const auto [first, last] = box_columns(edges, grid, target.width());
-    if (first > last || row_begin >= row_end) return;
-    span::BoxStart b{};
-    for (int i = 0; i < 3; ++i) {
-        b.e[i] = double(edges.at(i, grid, first, row_begin));
-        b.step[i] = double(edges.step(i, grid)), b.row_step[i] = double(edges.row_step(i, grid));
-        b.right[i] = edges.ey[i] > 0;
-    }
-    for (int row = row_begin; row < row_end; ++row) touch(target, row, first, last + 1);
-    // Both targets store rows contiguously, `width` pixels apart (target.hpp, band_target.hpp).
-    const span::BoxCounts n =
-        kernels.rgba8_box(g, b, int(first), int(last - first + 1), row_end - row_begin, target.width(),
-                          target.depth_row(row_begin), target.color_u8_row(row_begin));
-    tested += n.tested, written += n.written;
 }
 
 // Stage 5 of a walked triangle written at once into 8 bits: the walk's spans, up to kRows of them
@@ -609,13 +631,10 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                 // are cheaper in the scalar code than the kernel's per-span set-up.
                 const bool exact =
                     signed_area2<std::int32_t, std::int64_t>(t.X.fixed, t.Y.fixed) < span::kMaxExactArea2;
-                const span::GouraudTriangle gouraud = gouraud_triangle<R>(t);
+                const span::GouraudTriangle gouraud = gouraud_triangle<R::color0>(t);
                 if constexpr (DeferringTarget<Target>) colors_deferred = target.overdrawn();
                 const span::Kernels& kernels = span::kernels();  // an out-of-line call: once a triangle
-                if (S::format == ColorFormat::rgba8 && !colors_deferred &&
-                    fits_box_kernel(edges, t.Y.fixed, grid, kernels.box_side)) {
-                    box_kernel(kernels, gouraud, edges, grid, row_begin, row_end, target, tested, written);
-                } else if (colors_deferred) {
+                if (colors_deferred) {
                     if constexpr (DeferringTarget<Target>)
                         defer_spans(kernels, gouraud, deferred_triangle(gouraud, edges, grid, exact), edges,
                                     grid, row_begin, row_end, target, tested, written);
@@ -661,7 +680,9 @@ void rasterize_rows(const R& stage, const S& state, const SetupTriangle<R::Layou
                     const Viewport& vp, int row_begin, int row_end, Target& target, PipelineStats& stats,
                     bool line = false) {
     if constexpr (detail::small_kernel_runs<R, S>())
-        if (!line && detail::cover_small_rgba8<R::color0>(t, row_begin, row_end, target, stats)) return;
+        if (!line && (detail::cover_small_rgba8<R::color0>(t, row_begin, row_end, target, stats) ||
+                      detail::box_rgba8<R::color0>(t, row_begin, row_end, target, stats)))
+            return;
     if (!S::default_grid && vp.float_edges && !line)
         detail::rasterize_rows<true>(stage, state, t, vp, row_begin, row_end, target, stats, false);
     else
