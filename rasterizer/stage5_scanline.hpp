@@ -190,11 +190,14 @@ template <typename Target>
 void touch(Target& target, int row, std::int64_t x0, std::int64_t x1) {
     if constexpr (requires { target.touch(row, 0, 0); }) target.touch(row, int(x0), int(x1));
 }
-// The same for pixels [x0, x1) of each of rows [row_begin, row_end).
+// The same for pixels [x0, x1) of each of rows [row_begin, row_end): in one call where the target
+// has one, else row by row.
 template <typename Target>
 void touch_rows(Target& target, int row_begin, int row_end, std::int64_t x0, std::int64_t x1) {
     if constexpr (requires { target.touch_rows(0, 0, 0, 0); })
         target.touch_rows(row_begin, row_end, int(x0), int(x1));
+    else
+        for (int row = row_begin; row < row_end; ++row) touch(target, row, x0, x1);
 }
 
 inline span::SpanStart span_start(const std::int64_t (&e)[3], const std::int64_t (&step)[3]) {
@@ -341,7 +344,7 @@ template <std::size_t kColor0, std::size_t V, typename Target>
         span::BoxStart b;
         for (int i = 0; i < 3; ++i) {
             b.e[i] = std::int32_t(edges.at(i, grid, first, row_begin));
-            b.step[i] = std::int32_t(edges.step(i, grid)),
+            b.step[i] = std::int32_t(edges.step(i, grid));
             b.row_step[i] = std::int32_t(edges.row_step(i, grid));
             b.right[i] = edges.ey[i] > 0;
         }
