@@ -126,9 +126,10 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
 // px wide and tall in a 256 × 256 image, and a tenth of them exactly the box kernel's largest
 // (kMaxBoxSide; SSE2's kernels walk them).
 // small: the same within about 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's
-// cover_small_rgba8), half of them drawn over some of their rows only (as a band draws a triangle
-// that crosses it), a third with their vertices on the half-pixel grid, where edges pass through
+// cover_small_rgba8), a third with their vertices on the half-pixel grid, where edges pass through
 // pixel centres (the top-left rule decides).
+// In all but wide, half of the triangles are drawn over some of their rows only, as a band draws a
+// triangle that crosses it (box_rgba8 and cover_small_rgba8 start from the first row drawn).
 enum class Spread { wide, boxed, large_boxed, small };
 
 template <ColorFormat F>
@@ -187,7 +188,7 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
         largest += boxed && std::int64_t(edges.x_max) - edges.x_min == std::int64_t(span::kMaxBoxSide)
                                                                            << vp.grid.bits;
         int row_begin = t.row_begin, row_end = t.row_end;
-        if (spread == Spread::small && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
+        if (spread != Spread::wide && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
             row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
             row_end = std::uniform_int_distribution<int>(row_begin + 1, t.row_end)(rng);
         }
