@@ -61,8 +61,8 @@ struct RowSpan {
     int row, x, count;
 };
 // A box's pixels covered (depth-tested) and written: at most 97 * 97 each. 32 bits, so that the pair
-// comes back in one register: two 64-bit ones were stored to the stack and reloaded as one 16-byte
-// vector by the caller, which the CPU cannot forward from the two stores (it waits for them).
+// comes back in one register: a pair of 64-bit counts comes back in two, which the caller stores and
+// reloads as one 16-byte vector, a load the CPU cannot forward from the two stores.
 struct BoxCounts {
     std::uint32_t tested, written;
 };
