@@ -20,13 +20,32 @@ ThreadPool::~ThreadPool() {
     for (std::thread& t : workers_) t.join();
 }
 
+// The next index for `worker`, under the lock: the front of its own share, else the back of the
+// largest share left. Each worker starts with the same contiguous share every call, so the vertices,
+// triangles and rows a worker writes one frame are the ones it wrote the last (and the triangles of
+// its share of a mesh mostly read the vertices of its share): a cache line written last by the other
+// core took 50-250 ns to take back on the 2-vCPU VM of docs/performance.md.
+bool ThreadPool::take(unsigned worker, std::size_t& index) {
+    if (left_ == 0) return false;
+    Range& own = ranges_[worker];
+    if (own.next < own.end) {
+        index = own.next++;
+    } else {
+        Range* largest = &own;
+        for (Range& r : ranges_)
+            if (r.end - r.next > largest->end - largest->next) largest = &r;
+        index = --largest->end;
+    }
+    --left_;
+    return true;
+}
+
 // Hands out indices one at a time under the lock. Jobs are coarse (thousands of vertices or
 // triangles, or a band of rows), so the lock is not contended enough to matter.
 void ThreadPool::run_indices(unsigned worker) {
     ScopedFloatEnvironment env(denormals_);  // every job, every thread: MXCSR is per thread
     std::unique_lock lock(mutex_);
-    while (next_ < count_) {
-        const std::size_t i = next_++;
+    for (std::size_t i = 0; take(worker, i);) {
         lock.unlock();
         (*job_)(i, worker);
         lock.lock();
@@ -73,8 +92,9 @@ void ThreadPool::parallel_for(std::size_t n, const Job& job) {
     {
         std::lock_guard lock(mutex_);
         job_ = &job;
-        count_ = n;
-        next_ = 0;
+        ranges_.resize(size());
+        for (unsigned w = 0; w < size(); ++w) ranges_[w] = {n * w / size(), n * (w + 1) / size()};
+        left_ = n;
         ++generation_;
         posted_.store(generation_, std::memory_order_release);
     }
@@ -83,7 +103,7 @@ void ThreadPool::parallel_for(std::size_t n, const Job& job) {
     poll([&] { return running_.load(std::memory_order_acquire) == 0; });
     std::unique_lock lock(mutex_);
     // Wait until every index is handed out and every worker that joined this job has finished.
-    done_.wait(lock, [&] { return next_ >= count_ && busy_ == 0; });
+    done_.wait(lock, [&] { return left_ == 0 && busy_ == 0; });
     job_ = nullptr;
 }
 

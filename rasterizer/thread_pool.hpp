@@ -1,10 +1,11 @@
 // thread_pool.hpp — a fixed set of worker threads that run indexed jobs.
 //
 // parallel_for(n, job) runs job(i, worker) for every i in [0, n), each exactly once, on the caller
-// plus the pool's workers, and returns when all are done. Which thread runs which index is not
-// fixed, so a job must write only what index i owns (a vertex chunk, a triangle chunk, a row band):
-// that is what makes the pipeline's output independent of the thread count. `worker` (0..size()-1)
-// indexes per-thread scratch such as statistics counters.
+// plus the pool's workers, and returns when all are done. Each worker starts with the same share of
+// the indices every call (for the caches), but which thread runs which index is not fixed — a worker
+// that finishes takes from another's share — so a job must write only what index i owns (a vertex chunk, a
+// triangle chunk, a row band): that is what makes the pipeline's output independent of the thread count.
+// `worker` (0..size()-1) indexes per-thread scratch such as statistics counters.
 #pragma once
 
 #include <atomic>
@@ -41,8 +42,16 @@ class ThreadPool {
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
+    // Indices [next, end) not yet handed out of the run that `worker` starts with; ranges_[w] is
+    // worker w's first share, and a worker whose share is gone takes from the end of another's.
+    struct Range {
+        std::size_t next = 0, end = 0;
+    };
+    bool take(unsigned worker, std::size_t& index);
+
     const Job* job_ = nullptr;
-    std::size_t count_ = 0, next_ = 0;
+    std::vector<Range> ranges_;
+    std::size_t left_ = 0;  // indices not yet handed out
     unsigned busy_ = 0;
     unsigned long generation_ = 0;
     bool stopping_ = false;

@@ -79,4 +79,49 @@ TEST(ThreadPool, SetsTheFloatEnvironmentInEveryThread) {
     }
 }
 
+TEST(ThreadPool, EachWorkerStartsWithItsOwnShare) {
+    // Worker w's share of n indices is [n*w/size, n*(w+1)/size): what it runs of its share is a
+    // prefix, in order, and what it runs of another's is taken from that share's end, in decreasing
+    // order. So in every call the same indices go to the same worker, but for what it steals.
+    // Jobs of 100 us, so that the workers join; at least one call where each ran its share's first.
+    for (unsigned threads : {2u, 3u}) {
+        ThreadPool pool(threads);
+        const std::size_t n = 12;
+        std::vector<unsigned> joined_at_front(threads, 0);
+        for (int call = 0; call < 2000; ++call) {
+            std::vector<std::vector<std::size_t>> ran(threads);  // by worker, in the order run
+            pool.parallel_for(n, [&](std::size_t i, unsigned worker) {
+                const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
+                while (std::chrono::steady_clock::now() < until) {
+                }
+                ran[worker].push_back(i);  // each worker's own vector
+            });
+            for (unsigned w = 0; w < threads; ++w) {
+                const std::size_t begin = n * w / threads;
+                std::size_t own = begin;  // the next of its share it may run
+                std::vector<std::size_t> last_stolen(threads, n);
+                for (std::size_t i : ran[w]) {
+                    unsigned s = 0;
+                    while (n * (s + 1) / threads <= i) ++s;  // the share index i is in
+                    if (s == w) {
+                        ASSERT_EQ(i, own) << "worker " << w << " ran " << i << " out of order, call " << call;
+                        ++own;
+                    } else {
+                        ASSERT_LT(i, last_stolen[s])
+                            << "worker " << w << " stole " << i << " not from the end";
+                        last_stolen[s] = i;
+                    }
+                }
+                if (!ran[w].empty() && ran[w].front() == begin) ++joined_at_front[w];
+            }
+            bool all = true;
+            for (unsigned c : joined_at_front) all = all && c > 0;
+            if (all) break;
+        }
+        for (unsigned w = 0; w < threads; ++w)
+            EXPECT_GT(joined_at_front[w], 0u)
+                << "worker " << w << " of " << threads << " never ran its share's first";
+    }
+}
+
 }  // namespace
