@@ -39,15 +39,7 @@ __m512i vertex_indices(int which, __m512i r0, __m512i r1, __m512i r2) {
     return _mm512_permutex2var_epi32(t, _mm512_load_si512(from_third), r2);
 }
 
-// 8 triangles' vertices as int64 lanes.
-struct Vertex8 {
-    __m512i X, Y;
-};
-Vertex8 unpack(__m512i xy) {
-    return {_mm512_srai_epi64(_mm512_slli_epi64(xy, 32), 32), _mm512_srai_epi64(xy, 32)};
-}
-
-// 16 triangles' (X, Y) pairs: xy[h][v] holds vertex v of triangles 8h .. 8h + 7.
+// 16 triangles' (X, Y) pairs: xy[h][v] holds vertex v of triangles 8h .. 8h + 7, a pair per 64 bits.
 struct Loaded {
     __mmask16 in_range;  // the lanes of triangles whose indices are all in range
     __m512i xy[2][3];
@@ -78,72 +70,112 @@ Loaded load_vertices(const TriageParams& p, const std::uint32_t* indices, int n)
     return g;
 }
 
-__m512i min3(__m512i a, __m512i b, __m512i c) { return _mm512_min_epi64(a, _mm512_min_epi64(b, c)); }
-__m512i max3(__m512i a, __m512i b, __m512i c) { return _mm512_max_epi64(a, _mm512_max_epi64(b, c)); }
+// 16 triangles' vertex coordinates as int32 lanes: X[v] and Y[v] of vertex v.
+struct Vertices16 {
+    __m512i X[3], Y[3];
+};
+Vertices16 split(const Loaded& g) {
+    alignas(64) std::int32_t even[16], odd[16];
+    for (int k = 0; k < 16; ++k) even[k] = 2 * k, odd[k] = 2 * k + 1;
+    Vertices16 v;
+    for (int i = 0; i < 3; ++i) {
+        v.X[i] = _mm512_permutex2var_epi32(g.xy[0][i], _mm512_load_si512(even), g.xy[1][i]);
+        v.Y[i] = _mm512_permutex2var_epi32(g.xy[0][i], _mm512_load_si512(odd), g.xy[1][i]);
+    }
+    return v;
+}
+
+__m512i min3(__m512i a, __m512i b, __m512i c) { return _mm512_min_epi32(a, _mm512_min_epi32(b, c)); }
+__m512i max3(__m512i a, __m512i b, __m512i c) { return _mm512_max_epi32(a, _mm512_max_epi32(b, c)); }
 
 // The grid's first_centre_at_or_after, -((half - v) >> bits), per lane.
 __m512i first_centre(__m512i v, __m512i half, __m128i bits) {
-    return _mm512_sub_epi64(_mm512_setzero_si512(), _mm512_sra_epi64(_mm512_sub_epi64(half, v), bits));
+    return _mm512_sub_epi32(_mm512_setzero_si512(), _mm512_sra_epi32(_mm512_sub_epi32(half, v), bits));
 }
+// Lanes 8h .. 8h + 7 of 32-bit v, sign-extended to 64 bits.
+__m512i widen(__m512i v, int h) { return _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, h)); }
+// a * b - c * d per 64-bit lane, from sign-extended 32-bit values (vpmuldq's signed 32 x 32 -> 64).
+__m512i cross(__m512i a, __m512i b, __m512i c, __m512i d) {
+    return _mm512_sub_epi64(_mm512_mul_epi32(a, b), _mm512_mul_epi32(c, d));
+}
+// Two masks of 8 triangles each as one of 16.
+__mmask16 join(__mmask8 low, __mmask8 high) { return __mmask16(low | (unsigned(high) << 8)); }
 
-// The classes of 8 triangles (a, b, c), in the lanes of `ready` (all valid, all inside): as setup
-// decides them (stage3_setup.hpp's setup_facing and setup_oriented, coverage.hpp's covers_centre).
-__m512i classify(const TriageParams& p, Vertex8 a, Vertex8 b, Vertex8 c) {
-    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
-    const __m512i area2 =
-        _mm512_sub_epi64(_mm512_mullo_epi64(_mm512_sub_epi64(b.X, a.X), _mm512_sub_epi64(c.Y, a.Y)),
-                         _mm512_mullo_epi64(_mm512_sub_epi64(c.X, a.X), _mm512_sub_epi64(b.Y, a.Y)));
-    const __mmask8 clockwise = _mm512_cmpgt_epi64_mask(area2, zero);
-    const __mmask8 counter = _mm512_cmplt_epi64_mask(area2, zero);
-    const __mmask8 culled = __mmask8(~(clockwise | counter) | (p.cull_clockwise ? clockwise : 0) |
-                                     (p.cull_counter_clockwise ? counter : 0));
+// The classes of 16 triangles, in the lanes of `ready` (all valid, all inside): as setup decides them
+// (stage3_setup.hpp's setup_facing and setup_oriented, coverage.hpp's covers_centre). A ready
+// vertex's coordinates are within the guard band (|X|, |Y| <= 2^29 + 1/2 px, fixed_point.hpp), so
+// their differences, the box and the offsets from a pixel centre fit int32, as in AVX2's kernel;
+// the products that need 64 bits are vpmuldq's, eight lanes at a time.
+__m512i classify(const TriageParams& p, const Vertices16& v) {
+    const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+    const __m512i d1x = _mm512_sub_epi32(v.X[1], v.X[0]), d2y = _mm512_sub_epi32(v.Y[2], v.Y[0]);
+    const __m512i d2x = _mm512_sub_epi32(v.X[2], v.X[0]), d1y = _mm512_sub_epi32(v.Y[1], v.Y[0]);
+    __mmask8 clockwise8[2], counter8[2];
+    for (int h = 0; h < 2; ++h) {
+        const __m512i area2 = cross(widen(d1x, h), widen(d2y, h), widen(d2x, h), widen(d1y, h));
+        clockwise8[h] = _mm512_cmpgt_epi64_mask(area2, zero),
+        counter8[h] = _mm512_cmplt_epi64_mask(area2, zero);
+    }
+    const __mmask16 clockwise = join(clockwise8[0], clockwise8[1]), counter = join(counter8[0], counter8[1]);
+    const __mmask16 culled = __mmask16(~(clockwise | counter) | (p.cull_clockwise ? clockwise : 0) |
+                                       (p.cull_counter_clockwise ? counter : 0));
     // The rows and columns whose centres the box can hold, clamped to the viewport.
     const __m128i bits = _mm_cvtsi32_si128(p.bits);
-    const __m512i half = _mm512_set1_epi64(std::int64_t(1) << (p.bits - 1));
-    const __m512i x_min = min3(a.X, b.X, c.X), x_max = max3(a.X, b.X, c.X);
-    const __m512i y_min = min3(a.Y, b.Y, c.Y), y_max = max3(a.Y, b.Y, c.Y);
-    const __m512i row_begin = _mm512_max_epi64(zero, first_centre(y_min, half, bits));
-    const __m512i row_end = _mm512_min_epi64(_mm512_set1_epi64(p.height), first_centre(y_max, half, bits));
-    const __m512i first = _mm512_max_epi64(zero, first_centre(x_min, half, bits));
+    const __m512i half = _mm512_set1_epi32(1 << (p.bits - 1));
+    const __m512i x_min = min3(v.X[0], v.X[1], v.X[2]), x_max = max3(v.X[0], v.X[1], v.X[2]);
+    const __m512i y_min = min3(v.Y[0], v.Y[1], v.Y[2]), y_max = max3(v.Y[0], v.Y[1], v.Y[2]);
+    const __m512i row_begin = _mm512_max_epi32(zero, first_centre(y_min, half, bits));
+    const __m512i row_end = _mm512_min_epi32(_mm512_set1_epi32(p.height), first_centre(y_max, half, bits));
+    const __m512i first = _mm512_max_epi32(zero, first_centre(x_min, half, bits));
     const __m512i end =
-        _mm512_min_epi64(_mm512_set1_epi64(p.width), first_centre(_mm512_add_epi64(x_max, one), half, bits));
-    const __m512i columns = _mm512_sub_epi64(end, first), rows = _mm512_sub_epi64(row_end, row_begin);
-    const __mmask8 empty = _mm512_cmple_epi64_mask(columns, zero) | _mm512_cmple_epi64_mask(rows, zero);
-    // A box of one or two centres, of a triangle less than kTinyExtent px wide and tall: the centre test.
-    const __m512i two = _mm512_set1_epi64(2), tiny = _mm512_set1_epi64(std::int64_t(kTinyExtent) << p.bits);
-    const __mmask8 small = _mm512_cmple_epi64_mask(_mm512_mullo_epi64(columns, rows), two) &
-                           _mm512_cmplt_epi64_mask(_mm512_sub_epi64(x_max, x_min), tiny) &
-                           _mm512_cmplt_epi64_mask(_mm512_sub_epi64(y_max, y_min), tiny);
+        _mm512_min_epi32(_mm512_set1_epi32(p.width), first_centre(_mm512_add_epi32(x_max, one), half, bits));
+    const __m512i columns = _mm512_sub_epi32(end, first), rows = _mm512_sub_epi32(row_end, row_begin);
+    const __mmask16 empty = _mm512_cmple_epi32_mask(columns, zero) | _mm512_cmple_epi32_mask(rows, zero);
+    // A box of one or two centres of a triangle less than kTinyExtent px wide and tall: the centre
+    // test (then columns and rows are below 10, so their product does not overflow).
+    const __m512i two = _mm512_set1_epi32(2), tiny = _mm512_set1_epi32(kTinyExtent << p.bits);
+    const __mmask16 small = _mm512_cmple_epi32_mask(_mm512_mullo_epi32(columns, rows), two) &
+                            _mm512_cmplt_epi32_mask(_mm512_sub_epi32(x_max, x_min), tiny) &
+                            _mm512_cmplt_epi32_mask(_mm512_sub_epi32(y_max, y_min), tiny);
     // Oriented as setup orients it (area2 > 0, vertex 0 first): vertices 1 and 2 swapped when
-    // counter-clockwise.
-    const __m512i px = _mm512_add_epi64(_mm512_sll_epi64(first, bits), half);
-    const __m512i py = _mm512_add_epi64(_mm512_sll_epi64(row_begin, bits), half);
-    const __m512i dx[3] = {_mm512_sub_epi64(a.X, px),
-                           _mm512_sub_epi64(_mm512_mask_blend_epi64(counter, b.X, c.X), px),
-                           _mm512_sub_epi64(_mm512_mask_blend_epi64(counter, c.X, b.X), px)};
-    const __m512i dy[3] = {_mm512_sub_epi64(a.Y, py),
-                           _mm512_sub_epi64(_mm512_mask_blend_epi64(counter, b.Y, c.Y), py),
-                           _mm512_sub_epi64(_mm512_mask_blend_epi64(counter, c.Y, b.Y), py)};
-    const __m512i next_x = _mm512_maskz_mov_epi64(_mm512_cmpeq_epi64_mask(columns, two), one);
-    const __m512i next_y = _mm512_maskz_mov_epi64(_mm512_cmpeq_epi64_mask(rows, two), one);
-    __m512i here = zero, there = zero;  // covers_centre's ORs of f_i at the two centres
-    for (int i = 0; i < 3; ++i) {
-        const int ia = (i + 1) % 3, ib = (i + 2) % 3;
-        const __m512i ex = _mm512_sub_epi64(dx[ib], dx[ia]), ey = _mm512_sub_epi64(dy[ib], dy[ia]);
-        // f = E + centre_bias(ey) - 1: E less one on right edges (ey > 0).
-        const __m512i e =
-            _mm512_sub_epi64(_mm512_mullo_epi64(dx[ia], dy[ib]), _mm512_mullo_epi64(dx[ib], dy[ia]));
-        const __m512i f = _mm512_mask_sub_epi64(e, _mm512_cmpgt_epi64_mask(ey, zero), e, one);
-        here = _mm512_or_si512(here, f);
-        const __m512i step = _mm512_sub_epi64(_mm512_mullo_epi64(ex, next_y), _mm512_mullo_epi64(ey, next_x));
-        there = _mm512_or_si512(there, _mm512_add_epi64(f, _mm512_sll_epi64(step, bits)));
+    // counter-clockwise. The offsets from the box's first centre are within 2^28 + 2^29.
+    const __m512i px = _mm512_add_epi32(_mm512_sll_epi32(first, bits), half);
+    const __m512i py = _mm512_add_epi32(_mm512_sll_epi32(row_begin, bits), half);
+    const __m512i dx[3] = {_mm512_sub_epi32(v.X[0], px),
+                           _mm512_sub_epi32(_mm512_mask_blend_epi32(counter, v.X[1], v.X[2]), px),
+                           _mm512_sub_epi32(_mm512_mask_blend_epi32(counter, v.X[2], v.X[1]), px)};
+    const __m512i dy[3] = {_mm512_sub_epi32(v.Y[0], py),
+                           _mm512_sub_epi32(_mm512_mask_blend_epi32(counter, v.Y[1], v.Y[2]), py),
+                           _mm512_sub_epi32(_mm512_mask_blend_epi32(counter, v.Y[2], v.Y[1]), py)};
+    const __mmask16 next_x = _mm512_cmpeq_epi32_mask(columns, two),
+                    next_y = _mm512_cmpeq_epi32_mask(rows, two);
+    const __m512i zero64 = _mm512_setzero_si512(), one64 = _mm512_set1_epi64(1);
+    __mmask8 uncovered8[2];
+    for (int h = 0; h < 2; ++h) {
+        __m512i here = zero64, there = zero64;  // covers_centre's ORs of f_i at the two centres
+        const __mmask8 nx = __mmask8(next_x >> (8 * h)), ny = __mmask8(next_y >> (8 * h));
+        for (int i = 0; i < 3; ++i) {
+            const int ia = (i + 1) % 3, ib = (i + 2) % 3;
+            const __m512i xa = widen(dx[ia], h), xb = widen(dx[ib], h), ya = widen(dy[ia], h),
+                          yb = widen(dy[ib], h);
+            const __m512i ex = _mm512_sub_epi64(xb, xa), ey = _mm512_sub_epi64(yb, ya);
+            // f = E + centre_bias(ey) - 1: E less one on right edges (ey > 0).
+            const __m512i e = cross(xa, yb, xb, ya);
+            const __m512i f = _mm512_mask_sub_epi64(e, _mm512_cmpgt_epi64_mask(ey, zero64), e, one64);
+            here = _mm512_or_si512(here, f);
+            // E's step to the second centre: 2^B*ex a row, -2^B*ey a column (FixedEdges).
+            const __m512i step =
+                _mm512_sub_epi64(_mm512_maskz_mov_epi64(ny, ex), _mm512_maskz_mov_epi64(nx, ey));
+            there = _mm512_or_si512(there, _mm512_add_epi64(f, _mm512_sll_epi64(step, bits)));
+        }
+        uncovered8[h] = _mm512_cmplt_epi64_mask(_mm512_and_si512(here, there), zero64);
     }
-    const __mmask8 uncovered = small & _mm512_cmplt_epi64_mask(_mm512_and_si512(here, there), zero);
+    const __mmask16 uncovered = small & join(uncovered8[0], uncovered8[1]);
     // The class, the first that applies.
-    __m512i out = _mm512_mask_blend_epi64(counter, _mm512_set1_epi64(std::int64_t(Triage::clockwise)),
-                                          _mm512_set1_epi64(std::int64_t(Triage::counter_clockwise)));
-    out = _mm512_mask_mov_epi64(out, empty | uncovered, _mm512_set1_epi64(std::int64_t(Triage::nothing)));
-    return _mm512_mask_mov_epi64(out, culled, _mm512_set1_epi64(std::int64_t(Triage::culled)));
+    __m512i out = _mm512_mask_blend_epi32(counter, _mm512_set1_epi32(int(Triage::clockwise)),
+                                          _mm512_set1_epi32(int(Triage::counter_clockwise)));
+    out = _mm512_mask_mov_epi32(out, empty | uncovered, _mm512_set1_epi32(int(Triage::nothing)));
+    return _mm512_mask_mov_epi32(out, culled, _mm512_set1_epi32(int(Triage::culled)));
 }
 
 }  // namespace
@@ -153,18 +185,16 @@ void triage(const TriageParams& p, std::size_t first, std::size_t count, Triage*
     for (std::size_t done = 0; done < count; done += 16, indices += 48, out += 16) {
         const int n = count - done < 16 ? int(count - done) : 16;
         const Loaded g = load_vertices(p, indices, n);
-        alignas(64) std::uint8_t classes[16];
-        for (int h = 0; h < 2; ++h) {
-            const Vertex8 a = unpack(g.xy[h][0]), b = unpack(g.xy[h][1]), c = unpack(g.xy[h][2]);
-            // Ready: all three valid and inside every plane (window_vertex.hpp's kUnreadyX).
-            const __m512i unready = _mm512_set1_epi64(kUnreadyX);
-            const __mmask8 ready = __mmask8(g.in_range >> (8 * h)) & _mm512_cmpneq_epi64_mask(a.X, unready) &
-                                   _mm512_cmpneq_epi64_mask(b.X, unready) &
-                                   _mm512_cmpneq_epi64_mask(c.X, unready);
-            const __m512i cls = _mm512_mask_mov_epi64(_mm512_set1_epi64(std::int64_t(Triage::setup)), ready,
-                                                      classify(p, a, b, c));
-            _mm_storel_epi64(reinterpret_cast<__m128i*>(classes + 8 * h), _mm512_cvtepi64_epi8(cls));
-        }
+        const Vertices16 v = split(g);
+        // Ready: all three valid and inside every plane (window_vertex.hpp's kUnreadyX).
+        const __m512i unready = _mm512_set1_epi32(kUnreadyX);
+        const __mmask16 ready = g.in_range & _mm512_cmpneq_epi32_mask(v.X[0], unready) &
+                                _mm512_cmpneq_epi32_mask(v.X[1], unready) &
+                                _mm512_cmpneq_epi32_mask(v.X[2], unready);
+        const __m512i cls =
+            _mm512_mask_mov_epi32(_mm512_set1_epi32(int(Triage::setup)), ready, classify(p, v));
+        alignas(16) std::uint8_t classes[16];
+        _mm_store_si128(reinterpret_cast<__m128i*>(classes), _mm512_cvtepi32_epi8(cls));
         __builtin_memcpy(out, classes, std::size_t(n));
     }
 }
