@@ -267,8 +267,8 @@ consteval bool small_kernel_runs() {
 // it. The fragment code of rasterize_rows, with its pixel stage, state and trace in general, costs
 // several times these few operations, and most fragments of small triangles come through here. In a
 // deferring band (band_target.hpp) each written pixel's id is cleared, as for any colour written at once.
-// Returns false, having done nothing, when the triangle is not small. Flattened: otherwise GCC calls
-// FixedEdges' constructor for each triangle and reads its members back from memory.
+// Returns false, having done nothing, when the triangle is not small. Its edges are set up here, in
+// registers, and flattened, nothing in it is a call but a band's widening.
 template <std::size_t kColor0, std::size_t V, typename Target>
 [[gnu::flatten]] bool cover_small_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
                                         PipelineStats& stats) {
@@ -276,31 +276,60 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     // Small or not from the x extent alone: a triangle that is not goes on to rasterize_rows, which
     // builds its own edges.
     const std::int32_t(&X)[3] = t.X.fixed;
-    if (!small_triangle(std::min({X[0], X[1], X[2]}), std::max({X[0], X[1], X[2]}), grid, row_begin, row_end))
-        return false;
-    const FixedEdges edges(t.X.fixed, t.Y.fixed);
-    const auto [first, last] = box_columns(edges, grid, target.width());
+    const std::int32_t(&Y)[3] = t.Y.fixed;
+    const auto [x_min, x_max] = std::minmax({X[0], X[1], X[2]});
+    if (!small_triangle(x_min, x_max, grid, row_begin, row_end)) return false;
+    // box_columns' first and last column.
+    const std::int64_t first = std::max<std::int64_t>(0, (x_min - grid.half + grid.one - 1) >> grid.bits);
+    const std::int64_t last = std::min<std::int64_t>(target.width() - 1, (x_max - grid.half) >> grid.bits);
     constexpr std::size_t k0 = kColor0 - 4;  // among the varyings
     const __m128 c0 = _mm_loadu_ps(&t.a0[k0]), dc1 = _mm_loadu_ps(&t.da1[k0]), dc2 = _mm_loadu_ps(&t.da2[k0]);
     bool clear_ids = false;
     if constexpr (DeferringTarget<Target>) clear_ids = target.deferring();
     std::uint64_t tested = 0, written = 0;
-    // Each row's first E_i by a row step from the row before: exact, each is FixedEdges::at.
-    std::int64_t e_first[3], bias[3], step[3], row_step[3];
-    for (int i = 0; i < 3; ++i) {
-        e_first[i] = edges.at(i, grid, first, row_begin), bias[i] = centre_bias(edges, i);
-        step[i] = edges.step(i, grid), row_step[i] = edges.row_step(i, grid);
-    }
+    // Edges 0 and 1 in the lanes of one vector of doubles, edge 2 in another: for each, f = E - right
+    // (FixedEdges::at; right = 1 on a right edge, ey > 0) at the box's first centre, and its steps to
+    // the next column and row. A centre is covered when no f is negative (centre_covered: E + bias > 0
+    // with bias = 1 - right), and its E is f + right. Every value is an integer below 2^46 in magnitude
+    // (a small box is under 32 px wide, within the guard band: |E| < 2^13 2^31 + 2^14 2^31), so exact, and
+    // float(E) is one rounding of E, as from the int64. Adding +0 makes an f of -0 (a product 0 * -y)
+    // +0, so the sign bits test the values; sums of integers that cancel are +0.
+    // Vertices (0, 1) and (1, 2) as pairs: edge 0 runs from vertex 1 to 2, edge 1 from 2 to 0, edge
+    // 2 from 0 to 1 (only the low lane of edge 2's vectors is used).
+    const auto pair = [](const std::int32_t* v) {
+        return _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(v)));
+    };
+    const __m128d x01 = pair(&X[0]), x12 = pair(&X[1]), y01 = pair(&Y[0]), y12 = pair(&Y[1]);
+    const __m128d xa = x12, xb = _mm_shuffle_pd(x12, x01, 1), ya = y12, yb = _mm_shuffle_pd(y12, y01, 1);
+    const __m128d x2a = x01, x2b = x12, y2a = y01, y2b = y12;
+    const __m128d zero = _mm_setzero_pd(), unit = _mm_set1_pd(1.0), one = _mm_set1_pd(double(grid.one));
+    const __m128d px = _mm_set1_pd(double(grid.one * first + grid.half));
+    const __m128d py = _mm_set1_pd(double(grid.one * row_begin + grid.half));
+    auto edges = [&](__m128d x_a, __m128d x_b, __m128d y_a, __m128d y_b, __m128d& f, __m128d& right,
+                     __m128d& step, __m128d& row_step) {
+        const __m128d ex = _mm_sub_pd(x_b, x_a), ey = _mm_sub_pd(y_b, y_a);
+        right = _mm_and_pd(_mm_cmpgt_pd(ey, zero), unit);
+        const __m128d e =
+            _mm_sub_pd(_mm_mul_pd(ex, _mm_sub_pd(py, y_a)), _mm_mul_pd(ey, _mm_sub_pd(px, x_a)));
+        f = _mm_add_pd(_mm_sub_pd(e, right), zero);
+        step = _mm_sub_pd(zero, _mm_mul_pd(one, ey)), row_step = _mm_mul_pd(one, ex);
+    };
+    __m128d f01, right01, step01, row_step01, f2, right2, step2, row_step2;
+    edges(xa, xb, ya, yb, f01, right01, step01, row_step01);
+    edges(x2a, x2b, y2a, y2b, f2, right2, step2, row_step2);
     for (int row = row_begin; row < row_end && first <= last; ++row) {
         touch(target, row, first, last + 1);
         float* depth = target.depth_row(row);
         std::uint8_t* color = target.color_u8_row(row);
-        std::int64_t e[3] = {e_first[0], e_first[1], e_first[2]};
-        for (int i = 0; i < 3; ++i) e_first[i] += row_step[i];
-        for (std::int64_t x = first; x <= last; ++x, e[0] += step[0], e[1] += step[1], e[2] += step[2]) {
-            if (!centre_covered(e, bias)) continue;
+        __m128d g01 = f01, g2 = f2;
+        f01 = _mm_add_pd(f01, row_step01), f2 = _mm_add_pd(f2, row_step2);
+        for (std::int64_t x = first; x <= last;
+             ++x, g01 = _mm_add_pd(g01, step01), g2 = _mm_add_pd(g2, step2)) {
+            if (_mm_movemask_pd(g01) | (_mm_movemask_pd(g2) & 1)) continue;
             ++tested;
-            const float e0 = float(e[0]), e1 = float(e[1]), e2 = float(e[2]);
+            const __m128 e01 = _mm_cvtpd_ps(_mm_add_pd(g01, right01));
+            const float e0 = _mm_cvtss_f32(e01), e1 = _mm_cvtss_f32(_mm_shuffle_ps(e01, e01, 1));
+            const float e2 = _mm_cvtss_f32(_mm_cvtsd_ss(_mm_setzero_ps(), _mm_add_sd(g2, right2)));
             const float s1 = e1 * t.inv_area2, s2 = e2 * t.inv_area2;
             const float z = t.z0 + s1 * t.dz1 + s2 * t.dz2;
             if (!(z < depth[x])) continue;  // LESS
