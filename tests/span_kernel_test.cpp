@@ -128,9 +128,13 @@ Vertex random_vertex(std::mt19937& rng, double reach) {
 // small: the same within about 4 x 2.5 px, most of them small triangles (stage5_scanline.hpp's
 // cover_small_rgba8), a third with their vertices on the half-pixel grid, where edges pass through
 // pixel centres (the top-left rule decides).
+// sliver: up to 2.5 px wide and about 600,000 px tall (within the guard band), one edge vertical
+// through a column of pixel centres, drawn over 1 to 6 of its rows: small triangles whose edge
+// functions are far beyond a float's integers but for 0 on that edge (cover_small_rgba8 computes them
+// in doubles, exact below 2^53; a centre on the edge is covered on a left edge only).
 // In all but wide, half of the triangles are drawn over some of their rows only, as a band draws a
 // triangle that crosses it (box_rgba8 and cover_small_rgba8 start from the first row drawn).
-enum class Spread { wide, boxed, large_boxed, small };
+enum class Spread { wide, boxed, large_boxed, small, sliver };
 
 template <ColorFormat F>
 void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, int height) {
@@ -152,6 +156,18 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
             a = random_vertex(rng, r), b = random_vertex(rng, r), c = random_vertex(rng, r);
             const float cx = centre(rng), cy = centre(rng);
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
+        }
+        if (spread == Spread::sliver) {  // a vertical edge on a column of centres, y anywhere to +-2e4
+            // of the height: E is 0 on that column and far beyond a float's integers around it
+            std::uniform_int_distribution<int> column(0, kW - 1), side(-5, 5), power(-1, 1);
+            std::uniform_real_distribution<float> far(-2e4f, 2e4f);
+            const double edge = column(rng) + 0.5, xs[3] = {edge, edge, edge + 0.5 * side(rng)};
+            int k = 0;
+            for (Vertex* v : {&a, &b, &c}) {
+                const float w = std::ldexp(1.0f, power(rng));
+                (*v)[0] = float(2 * xs[k++] / kW - 1) * w, (*v)[1] = far(rng) * w, (*v)[2] = 0.5f * w,
+                (*v)[3] = w;
+            }
         }
         if (spread == Spread::large_boxed && trial % 10 == 0) {  // the largest box: legs of kMaxBoxSide px
             // on pixel centres, exact in a power-of-two image: kMaxBoxSide + 1 columns and rows, every
@@ -188,7 +204,11 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
         largest += boxed && std::int64_t(edges.x_max) - edges.x_min == std::int64_t(span::kMaxBoxSide)
                                                                            << vp.grid.bits;
         int row_begin = t.row_begin, row_end = t.row_end;
-        if (spread != Spread::wide && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
+        if (spread == Spread::sliver) {
+            if (t.row_end <= t.row_begin) continue;  // no row of the viewport
+            row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
+            row_end = std::min(t.row_end, row_begin + std::uniform_int_distribution<int>(1, 6)(rng));
+        } else if (spread != Spread::wide && trial % 2 == 1 && t.row_end - t.row_begin >= 2) {
             row_begin = std::uniform_int_distribution<int>(t.row_begin, t.row_end - 1)(rng);
             row_end = std::uniform_int_distribution<int>(row_begin + 1, t.row_end)(rng);
         }
@@ -226,6 +246,8 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
         }
     } else if (spread == Spread::small)
         EXPECT_GT(small, 1000);
+    else if (spread == Spread::sliver)
+        EXPECT_GT(small, 500);
     else {
         EXPECT_GT(huge, 10);     // the scalar fallback ran too
         EXPECT_GT(walked, 100);  // and the walk's kernels
@@ -259,6 +281,10 @@ TEST(SpanKernel, EqualsTheScalarFragmentCodeInLargeBoxes) {
 }
 TEST(SpanKernel, SmallTrianglesEqualTheScalarFragmentCode) {
     expect_kernel_matches_scalar<ColorFormat::rgba8>(4, Spread::small, 97, 61);
+}
+TEST(SpanKernel, SmallSliversEqualTheScalarFragmentCode) {
+    if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
+    expect_kernel_matches_scalar<ColorFormat::rgba8>(8, Spread::sliver, 97, 61);
 }
 TEST(SpanKernel, EqualsTheScalarFragmentCodeRgba32f) {
     if (!chosen_isa_runs_here()) GTEST_SKIP() << "SKIPPED: this CPU lacks " << std::getenv("SOFTVS_SPAN_ISA");
