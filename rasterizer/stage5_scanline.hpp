@@ -267,8 +267,8 @@ consteval bool small_kernel_runs() {
 // it. The fragment code of rasterize_rows, with its pixel stage, state and trace in general, costs
 // several times these few operations, and most fragments of small triangles come through here. In a
 // deferring band (band_target.hpp) each written pixel's id is cleared, as for any colour written at once.
-// Returns false, having done nothing, when the triangle is not small. Its edges are set up here, in
-// registers, and flattened, nothing in it is a call but a band's widening.
+// Returns false, having done nothing, when the triangle is not small. Flattened, with its edges set
+// up in registers: the only call in it is BandTarget::widen.
 template <std::size_t kColor0, std::size_t V, typename Target>
 [[gnu::flatten]] bool cover_small_rgba8(const SetupTriangle<V>& t, int row_begin, int row_end, Target& target,
                                         PipelineStats& stats) {
@@ -290,10 +290,10 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     // Edges 0 and 1 in the lanes of one vector of doubles, edge 2 in another: for each, f = E - right
     // (FixedEdges::at; right = 1 on a right edge, ey > 0) at the box's first centre, and its steps to
     // the next column and row. A centre is covered when no f is negative (centre_covered: E + bias > 0
-    // with bias = 1 - right), and its E is f + right. Every value is an integer below 2^46 in magnitude
-    // (a small box is under 32 px wide, within the guard band: |E| < 2^13 2^31 + 2^14 2^31), so exact, and
-    // float(E) is one rounding of E, as from the int64. Adding +0 makes an f of -0 (a product 0 * -y)
-    // +0, so the sign bits test the values; sums of integers that cancel are +0.
+    // with bias = 1 - right), and its E is f + right. Every value used is an integer below 2^46 in
+    // magnitude (a small box is under 32 px wide, setup's vertices within 2^30: |E| < 2^13 2^31 +
+    // 2^14 2^31), so exact, and float(E) is one rounding of E, as from the int64. Adding +0 makes an
+    // f of -0 (a product 0 * -y) +0, so the sign bits test the values; sums that cancel are +0.
     // Vertices (0, 1) and (1, 2) as pairs: edge 0 runs from vertex 1 to 2, edge 1 from 2 to 0, edge
     // 2 from 0 to 1 (only the low lane of edge 2's vectors is used).
     const auto pair = [](const std::int32_t* v) {

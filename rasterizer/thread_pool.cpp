@@ -22,9 +22,9 @@ ThreadPool::~ThreadPool() {
 
 // The next index for `worker`, under the lock: the front of its own share, else the back of the
 // largest share left. Each worker starts with the same contiguous share every call, so the vertices,
-// triangles and rows a worker writes one frame are the ones it wrote the last (and the triangles of
-// its share of a mesh mostly read the vertices of its share): a cache line written last by the other
-// core took 50-250 ns to take back on the 2-vCPU VM of docs/performance.md.
+// triangles and rows a worker writes in a frame are mostly the ones it wrote the frame before (and
+// the triangles of its share of a mesh mostly read the vertices of its share): a cache line written
+// last by the other core took 100-500 ns to take back on the 2-vCPU VM of docs/performance.md.
 bool ThreadPool::take(unsigned worker, std::size_t& index) {
     if (left_ == 0) return false;
     Range& own = ranges_[worker];

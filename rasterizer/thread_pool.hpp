@@ -42,8 +42,8 @@ class ThreadPool {
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
-    // Indices [next, end) not yet handed out of the run that `worker` starts with; ranges_[w] is
-    // worker w's first share, and a worker whose share is gone takes from the end of another's.
+    // Worker w's share, ranges_[w]: indices [next, end) not yet handed out; w takes from next, a
+    // worker whose own share is done from end. (With fewer indices than threads some shares are empty.)
     struct Range {
         std::size_t next = 0, end = 0;
     };

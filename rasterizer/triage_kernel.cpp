@@ -93,7 +93,9 @@ __m512i first_centre(__m512i v, __m512i half, __m128i bits) {
     return _mm512_sub_epi32(_mm512_setzero_si512(), _mm512_sra_epi32(_mm512_sub_epi32(half, v), bits));
 }
 // Lanes 8h .. 8h + 7 of 32-bit v, sign-extended to 64 bits.
-__m512i widen(__m512i v, int h) { return _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, h)); }
+__m512i widen(__m512i v, int h) {  // (the extract's lane index must be a constant)
+    return _mm512_cvtepi32_epi64(h == 0 ? _mm512_castsi512_si256(v) : _mm512_extracti64x4_epi64(v, 1));
+}
 // a * b - c * d per 64-bit lane, from sign-extended 32-bit values (vpmuldq's signed 32 x 32 -> 64).
 __m512i cross(__m512i a, __m512i b, __m512i c, __m512i d) {
     return _mm512_sub_epi64(_mm512_mul_epi32(a, b), _mm512_mul_epi32(c, d));

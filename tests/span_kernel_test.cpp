@@ -157,7 +157,7 @@ void expect_kernel_matches_scalar(std::uint32_t seed, Spread spread, int width, 
             const float cx = centre(rng), cy = centre(rng);
             for (Vertex* v : {&a, &b, &c}) (*v)[0] += cx * (*v)[3], (*v)[1] += cy * (*v)[3];
         }
-        if (spread == Spread::sliver) {  // a vertical edge on a column of centres, y anywhere to +-2e4
+        if (spread == Spread::sliver) {  // a vertical edge on a column of centres, y/w within +-2e4
             // of the height: E is 0 on that column and far beyond a float's integers around it
             std::uniform_int_distribution<int> column(0, kW - 1), side(-5, 5), power(-1, 1);
             std::uniform_real_distribution<float> far(-2e4f, 2e4f);

@@ -81,9 +81,10 @@ TEST(ThreadPool, SetsTheFloatEnvironmentInEveryThread) {
 
 TEST(ThreadPool, EachWorkerStartsWithItsOwnShare) {
     // Worker w's share of n indices is [n*w/size, n*(w+1)/size): what it runs of its share is a
-    // prefix, in order, and what it runs of another's is taken from that share's end, in decreasing
-    // order. So in every call the same indices go to the same worker, but for what it steals.
-    // Jobs of 100 us, so that the workers join; at least one call where each ran its share's first.
+    // prefix, in order, all before it takes from another's, and what it takes from another share
+    // comes from that share's end, in decreasing order. So in every call the same indices go to the
+    // same worker, but for what is stolen from it. Jobs of 100 us, so that the workers join; at least
+    // one call where each ran its share's first.
     for (unsigned threads : {2u, 3u}) {
         ThreadPool pool(threads);
         const std::size_t n = 12;
@@ -100,13 +101,16 @@ TEST(ThreadPool, EachWorkerStartsWithItsOwnShare) {
                 const std::size_t begin = n * w / threads;
                 std::size_t own = begin;  // the next of its share it may run
                 std::vector<std::size_t> last_stolen(threads, n);
+                bool stole = false;
                 for (std::size_t i : ran[w]) {
                     unsigned s = 0;
                     while (n * (s + 1) / threads <= i) ++s;  // the share index i is in
                     if (s == w) {
                         ASSERT_EQ(i, own) << "worker " << w << " ran " << i << " out of order, call " << call;
+                        ASSERT_FALSE(stole) << "worker " << w << " ran " << i << " of its own after stealing";
                         ++own;
                     } else {
+                        stole = true;
                         ASSERT_LT(i, last_stolen[s])
                             << "worker " << w << " stole " << i << " not from the end";
                         last_stolen[s] = i;
