@@ -163,10 +163,14 @@ inline bool fits_box_kernel(const FixedEdges& edges, const std::int32_t (&Y)[3],
 
 // The first and last column whose pixel centre is within the vertices' extent [x_min, x_max],
 // clamped to the viewport (shifts: floor for negatives).
+inline std::pair<std::int64_t, std::int64_t> box_columns(std::int32_t x_min, std::int32_t x_max,
+                                                         const fixed::Grid& grid, int width) {
+    return {std::max<std::int64_t>(0, ((x_min - grid.half + grid.one - 1) >> grid.bits)),
+            std::min<std::int64_t>(width - 1, (x_max - grid.half) >> grid.bits)};
+}
 inline std::pair<std::int64_t, std::int64_t> box_columns(const FixedEdges& edges, const fixed::Grid& grid,
                                                          int width) {
-    return {std::max<std::int64_t>(0, ((edges.x_min - grid.half + grid.one - 1) >> grid.bits)),
-            std::min<std::int64_t>(width - 1, (edges.x_max - grid.half) >> grid.bits)};
+    return box_columns(edges.x_min, edges.x_max, grid, width);
 }
 
 template <typename Covered>
@@ -279,9 +283,7 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     const std::int32_t(&Y)[3] = t.Y.fixed;
     const auto [x_min, x_max] = std::minmax({X[0], X[1], X[2]});
     if (!small_triangle(x_min, x_max, grid, row_begin, row_end)) return false;
-    // box_columns' first and last column.
-    const std::int64_t first = std::max<std::int64_t>(0, (x_min - grid.half + grid.one - 1) >> grid.bits);
-    const std::int64_t last = std::min<std::int64_t>(target.width() - 1, (x_max - grid.half) >> grid.bits);
+    const auto [first, last] = box_columns(x_min, x_max, grid, target.width());
     constexpr std::size_t k0 = kColor0 - 4;  // among the varyings
     const __m128 c0 = _mm_loadu_ps(&t.a0[k0]), dc1 = _mm_loadu_ps(&t.da1[k0]), dc2 = _mm_loadu_ps(&t.da2[k0]);
     bool clear_ids = false;
@@ -295,14 +297,13 @@ template <std::size_t kColor0, std::size_t V, typename Target>
     // 2^14 2^31), so exact, and float(E) is one rounding of E, as from the int64. Adding +0 makes an
     // f of -0 (a product 0 * -y) +0, so the sign bits test the values; sums that cancel are +0.
     // Vertices (0, 1) and (1, 2) as pairs: edge 0 runs from vertex 1 to 2, edge 1 from 2 to 0, edge
-    // 2 from 0 to 1 (only the low lane of edge 2's vectors is used).
+    // 2 from 0 to 1 (the pairs' low lanes; the high lanes of edge 2's vectors are not used).
     const auto pair = [](const std::int32_t* v) {
         return _mm_cvtepi32_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(v)));
     };
     const __m128d x01 = pair(&X[0]), x12 = pair(&X[1]), y01 = pair(&Y[0]), y12 = pair(&Y[1]);
-    const __m128d xa = x12, xb = _mm_shuffle_pd(x12, x01, 1), ya = y12, yb = _mm_shuffle_pd(y12, y01, 1);
-    const __m128d x2a = x01, x2b = x12, y2a = y01, y2b = y12;
-    const __m128d zero = _mm_setzero_pd(), unit = _mm_set1_pd(1.0), one = _mm_set1_pd(double(grid.one));
+    const __m128d x20 = _mm_shuffle_pd(x12, x01, 1), y20 = _mm_shuffle_pd(y12, y01, 1);
+    const __m128d zero = _mm_setzero_pd(), unit = _mm_set1_pd(1.0), pixel = _mm_set1_pd(double(grid.one));
     const __m128d px = _mm_set1_pd(double(grid.one * first + grid.half));
     const __m128d py = _mm_set1_pd(double(grid.one * row_begin + grid.half));
     auto edges = [&](__m128d x_a, __m128d x_b, __m128d y_a, __m128d y_b, __m128d& f, __m128d& right,
@@ -312,11 +313,11 @@ template <std::size_t kColor0, std::size_t V, typename Target>
         const __m128d e =
             _mm_sub_pd(_mm_mul_pd(ex, _mm_sub_pd(py, y_a)), _mm_mul_pd(ey, _mm_sub_pd(px, x_a)));
         f = _mm_add_pd(_mm_sub_pd(e, right), zero);
-        step = _mm_sub_pd(zero, _mm_mul_pd(one, ey)), row_step = _mm_mul_pd(one, ex);
+        step = _mm_sub_pd(zero, _mm_mul_pd(pixel, ey)), row_step = _mm_mul_pd(pixel, ex);
     };
     __m128d f01, right01, step01, row_step01, f2, right2, step2, row_step2;
-    edges(xa, xb, ya, yb, f01, right01, step01, row_step01);
-    edges(x2a, x2b, y2a, y2b, f2, right2, step2, row_step2);
+    edges(x12, x20, y12, y20, f01, right01, step01, row_step01);
+    edges(x01, x12, y01, y12, f2, right2, step2, row_step2);
     for (int row = row_begin; row < row_end && first <= last; ++row) {
         touch(target, row, first, last + 1);
         float* depth = target.depth_row(row);

@@ -8,6 +8,7 @@ namespace softvs {
 
 ThreadPool::ThreadPool(unsigned threads, Denormals denormals) : denormals_(denormals) {
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    ranges_.resize(threads);
     for (unsigned w = 1; w < threads; ++w) workers_.emplace_back([this, w] { worker_loop(w); });
 }
 
@@ -24,7 +25,8 @@ ThreadPool::~ThreadPool() {
 // largest share left. Each worker starts with the same contiguous share every call, so the vertices,
 // triangles and rows a worker writes in a frame are mostly the ones it wrote the frame before (and
 // the triangles of its share of a mesh mostly read the vertices of its share): a cache line written
-// last by the other core took 100-500 ns to take back on the 2-vCPU VM of docs/performance.md.
+// last by the other core costs a round trip between the cores: 100-500 ns on the 2-vCPU VM of
+// docs/performance.md.
 bool ThreadPool::take(unsigned worker, std::size_t& index) {
     if (left_ == 0) return false;
     Range& own = ranges_[worker];
@@ -92,7 +94,6 @@ void ThreadPool::parallel_for(std::size_t n, const Job& job) {
     {
         std::lock_guard lock(mutex_);
         job_ = &job;
-        ranges_.resize(size());
         for (unsigned w = 0; w < size(); ++w) ranges_[w] = {n * w / size(), n * (w + 1) / size()};
         left_ = n;
         ++generation_;
