@@ -16,6 +16,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstring>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -107,12 +108,15 @@ struct OutcodeAndWindow {
     void operator()(std::size_t i, const ClipVertex<N>& out) const {
         windows[i] = vertex_window(out.data(), guard, vp);
     }
-    void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanes>& position) const {
-        static_assert(hlsl::kVertexLanes == 4 && kClipPlaneCount == 7);  // the window kernel's
-        alignas(16) float x[4], y[4], z[4], w[4];
-        _mm_store_ps(x, position.x.v), _mm_store_ps(y, position.y.v), _mm_store_ps(z, position.z.v),
-            _mm_store_ps(w, position.w.v);
-        window_lanes(x, y, z, w, int(n), params, windows + first);
+    template <int N>
+    void lanes(std::size_t first, std::size_t n, const glm::vec<4, hlsl::FloatLanesN<N>>& position) const {
+        static_assert(kClipPlaneCount == 7);  // the window kernel's
+        alignas(64) float x[N], y[N], z[N], w[N];
+        std::memcpy(x, &position.x, sizeof x), std::memcpy(y, &position.y, sizeof y);
+        std::memcpy(z, &position.z, sizeof z), std::memcpy(w, &position.w, sizeof w);
+        for (std::size_t k = 0; k < n; k += 4)  // the kernel's four vertices a call
+            window_lanes(x + k, y + k, z + k, w + k, int(std::min<std::size_t>(4, n - k)), params,
+                         windows + first + k);
     }
     span::WindowParams params = window_params(guard, vp);
     span::WindowLanesKernel window_lanes = span::kernels().window_lanes;  // once per draw, not per call

@@ -80,19 +80,19 @@ constexpr int kSse2BoxSide = 32;
 static_assert(kSse2BoxSide <= kMaxBoxSide);
 
 // The same members in the same order for each instruction set's namespace.
-#define SOFTVS_SPAN_KERNELS(ns, box, box_side, triage)                                     \
+#define SOFTVS_SPAN_KERNELS(ns, box, box_side, triage, vertex_lanes)                       \
     Kernels {                                                                              \
         isa, ns::rgba8, box, ns::rgba8_rows, ns::rgba32f, ns::depth_only, ns::color_rgba8, \
-            ns::color_rgba32f, ns::window_lanes, triage, box_side                          \
+            ns::color_rgba32f, ns::window_lanes, triage, box_side, vertex_lanes            \
     }
 Kernels kernels_for(Isa isa) {
     switch (isa) {
         case Isa::sse2:
-            return SOFTVS_SPAN_KERNELS(sse2, sse2::rgba8_box, kSse2BoxSide, nullptr);
+            return SOFTVS_SPAN_KERNELS(sse2, sse2::rgba8_box, kSse2BoxSide, nullptr, 4);
         case Isa::avx2:
-            return SOFTVS_SPAN_KERNELS(avx2, avx2::rgba8_box, kMaxBoxSide, avx2::triage);
+            return SOFTVS_SPAN_KERNELS(avx2, avx2::rgba8_box, kMaxBoxSide, avx2::triage, 8);
         case Isa::avx512:
-            return SOFTVS_SPAN_KERNELS(avx512, avx512::rgba8_box_by_width, kMaxBoxSide, avx512::triage);
+            return SOFTVS_SPAN_KERNELS(avx512, avx512::rgba8_box_by_width, kMaxBoxSide, avx512::triage, 8);
     }
 #undef SOFTVS_SPAN_KERNELS
     throw std::logic_error("unknown instruction set");
@@ -123,3 +123,37 @@ const Kernels& kernels() {
 }
 
 }  // namespace softvs::span
+
+namespace softvs {
+
+namespace {
+int checked_vertex_lanes(int lanes, const std::string& what) {
+    using span::Isa;
+    if (lanes != 4 && lanes != 8)
+        throw std::invalid_argument(what + ": the vertex stage runs in 4 or 8 lanes");
+    const Isa isa = lanes == 4 ? Isa::sse2 : Isa::avx2;
+    if (!span::supported(isa))
+        throw std::invalid_argument(what + ": " + std::to_string(lanes) + " lanes need " +
+                                    std::string(span::to_string(isa)) + ", which this CPU does not have");
+    return lanes;
+}
+int choose_vertex_lanes() {
+    if (const char* lanes = std::getenv("SOFTVS_VERTEX_LANES"); lanes && *lanes) {
+        char* end = nullptr;
+        const long n = std::strtol(lanes, &end, 10);
+        const std::string what = std::string("SOFTVS_VERTEX_LANES=") + lanes;
+        if (*end != '\0') throw std::invalid_argument(what + ": not a number of lanes (4 or 8)");
+        return checked_vertex_lanes(int(n), what);
+    }
+    return span::kernels().vertex_lanes;
+}
+}  // namespace
+
+int vertex_lanes(int requested) {
+    if (requested != 0)
+        return checked_vertex_lanes(requested, "vertex_lanes(" + std::to_string(requested) + ")");
+    static const int chosen = choose_vertex_lanes();  // as kernels(): fixed for the process
+    return chosen;
+}
+
+}  // namespace softvs

@@ -110,6 +110,9 @@ struct Kernels {
     // The box kernel takes triangles at most this many pixels wide and tall (at most kMaxBoxSide):
     // with 4 lanes a step, a large box's uncovered lanes cost more than the walk (docs/performance.md).
     int box_side;
+    // The vertex stage runs a program in this many lanes (hlsl_lanes.hpp): 4 under SSE2, 8 (an AVX
+    // register) under AVX2 and AVX-512 (16, in a ZMM register, measured slower: docs/performance.md).
+    int vertex_lanes;
 };
 
 // Whether this CPU (and its OS) runs `isa`'s kernels.
@@ -137,3 +140,13 @@ inline constexpr std::int64_t kMaxExactArea2 = std::int64_t(1) << 53;
 inline constexpr int kMinKernelSpan = 4;
 
 }  // namespace softvs::span
+
+namespace softvs {
+
+// The lanes the vertex stage runs a program in: `requested` (4, or 8 with AVX2) when this CPU has its
+// instruction set (std::invalid_argument otherwise); with 0, those the environment variable
+// SOFTVS_VERTEX_LANES names (for measuring one against another), or else the span kernels' set's
+// (kernels(): the best the CPU has, or SOFTVS_SPAN_ISA's). Chosen once.
+int vertex_lanes(int requested = 0);
+
+}  // namespace softvs

@@ -1,7 +1,9 @@
-// vertex_lanes.hpp — a program's structs between one vertex and hlsl::Lanes' four (hlsl_lanes.hpp):
-// its globals broadcast to every lane, four vertices' inputs gathered lane by lane, and the lanes'
-// outputs scattered back to four vertices. The structs of P = Of<Float> and of Of<Lanes> have the
-// same members in the same order (reflect.hpp reads them), float where P has float.
+// vertex_lanes.hpp — a program's structs between one vertex and hlsl::LanesN's N (hlsl_lanes.hpp):
+// its globals broadcast to every lane, N vertices' inputs gathered lane by lane, and the lanes'
+// outputs scattered back to N vertices. The structs of P = Of<Float> and of Of<LanesN<N>> have the
+// same members in the same order (reflect.hpp reads them), float where P has float. Everything here
+// is inlined into the vertex stage's loop (stage1_vertex.hpp), whatever instruction set it is
+// compiled for.
 #pragma once
 
 #include <array>
@@ -15,10 +17,12 @@
 #include "mesh.hpp"
 #include "reflect.hpp"
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // as in hlsl_lanes.hpp: raw vectors between inlined functions
 namespace softvs::lanes {
 
-using hlsl::FloatLanes;
-using hlsl::kVertexLanes;
+using hlsl::FloatLanesN;
+using hlsl::is_float_lanes;
 
 template <typename T>
 inline constexpr bool is_glm_vec_or_mat = false;
@@ -42,8 +46,8 @@ template <typename S, typename L>
 [[gnu::always_inline]] inline void broadcast(const S& s, L& l) {
     if constexpr (std::is_same_v<S, L>) {
         l = s;
-    } else if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
-        l = FloatLanes(s);
+    } else if constexpr (std::is_same_v<S, float> && is_float_lanes<L>) {
+        l = L(s);
     } else if constexpr (is_glm_vec_or_mat<S>) {
         for (glm::length_t i = 0; i < S::length(); ++i) broadcast(s[i], l[i]);
     } else if constexpr (std::is_array_v<S>) {
@@ -55,58 +59,71 @@ template <typename S, typename L>
 }
 
 // Lane k of `l` from s[k] (the inputs: floats, float vectors and matrices only, per vertex).
-template <typename S, typename L>
-[[gnu::always_inline]] inline void gather(const S* const (&s)[kVertexLanes], L& l) {
-    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
-        l = FloatLanes(FloatLanes::Vector{*s[0], *s[1], *s[2], *s[3]});
-    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
+template <int N, typename S, typename L>
+[[gnu::always_inline]] inline void gather(const S* const (&s)[N], L& l) {
+    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanesN<N>>) {
+        [&]<int... K>(std::integer_sequence<int, K...>) { l = L(typename L::Vector{*s[K]...}); }
+        (std::make_integer_sequence<int, N>{});
+    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // 4x4 transposes (shuffles only)
         static_assert(sizeof(S) == 4 * sizeof(float));             // x, y, z, w contiguous
-        __m128 r0 = _mm_loadu_ps(glm::value_ptr(*s[0])), r1 = _mm_loadu_ps(glm::value_ptr(*s[1])),
-               r2 = _mm_loadu_ps(glm::value_ptr(*s[2])), r3 = _mm_loadu_ps(glm::value_ptr(*s[3]));
-        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        l = L(FloatLanes(r0), FloatLanes(r1), FloatLanes(r2), FloatLanes(r3));
+        std::array<hlsl::Four, N / 4> x, y, z, w;
+        for (int q = 0; q < N / 4; ++q) {
+            __m128 r0 = _mm_loadu_ps(glm::value_ptr(*s[4 * q])),
+                   r1 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 1])),
+                   r2 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 2])),
+                   r3 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 3]));
+            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+            x[q] = r0, y[q] = r1, z[q] = r2, w[q] = r3;
+        }
+        using F = FloatLanesN<N>;
+        l = L(hlsl::from_fours<N>(x), hlsl::from_fours<N>(y), hlsl::from_fours<N>(z),
+              hlsl::from_fours<N>(w));
+        static_assert(std::is_same_v<L, glm::vec<4, F>>);
     } else {
         static_assert(is_glm_vec_or_mat<S>, "an input the lanes cannot hold: floats, vectors, matrices");
         for (glm::length_t i = 0; i < S::length(); ++i) {
-            const std::remove_cvref_t<decltype((*s[0])[i])>* si[kVertexLanes];
-            for (int k = 0; k < kVertexLanes; ++k) si[k] = &(*s[k])[i];
-            gather(si, l[i]);
+            const std::remove_cvref_t<decltype((*s[0])[i])>* si[N];
+            for (int k = 0; k < N; ++k) si[k] = &(*s[k])[i];
+            gather<N>(si, l[i]);
         }
     }
 }
 
 // s[k] from lane k of `l`.
-template <typename L, typename S>
-[[gnu::always_inline]] inline void scatter(const L& l, S* const (&s)[kVertexLanes]) {
-    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanes>) {
-        for (int k = 0; k < kVertexLanes; ++k) *s[k] = l[k];
-    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // a 4x4 transpose (shuffles only)
-        __m128 r0 = l.x.v, r1 = l.y.v, r2 = l.z.v, r3 = l.w.v;
-        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        static_assert(sizeof(S) == 4 * sizeof(float));  // x, y, z, w contiguous
-        _mm_storeu_ps(glm::value_ptr(*s[0]), r0), _mm_storeu_ps(glm::value_ptr(*s[1]), r1);
-        _mm_storeu_ps(glm::value_ptr(*s[2]), r2), _mm_storeu_ps(glm::value_ptr(*s[3]), r3);
+template <int N, typename L, typename S>
+[[gnu::always_inline]] inline void scatter(const L& l, S* const (&s)[N]) {
+    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanesN<N>>) {
+        for (int k = 0; k < N; ++k) *s[k] = l[k];
+    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // 4x4 transposes (shuffles only)
+        static_assert(sizeof(S) == 4 * sizeof(float));             // x, y, z, w contiguous
+        const auto x = hlsl::fours<N>(l.x.vector()), y = hlsl::fours<N>(l.y.vector()),
+                   z = hlsl::fours<N>(l.z.vector()), w = hlsl::fours<N>(l.w.vector());
+        for (int q = 0; q < N / 4; ++q) {
+            __m128 r0 = x[q], r1 = y[q], r2 = z[q], r3 = w[q];
+            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+            _mm_storeu_ps(glm::value_ptr(*s[4 * q]), r0), _mm_storeu_ps(glm::value_ptr(*s[4 * q + 1]), r1);
+            _mm_storeu_ps(glm::value_ptr(*s[4 * q + 2]), r2),
+                _mm_storeu_ps(glm::value_ptr(*s[4 * q + 3]), r3);
+        }
     } else {
         static_assert(is_glm_vec_or_mat<S>, "an output the lanes cannot hold: floats, vectors, matrices");
         for (glm::length_t i = 0; i < S::length(); ++i) {
-            std::remove_cvref_t<decltype((*s[0])[i])>* si[kVertexLanes];
-            for (int k = 0; k < kVertexLanes; ++k) si[k] = &(*s[k])[i];
-            scatter(l[i], si);
+            std::remove_cvref_t<decltype((*s[0])[i])>* si[N];
+            for (int k = 0; k < N; ++k) si[k] = &(*s[k])[i];
+            scatter<N>(l[i], si);
         }
     }
 }
 
-// Calls f(member I of l, {&member I of s[0], ..., &member I of s[3]}) for each member I of the lanes'
-// struct l and of the four structs s[0 .. 3].
-template <typename L, typename S, typename F>
-[[gnu::always_inline]] inline void for_each_member_of_four(L& l, S* s, F&& f) {
-    auto t = [&](int k) { return reflect::tie_members(s[k]); };
-    const std::array ts{t(0), t(1), t(2), t(3)};
+// Calls f(member I of l, {&member I of s[0], ..., &member I of s[N - 1]}) for each member I of the
+// lanes' struct l and of the N structs s[0 .. N - 1].
+template <int N, typename L, typename S, typename F>
+[[gnu::always_inline]] inline void for_each_member_of_lanes(L& l, S* s, F&& f) {
     auto tl = reflect::tie_members(l);
     [&]<std::size_t... I>(std::index_sequence<I...>) {
         auto one = [&]<std::size_t M>(std::integral_constant<std::size_t, M>) {
-            decltype(&std::get<M>(ts[0])) const members[kVertexLanes] = {
-                &std::get<M>(ts[0]), &std::get<M>(ts[1]), &std::get<M>(ts[2]), &std::get<M>(ts[3])};
+            decltype(&std::get<M>(reflect::tie_members(s[0]))) members[N];
+            for (int k = 0; k < N; ++k) members[k] = &std::get<M>(reflect::tie_members(s[k]));
             f(std::get<M>(tl), members);
         };
         (one(std::integral_constant<std::size_t, I>{}), ...);
@@ -114,31 +131,31 @@ template <typename L, typename S, typename F>
     (std::make_index_sequence<std::tuple_size_v<decltype(tl)>>{});
 }
 
-// The lanes' In from four vertices' In, member by member.
-template <typename LaneIn, typename In>
+// The lanes' In from N vertices' In, member by member.
+template <int N, typename LaneIn, typename In>
 [[gnu::always_inline]] inline LaneIn gather_inputs(const In* in) {
     LaneIn l{};
-    for_each_member_of_four(l, in, [](auto& lane, const auto& members) { gather(members, lane); });
+    for_each_member_of_lanes<N>(l, in, [](auto& lane, const auto& members) { gather<N>(members, lane); });
     return l;
 }
 
-// Four vertices' Out from the lanes' Out, member by member.
-template <typename Out, typename LaneOut>
-[[gnu::always_inline]] inline std::array<Out, kVertexLanes> scatter_outputs(const LaneOut& l) {
-    std::array<Out, kVertexLanes> out{};
-    for_each_member_of_four(l, out.data(),
-                            [](const auto& lane, const auto& members) { scatter(lane, members); });
+// N vertices' Out from the lanes' Out, member by member.
+template <int N, typename Out, typename LaneOut>
+[[gnu::always_inline]] inline std::array<Out, N> scatter_outputs(const LaneOut& l) {
+    std::array<Out, N> out{};
+    for_each_member_of_lanes<N>(l, out.data(),
+                                [](const auto& lane, const auto& members) { scatter<N>(lane, members); });
     return out;
 }
 
-// The lanes' In for vertices first .. first + live - 1 (live <= 4) read straight from the mesh's
+// The lanes' In for vertices first .. first + live - 1 (live <= N) read straight from the mesh's
 // streams, when nothing deforms them: fetch_vertex's conversions lane by lane (a stream's element
 // truncated to the member's length; POSITION's w 1 when it has one), the unused lanes repeating
 // vertex `first`.
-template <typename LaneIn>
+template <int N, typename LaneIn>
 [[gnu::always_inline]] inline LaneIn fetch_inputs(const Mesh& m, std::size_t first, std::size_t live) {
-    std::size_t index[kVertexLanes];
-    for (std::size_t k = 0; k < std::size_t(kVertexLanes); ++k) index[k] = first + (k < live ? k : 0);
+    std::size_t index[N];
+    for (std::size_t k = 0; k < std::size_t(N); ++k) index[k] = first + (k < live ? k : 0);
     // POSITION alone may be one longer than its stream (w = 1); any other member is truncated.
     auto from = [&](const auto& stream, auto& member, auto position) {
         using S = typename std::remove_cvref_t<decltype(stream)>::value_type;
@@ -146,11 +163,12 @@ template <typename LaneIn>
         static_assert(
             is_glm_vec_or_mat<L> && L::length() <= S::length() + (decltype(position)::value ? 1 : 0),
             "an input the lanes cannot hold: a float vector no longer than its stream");
+        using F = FloatLanesN<N>;
         for (glm::length_t c = 0; c < L::length(); ++c)
-            member[c] = c < S::length()
-                            ? FloatLanes(FloatLanes::Vector{stream[index[0]][c], stream[index[1]][c],
-                                                            stream[index[2]][c], stream[index[3]][c]})
-                            : FloatLanes(1.0f);
+            member[c] = c < S::length() ? [&]<int... K>(std::integer_sequence<int, K...>) {
+                return F(typename F::Vector{stream[index[K]][c]...});
+            }
+        (std::make_integer_sequence<int, N>{}) : F(1.0f);
     };
     LaneIn in{};
     if constexpr (requires { in.POSITION; }) from(m.positions, in.POSITION, std::true_type{});
@@ -162,3 +180,4 @@ template <typename LaneIn>
 }
 
 }  // namespace softvs::lanes
+#pragma GCC diagnostic pop

@@ -5,11 +5,13 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
+#include <iostream>
 #include <limits>
 #include <numbers>
 #include <ostream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -525,7 +527,14 @@ bool same_bits_or_both_nan(float a, float b) {
 // one (its sign) follows the order the compiler gives a commutative operation's operands, in the
 // scalar code too, and nothing downstream tells NaNs apart (every comparison is false, saturate
 // makes each 0).
-template <typename P>
+// The lane widths this CPU runs (4 always; 8 with AVX2), saying when it skips 8.
+std::vector<int> lane_widths_here() {
+    if (span::supported(span::Isa::avx2)) return {4, 8};
+    std::cout << "[ SKIPPED ] 8 lanes: this CPU has no AVX2\n";
+    return {4};
+}
+
+template <typename P, int N>
 void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
     const ScopedFloatEnvironment flush;  // as every pipeline thread runs
     std::uint32_t state = seed;
@@ -539,21 +548,32 @@ void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
         for (auto& v : in) fill_probes(v, state);
         const std::size_t count = 1 + std::size_t(round) % kVertexBatch;
         std::size_t seen = 0;
-        run_in_lanes<P>(in, count, globals_in_lanes<P>(g),
-                        [&](std::size_t k, const auto& outs, const auto&, std::size_t n) {
-                            EXPECT_EQ(k, seen);
-                            EXPECT_EQ(n, std::min<std::size_t>(kVertexLanes, count - k));
-                            for (std::size_t j = 0; j < n; ++j, ++seen) {
-                                const auto one = OutputLayout<typename P::Out>::to_floats(P{}(in[k + j], g));
-                                const auto lanes = OutputLayout<typename P::Out>::to_floats(outs[j]);
-                                for (std::size_t f = 0; f < one.size(); ++f)
-                                    EXPECT_TRUE(same_bits_or_both_nan(one[f], lanes[f]))
-                                        << P::name << ", vertex " << k + j << " of " << count << ", float "
-                                        << f << ": " << one[f] << " one at a time, " << lanes[f]
-                                        << " in lanes";
-                            }
-                        });
+        const auto lane_globals = globals_in_lanes<P, N>(g);
+        // Compiled as the vertex stage compiles it: for N lanes' registers.
+        hlsl::compiled_for_lanes<N>([&] {
+            run_in_lanes<P, N>(
+                in, count, lane_globals, [&](std::size_t k, const auto& outs, const auto&, std::size_t n) {
+                    EXPECT_EQ(k, seen);
+                    EXPECT_EQ(n, std::min<std::size_t>(N, count - k));
+                    for (std::size_t j = 0; j < n; ++j, ++seen) {
+                        const auto one = OutputLayout<typename P::Out>::to_floats(P{}(in[k + j], g));
+                        const auto lanes = OutputLayout<typename P::Out>::to_floats(outs[j]);
+                        for (std::size_t f = 0; f < one.size(); ++f)
+                            EXPECT_TRUE(same_bits_or_both_nan(one[f], lanes[f]))
+                                << P::name << " in " << N << " lanes, vertex " << k + j << " of " << count
+                                << ", float " << f << ": " << one[f] << " one at a time, " << lanes[f]
+                                << " in lanes";
+                    }
+                });
+        });
         EXPECT_EQ(seen, count);
+    }
+}
+template <typename P>
+void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
+    for (const int lanes : lane_widths_here()) {
+        if (lanes == 4) expect_lanes_equal_one_vertex_at_a_time<P, 4>(seed);
+        if (lanes == 8) expect_lanes_equal_one_vertex_at_a_time<P, 8>(seed);
     }
 }
 TEST(VertexLanes, EveryLaneProgramGivesTheBitsOfOneVertexAtATime) {
@@ -624,9 +644,9 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
         }
 }
 
-// Why: the vertex stage's lanes must cover every vertex once, in chunks and batches whose last
-// lanes are partial, and store what the program gives for it, with the outcode and window position
-// setup reads.
+// Why: the vertex stage's lanes, 4 or 8 of them, must cover every vertex once, in chunks and
+// batches whose last lanes are partial, and store what the program gives for it, with the outcode
+// and window position setup reads.
 TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     Mesh mesh;
     std::uint32_t state = 11;
@@ -646,27 +666,30 @@ TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     const Viewport vp{640, 480};
     const GuardBand guard = GuardBand::for_viewport(vp.width, vp.height, vp.grid.guard_window);
     ThreadPool pool(2);
-    std::vector<ClipVertex<OutputLayout<LambertWit::Out>::floats>> out;
-    std::vector<WindowVertex> windows(mesh.vertex_count());
-    run_vertex_stage(LambertWit{}, g, mesh, out, pool,
-                     softvs::detail::OutcodeAndWindow{guard, vp, windows.data()});
-    ASSERT_EQ(out.size(), mesh.vertex_count());
-    const ScopedFloatEnvironment flush;
-    std::size_t outside = 0;
-    for (std::size_t i = 0; i < out.size(); ++i) {
-        const auto one =
-            OutputLayout<LambertWit::Out>::to_floats(LambertWit{}(fetch_vertex<LambertWit::In>(mesh, i), g));
-        ASSERT_EQ(std::memcmp(one.data(), out[i].data(), sizeof(one)), 0) << "vertex " << i;
-        ASSERT_EQ(windows[i].code, outcode(one.data(), guard)) << "vertex " << i;
-        const WindowVertex w = vertex_window(one.data(), guard, vp);
-        ASSERT_TRUE(windows[i].valid == w.valid && windows[i].X == w.X && windows[i].Y == w.Y &&
-                    std::memcmp(&windows[i].z, &w.z, sizeof w.z) == 0 &&
-                    std::memcmp(&windows[i].w, &w.w, sizeof w.w) == 0)
-            << "vertex " << i;
-        outside += windows[i].code != 0;
+    for (const int lanes : lane_widths_here()) {
+        SCOPED_TRACE(std::to_string(lanes) + " lanes");
+        std::vector<ClipVertex<OutputLayout<LambertWit::Out>::floats>> out;
+        std::vector<WindowVertex> windows(mesh.vertex_count());
+        run_vertex_stage(LambertWit{}, g, mesh, out, pool,
+                         softvs::detail::OutcodeAndWindow{guard, vp, windows.data()}, {}, lanes);
+        ASSERT_EQ(out.size(), mesh.vertex_count());
+        const ScopedFloatEnvironment flush;
+        std::size_t outside = 0;
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            const auto one = OutputLayout<LambertWit::Out>::to_floats(
+                LambertWit{}(fetch_vertex<LambertWit::In>(mesh, i), g));
+            ASSERT_EQ(std::memcmp(one.data(), out[i].data(), sizeof(one)), 0) << "vertex " << i;
+            ASSERT_EQ(windows[i].code, outcode(one.data(), guard)) << "vertex " << i;
+            const WindowVertex w = vertex_window(one.data(), guard, vp);
+            ASSERT_TRUE(windows[i].valid == w.valid && windows[i].X == w.X && windows[i].Y == w.Y &&
+                        std::memcmp(&windows[i].z, &w.z, sizeof w.z) == 0 &&
+                        std::memcmp(&windows[i].w, &w.w, sizeof w.w) == 0)
+                << "vertex " << i;
+            outside += windows[i].code != 0;
+        }
+        EXPECT_GT(outside, 0u);  // the outcodes were put to the test
+        EXPECT_LT(outside, out.size());
     }
-    EXPECT_GT(outside, 0u);  // the outcodes were put to the test
-    EXPECT_LT(outside, out.size());
 }
 
 // A program over an arithmetic that reads every stream the vertex stage feeds, for the lanes' input
@@ -699,9 +722,9 @@ struct EveryStreamOf {
     }
 };
 
-// Why: the vertex stage reads a mesh's streams four vertices at a time straight into the lanes when
-// nothing deforms them, and through fetch_vertex when something does (here a morph target); both
-// must give each vertex what the program gives it one at a time.
+// Why: the vertex stage reads a mesh's streams a lane's vertices at a time straight into the lanes
+// when nothing deforms them, and through fetch_vertex when something does (here a morph target);
+// both must give each vertex what the program gives it one at a time, in lanes of any width.
 TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
     using P = EveryStreamOf<>;
     static_assert(hlsl::RunsInLanes<P>);
@@ -723,18 +746,21 @@ TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
     s.proj = hlsl::perspective_fov_lh(1.0, 1.5, 0.5, 10);
     const auto g = make_globals<P::Globals>(s);
     ThreadPool pool(2);
-    for (const VertexDeform deform : {VertexDeform{}, VertexDeform{&weights, nullptr}}) {
-        std::vector<ClipVertex<OutputLayout<P::Out>::floats>> out;
-        run_vertex_stage(P{}, g, mesh, out, pool, NothingAfter{}, deform);
-        ASSERT_EQ(out.size(), mesh.vertex_count());
-        const ScopedFloatEnvironment flush;
-        for (std::size_t i = 0; i < out.size(); ++i) {
-            const auto one = OutputLayout<P::Out>::to_floats(P{}(fetch_vertex<P::In>(mesh, i, deform), g));
-            for (std::size_t f = 0; f < one.size(); ++f)
-                ASSERT_TRUE(same_bits_or_both_nan(one[f], out[i][f]))
-                    << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
+    for (const int lanes : lane_widths_here())
+        for (const VertexDeform deform : {VertexDeform{}, VertexDeform{&weights, nullptr}}) {
+            SCOPED_TRACE(std::to_string(lanes) + " lanes");
+            std::vector<ClipVertex<OutputLayout<P::Out>::floats>> out;
+            run_vertex_stage(P{}, g, mesh, out, pool, NothingAfter{}, deform, lanes);
+            ASSERT_EQ(out.size(), mesh.vertex_count());
+            const ScopedFloatEnvironment flush;
+            for (std::size_t i = 0; i < out.size(); ++i) {
+                const auto one =
+                    OutputLayout<P::Out>::to_floats(P{}(fetch_vertex<P::In>(mesh, i, deform), g));
+                for (std::size_t f = 0; f < one.size(); ++f)
+                    ASSERT_TRUE(same_bits_or_both_nan(one[f], out[i][f]))
+                        << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
+            }
         }
-    }
 }
 
 // The lanes refuse what would make them differ from one vertex at a time (hlsl_lanes.hpp): no

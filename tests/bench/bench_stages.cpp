@@ -2,7 +2,8 @@
 // whole frame. The workload is the lpbench scene (scenes/lpbench_sphere.json): a UV sphere drawn
 // with lambert_wit, world = S(1, 0.4, 2) * R(30 deg about (1,1,0)), camera at (0,0,-4), RH, 60 deg fov.
 //
-//   BM_VertexStage    stage 1: run_vertex_stage of LambertWit over the sphere.       items = vertices
+//   BM_VertexStage    stage 1: run_vertex_stage of LambertWit over the sphere, in 4 and 8 lanes
+//                     (8 where the CPU has AVX2).                                    items = vertices
 //   BM_ClipTrivial    stage 2: the three outcodes of each sphere triangle, all inside (the common
 //                     case: what every triangle pays), read through the index buffer. items = triangles
 //   BM_ClipNear       stage 2: clip_triangle of hand-made triangles with one vertex behind the near
@@ -56,6 +57,7 @@
 #include "rasterizer/float_env.hpp"
 #include "rasterizer/hlsl.hpp"
 #include "rasterizer/program.hpp"
+#include "rasterizer/span_kernel.hpp"
 #include "rasterizer/stage1_vertex.hpp"
 #include "rasterizer/stage2_clip.hpp"
 #include "rasterizer/stage3_setup.hpp"
@@ -176,16 +178,24 @@ void sphere_args(benchmark::internal::Benchmark* b) {
 
 void BM_VertexStage(benchmark::State& state) {
     const SphereData& d = sphere_for(state);
+    const int lanes = int(state.range(2));
+    const span::Isa isa = lanes == 16 ? span::Isa::avx512 : lanes == 8 ? span::Isa::avx2 : span::Isa::sse2;
+    if (!span::supported(isa))
+        return state.SkipWithError("this CPU does not have the lanes' instruction set");
     ThreadPool pool(1);
     std::vector<Vertex> out;
     for (auto _ : state) {
-        run_vertex_stage(Program{}, d.globals, d.mesh, out, pool);
+        run_vertex_stage(Program{}, d.globals, d.mesh, out, pool, {}, {}, lanes);
         benchmark::DoNotOptimize(out.data());
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(state.iterations() * std::int64_t(d.mesh.vertex_count()));
 }
-BENCHMARK(BM_VertexStage)->Apply(sphere_args);
+BENCHMARK(BM_VertexStage)
+    ->ArgNames({"u", "v", "lanes"})
+    ->ArgsProduct({{64}, {32}, {4, 8}})
+    ->ArgsProduct({{256}, {128}, {4, 8}})
+    ->Unit(benchmark::kMicrosecond);
 
 // ---- stage 2: clipping -----------------------------------------------------------------------------
 
