@@ -99,7 +99,7 @@ void BinnedDrawOf<R, S>::raster_band(int band, BandTarget& target, PipelineStats
 
 // What setup reads of each vertex besides its outputs, computed once per vertex in the vertex
 // stage's pass (stage1_vertex.hpp's `after`), while the vertex is in cache: its outcode and window
-// position, four at a time for a program run in lanes.
+// position, four at a time (a window kernel call) for a program run in lanes.
 struct OutcodeAndWindow {
     const GuardBand& guard;
     const Viewport& vp;
@@ -495,6 +495,7 @@ class Frame {
     void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
              const DrawState& state, const Viewport& vp) {
         using R = PixelStageOf<P>;
+        if constexpr (hlsl::RunsInLanes<P>) (void)vertex_lanes();  // a bad SOFTVS_VERTEX_LANES throws here
         auto& d = next_draw<detail::BinnedDrawOf<R, S>>();
         d.stage = pixel_stage_of(program, globals);
         d.pixel_state = pixel_state;

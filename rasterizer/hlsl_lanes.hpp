@@ -27,8 +27,9 @@
 // vector: an aggregate of floats wider than 16 bytes is passed in memory under every instruction
 // set, where a 32-byte vector would go in a YMM register with AVX and in memory without, and caller
 // and callee would disagree. The raw vectors (Vector, Mask, Four) only pass between always-inlined
-// functions. Measured (docs/performance.md): 8 lanes take the lpbench sphere's vertex stage from
-// 181 to 143 us; 16 lanes in AVX-512's registers took 186 us, so there are none.
+// functions, and the one function of AVX2's, sqrt, takes and returns FloatLanesN. Measured
+// (docs/performance.md, item 33): 8 lanes take the 256x128 sphere's vertex stage from about 180 to
+// about 145 us; 16 lanes in AVX-512's registers took about 190, so there are none.
 #pragma once
 
 #include <array>
@@ -163,7 +164,12 @@ template <int N>
     return FloatLanesN<4>(_mm_sqrt_ps(x.vector()));
 }
 [[gnu::target(SOFTVS_LANES8_TARGET)]] inline FloatLanesN<8> sqrt(const FloatLanesN<8>& x) {
-    return FloatLanesN<8>(_mm256_sqrt_ps(x.vector()));
+    __m256 v;  // from the floats, not by vector(): no call here may return a YMM vector (Clang refuses)
+    __builtin_memcpy(&v, x.f, sizeof v);
+    const __m256 root = _mm256_sqrt_ps(v);
+    FloatLanesN<8> r;
+    __builtin_memcpy(r.f, &root, sizeof root);
+    return r;
 }
 
 // hlsl.hpp's max, min and saturate, lane by lane: the same comparisons, so NaN goes the same way.
@@ -249,19 +255,32 @@ namespace softvs::hlsl {
 
 // f(), with everything it calls inlined into one function compiled for N lanes' registers: SSE
 // for 4 (the baseline), AVX2 for 8 (the top of this file says why that is safe in a unit built for
-// the baseline). Call it only where the CPU has that instruction set.
+// the baseline). Call it only where the CPU has that instruction set. Under GCC the function is
+// optimised as at -O3 whatever the unit's level: at -O2, GCC left the lanes' loops over their 8
+// floats rolled, and 8 lanes took 421 us where 4 took 278 (`BM_VertexStage` 256x128 built at -O2;
+// with the attribute, 163 us). Clang's `flatten` inlines one level, so under Clang the vertex stage
+// runs 4 lanes unless asked for 8 (kLanesInlineDeeply, stage1_vertex.hpp).
+#if defined(__clang__)
+#define SOFTVS_LANES_OPTIMIZE
+inline constexpr bool kLanesInlineDeeply = false;
+#else
+#define SOFTVS_LANES_OPTIMIZE __attribute__((optimize("O3")))
+inline constexpr bool kLanesInlineDeeply = true;
+#endif
 namespace detail {
 template <typename F>
-[[gnu::flatten]] void compiled_for_sse(F& f) {
+[[gnu::flatten]] SOFTVS_LANES_OPTIMIZE void compiled_for_sse(F& f) {
     f();
 }
 template <typename F>
-[[gnu::flatten, gnu::target(SOFTVS_LANES8_TARGET)]] void compiled_for_avx2(F& f) {
+[[gnu::flatten, gnu::target(SOFTVS_LANES8_TARGET)]] SOFTVS_LANES_OPTIMIZE void compiled_for_avx2(F& f) {
     f();
 }
 }  // namespace detail
+#undef SOFTVS_LANES_OPTIMIZE
 template <int N, typename F>
 void compiled_for_lanes(F&& f) {
+    static_assert(N == 4 || N == 8);
     if constexpr (N == 4)
         detail::compiled_for_sse(f);
     else

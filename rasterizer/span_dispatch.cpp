@@ -1,5 +1,6 @@
 // span_dispatch.cpp — which span kernel runs (span_kernel.hpp): the widest instruction set the CPU
 // and the OS support, chosen once.
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -127,33 +128,30 @@ const Kernels& kernels() {
 namespace softvs {
 
 namespace {
-int checked_vertex_lanes(int lanes, const std::string& what) {
-    using span::Isa;
-    if (lanes != 4 && lanes != 8)
-        throw std::invalid_argument(what + ": the vertex stage runs in 4 or 8 lanes");
-    const Isa isa = lanes == 4 ? Isa::sse2 : Isa::avx2;
-    if (!span::supported(isa))
-        throw std::invalid_argument(what + ": " + std::to_string(lanes) + " lanes need " +
-                                    std::string(span::to_string(isa)) + ", which this CPU does not have");
-    return lanes;
+int checked_vertex_lanes(long lanes, const std::string& what) {
+    if (lanes != 4 && lanes != 8) throw std::runtime_error(what + ": the vertex stage runs in 4 or 8 lanes");
+    if (lanes == 8 && !span::supported(span::Isa::avx2))
+        throw std::runtime_error(what + ": 8 lanes need avx2, which this CPU does not have");
+    return int(lanes);
 }
-int choose_vertex_lanes() {
-    if (const char* lanes = std::getenv("SOFTVS_VERTEX_LANES"); lanes && *lanes) {
-        char* end = nullptr;
-        const long n = std::strtol(lanes, &end, 10);
-        const std::string what = std::string("SOFTVS_VERTEX_LANES=") + lanes;
-        if (*end != '\0') throw std::invalid_argument(what + ": not a number of lanes (4 or 8)");
-        return checked_vertex_lanes(int(n), what);
-    }
-    return span::kernels().vertex_lanes;
+// SOFTVS_VERTEX_LANES's lanes, or 0 when it is not set.
+int environment_vertex_lanes() {
+    const char* lanes = std::getenv("SOFTVS_VERTEX_LANES");
+    if (!lanes || !*lanes) return 0;
+    const std::string what = std::string("SOFTVS_VERTEX_LANES=") + lanes;
+    char* end = nullptr;
+    const long n = std::strtol(lanes, &end, 10);
+    if (*end != '\0') throw std::runtime_error(what + ": not a number of lanes (4 or 8)");
+    return checked_vertex_lanes(n, what);
 }
 }  // namespace
 
-int vertex_lanes(int requested) {
+int vertex_lanes(int requested, int widest) {
     if (requested != 0)
         return checked_vertex_lanes(requested, "vertex_lanes(" + std::to_string(requested) + ")");
-    static const int chosen = choose_vertex_lanes();  // as kernels(): fixed for the process
-    return chosen;
+    static const int from_environment = environment_vertex_lanes();  // as kernels(): read once
+    if (from_environment != 0) return from_environment;
+    return std::min(span::kernels().vertex_lanes, widest);
 }
 
 }  // namespace softvs

@@ -144,9 +144,10 @@ inline constexpr int kMinKernelSpan = 4;
 namespace softvs {
 
 // The lanes the vertex stage runs a program in: `requested` (4, or 8 with AVX2) when this CPU has its
-// instruction set (std::invalid_argument otherwise); with 0, those the environment variable
-// SOFTVS_VERTEX_LANES names (for measuring one against another), or else the span kernels' set's
-// (kernels(): the best the CPU has, or SOFTVS_SPAN_ISA's). Chosen once.
-int vertex_lanes(int requested = 0);
+// instruction set (std::runtime_error otherwise, as for SOFTVS_SPAN_ISA); with 0, those the
+// environment variable SOFTVS_VERTEX_LANES names (for measuring one against another, read once), or
+// else the span kernels' set's (kernels(): the best the CPU has, or SOFTVS_SPAN_ISA's), at most
+// `widest`.
+int vertex_lanes(int requested = 0, int widest = 8);
 
 }  // namespace softvs

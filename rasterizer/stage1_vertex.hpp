@@ -32,22 +32,17 @@ struct NothingAfter {
 // Vertices assembled ahead of the program (shade_in_lanes says why): a choice, not tuned; a
 // multiple of the widest lanes.
 inline constexpr std::size_t kVertexBatch = 16;
-static_assert(kVertexBatch % 8 == 0);
+static_assert(kVertexBatch % 8 == 0);  // 8: the widest lanes
 
-// A program that runs in N lanes (hlsl_lanes.hpp) gets its globals broadcast once per draw; any
-// other program reads its own.
-template <VertexProgram P, int N = hlsl::kVertexLanes>
-auto globals_in_lanes(const typename P::Globals& globals) {
-    if constexpr (hlsl::RunsInLanes<P>) {
-        typename hlsl::LanesOf<P, N>::type::Globals lane_globals;
-        lanes::broadcast(globals, lane_globals);
-        return lane_globals;
-    } else {
-        return nullptr;
-    }
-}
 template <VertexProgram P, int N>
 using LaneGlobals = typename hlsl::LanesOf<P, N>::type::Globals;
+// A program that runs in N lanes (hlsl_lanes.hpp) gets its globals broadcast once per draw.
+template <VertexProgram P, int N>
+LaneGlobals<P, N> globals_in_lanes(const typename P::Globals& globals) {
+    LaneGlobals<P, N> lane_globals;
+    lanes::broadcast(globals, lane_globals);
+    return lane_globals;
+}
 
 // The program over vertices 0 .. count - 1 of a batch, N at once: inputs(k, live) gives the lanes'
 // In for vertices k .. k + live - 1 (the last N may be fewer: the other lanes' outputs are
@@ -131,7 +126,7 @@ void shade_one_at_a_time(const P& program, const typename P::Globals& globals, c
 }
 
 // The vertex stage, in chunks of vertices in parallel; a program that runs in lanes runs in
-// `lanes` of them (4, or 8 where the CPU has AVX2; vertex_lanes() by default).
+// `lanes` of them (4, or 8 where the CPU has AVX2; by default vertex_lanes()'s, 4 under Clang).
 template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ShadedVertex<P>>& out, ThreadPool& pool, const After& after = {},
@@ -153,7 +148,8 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
                 });
             });
         };
-        switch (vertex_lanes(lanes)) {
+        // Under Clang, 8 lanes would run the program as baseline code (hlsl_lanes.hpp): 4 unless asked.
+        switch (vertex_lanes(lanes, hlsl::kLanesInlineDeeply ? 8 : 4)) {
             case 8:
                 return in_lanes(std::integral_constant<int, 8>{});
             default:

@@ -3,12 +3,14 @@
 // worked out by hand in the comments next to them.
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <initializer_list>
 #include <iostream>
 #include <limits>
 #include <numbers>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -547,26 +549,30 @@ void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
         typename P::In in[kVertexBatch];
         for (auto& v : in) fill_probes(v, state);
         const std::size_t count = 1 + std::size_t(round) % kVertexBatch;
-        std::size_t seen = 0;
+        using Floats = decltype(OutputLayout<typename P::Out>::to_floats(std::declval<typename P::Out>()));
+        std::vector<Floats> lanes;
+        std::vector<std::pair<std::size_t, std::size_t>> calls;  // each call's first vertex and count
         const auto lane_globals = globals_in_lanes<P, N>(g);
-        // Compiled as the vertex stage compiles it: for N lanes' registers.
+        // Compiled as the vertex stage compiles it, for N lanes' registers; the one-vertex reference
+        // outside it, in the baseline's code.
         hlsl::compiled_for_lanes<N>([&] {
-            run_in_lanes<P, N>(
-                in, count, lane_globals, [&](std::size_t k, const auto& outs, const auto&, std::size_t n) {
-                    EXPECT_EQ(k, seen);
-                    EXPECT_EQ(n, std::min<std::size_t>(N, count - k));
-                    for (std::size_t j = 0; j < n; ++j, ++seen) {
-                        const auto one = OutputLayout<typename P::Out>::to_floats(P{}(in[k + j], g));
-                        const auto lanes = OutputLayout<typename P::Out>::to_floats(outs[j]);
-                        for (std::size_t f = 0; f < one.size(); ++f)
-                            EXPECT_TRUE(same_bits_or_both_nan(one[f], lanes[f]))
-                                << P::name << " in " << N << " lanes, vertex " << k + j << " of " << count
-                                << ", float " << f << ": " << one[f] << " one at a time, " << lanes[f]
-                                << " in lanes";
-                    }
-                });
+            run_in_lanes<P, N>(in, count, lane_globals,
+                               [&](std::size_t k, const auto& outs, const auto&, std::size_t n) {
+                                   calls.emplace_back(k, n);
+                                   for (std::size_t j = 0; j < n; ++j)
+                                       lanes.push_back(OutputLayout<typename P::Out>::to_floats(outs[j]));
+                               });
         });
-        EXPECT_EQ(seen, count);
+        ASSERT_EQ(lanes.size(), count);
+        for (std::size_t c = 0; c < calls.size(); ++c)
+            EXPECT_EQ(calls[c], std::pair(c * N, std::min<std::size_t>(N, count - c * N)));
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto one = OutputLayout<typename P::Out>::to_floats(P{}(in[i], g));
+            for (std::size_t f = 0; f < one.size(); ++f)
+                EXPECT_TRUE(same_bits_or_both_nan(one[f], lanes[i][f]))
+                    << P::name << " in " << N << " lanes, vertex " << i << " of " << count << ", float " << f
+                    << ": " << one[f] << " one at a time, " << lanes[i][f] << " in lanes";
+        }
     }
 }
 template <typename P>
@@ -650,7 +656,7 @@ TEST(VertexLanes, OutcodesAndWindowPositionsAreTheOneVertexOnes) {
 TEST(VertexLanes, TheVertexStageStoresWhatTheProgramGivesForEachVertex) {
     Mesh mesh;
     std::uint32_t state = 11;
-    for (int i = 0; i < 4099; ++i) {  // 8 chunks of 512 (two threads), then 3 vertices
+    for (int i = 0; i < 4101; ++i) {  // 8 chunks of 512 (two threads), then 5 vertices: 5 of 8 lanes
         float p[3], n[3];
         for (float& x : p) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 4 - 2;
         for (float& x : n) x = (float(state = state * 1664525u + 1013904223u) / 4294967296.0f) * 2 - 1;
@@ -731,7 +737,7 @@ TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
     Mesh mesh;
     MorphTarget target;
     std::uint32_t state = 31;
-    for (int i = 0; i < 1027; ++i) {
+    for (int i = 0; i < 1031; ++i) {  // 4 chunks of 256, then 7 vertices: 3 of 4 lanes, 7 of 8
         auto v3 = [&] { return float3(probe_float(state), probe_float(state), probe_float(state)); };
         mesh.positions.push_back(v3()), mesh.normals.push_back(v3());
         mesh.colors.push_back(
@@ -761,6 +767,24 @@ TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
                         << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
             }
         }
+}
+
+// Why: the vertex stage's lanes are 4 or 8, 8 only where the CPU has AVX2, and asking for any other
+// (or for 8 without AVX2) must be refused, not run.
+TEST(VertexLanes, OnlyFourOrEightWhereTheCpuHasThem) {
+    EXPECT_EQ(vertex_lanes(4), 4);
+    for (const int bad : {1, 2, 5, 16, -4}) EXPECT_THROW(vertex_lanes(bad), std::runtime_error) << bad;
+    if (span::supported(span::Isa::avx2)) {
+        EXPECT_EQ(vertex_lanes(8), 8);
+    } else {
+        EXPECT_THROW(vertex_lanes(8), std::runtime_error);
+    }
+    const int chosen = vertex_lanes();
+    EXPECT_TRUE(chosen == 4 || chosen == 8);
+    if (!std::getenv("SOFTVS_VERTEX_LANES")) {  // the environment overrides both
+        EXPECT_EQ(chosen, span::kernels().vertex_lanes);
+        EXPECT_EQ(vertex_lanes(0, 4), 4);  // at most the widest asked for (Clang's default)
+    }
 }
 
 // The lanes refuse what would make them differ from one vertex at a time (hlsl_lanes.hpp): no

@@ -179,9 +179,7 @@ void sphere_args(benchmark::internal::Benchmark* b) {
 void BM_VertexStage(benchmark::State& state) {
     const SphereData& d = sphere_for(state);
     const int lanes = int(state.range(2));
-    const span::Isa isa = lanes == 16 ? span::Isa::avx512 : lanes == 8 ? span::Isa::avx2 : span::Isa::sse2;
-    if (!span::supported(isa))
-        return state.SkipWithError("this CPU does not have the lanes' instruction set");
+    if (lanes == 8 && !span::supported(span::Isa::avx2)) return state.SkipWithError("8 lanes need AVX2");
     ThreadPool pool(1);
     std::vector<Vertex> out;
     for (auto _ : state) {
