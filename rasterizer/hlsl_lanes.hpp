@@ -258,9 +258,9 @@ namespace softvs::hlsl {
 // the baseline). Call it only where the CPU has that instruction set. Under GCC the function is
 // optimised as at -O3 whatever the unit's level: at -O2, GCC left the lanes' loops over their 8
 // floats rolled, and 8 lanes took 421 us where 4 took 278 (`BM_VertexStage` 256x128 built at -O2;
-// with the attribute, 163 us). Clang's `flatten` inlines one level, so under Clang the vertex stage
-// runs 4 lanes unless asked for 8 (kLanesInlineDeeply, stage1_vertex.hpp).
-#if defined(__clang__)
+// with the attribute, 163 us). Clang's `flatten` inlines one level, and at -O0 nothing is inlined,
+// so there the vertex stage runs 4 lanes unless asked for 8 (kLanesInlineDeeply, stage1_vertex.hpp).
+#if defined(__clang__) || !defined(__OPTIMIZE__)
 #define SOFTVS_LANES_OPTIMIZE
 inline constexpr bool kLanesInlineDeeply = false;
 #else

@@ -151,7 +151,7 @@ int vertex_lanes(int requested, int widest) {
         return checked_vertex_lanes(requested, "vertex_lanes(" + std::to_string(requested) + ")");
     static const int from_environment = environment_vertex_lanes();  // as kernels(): read once
     if (from_environment != 0) return from_environment;
-    return std::min(span::kernels().vertex_lanes, widest);
+    return widest < 8 ? 4 : span::kernels().vertex_lanes;
 }
 
 }  // namespace softvs

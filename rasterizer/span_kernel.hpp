@@ -146,8 +146,8 @@ namespace softvs {
 // The lanes the vertex stage runs a program in: `requested` (4, or 8 with AVX2) when this CPU has its
 // instruction set (std::runtime_error otherwise, as for SOFTVS_SPAN_ISA); with 0, those the
 // environment variable SOFTVS_VERTEX_LANES names (for measuring one against another, read once), or
-// else the span kernels' set's (kernels(): the best the CPU has, or SOFTVS_SPAN_ISA's), at most
-// `widest`.
+// else the span kernels' set's (kernels(): the best the CPU has, or SOFTVS_SPAN_ISA's), or 4 when
+// `widest` is below 8.
 int vertex_lanes(int requested = 0, int widest = 8);
 
 }  // namespace softvs

@@ -126,7 +126,7 @@ void shade_one_at_a_time(const P& program, const typename P::Globals& globals, c
 }
 
 // The vertex stage, in chunks of vertices in parallel; a program that runs in lanes runs in
-// `lanes` of them (4, or 8 where the CPU has AVX2; by default vertex_lanes()'s, 4 under Clang).
+// `lanes` of them (4, or 8 where the CPU has AVX2; by default vertex_lanes()'s, 4 under Clang or -O0).
 template <VertexProgram P, typename After = NothingAfter>
 void run_vertex_stage(const P& program, const typename P::Globals& globals, const Mesh& mesh,
                       std::vector<ShadedVertex<P>>& out, ThreadPool& pool, const After& after = {},
@@ -148,7 +148,7 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
                 });
             });
         };
-        // Under Clang, 8 lanes would run the program as baseline code (hlsl_lanes.hpp): 4 unless asked.
+        // Under Clang or at -O0, 8 lanes would run the program as baseline code (hlsl_lanes.hpp).
         switch (vertex_lanes(lanes, hlsl::kLanesInlineDeeply ? 8 : 4)) {
             case 8:
                 return in_lanes(std::integral_constant<int, 8>{});
