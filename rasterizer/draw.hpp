@@ -495,8 +495,20 @@ class Frame {
     void add(const P& program, const typename P::Globals& globals, const S& pixel_state, const Mesh& mesh,
              const DrawState& state, const Viewport& vp) {
         using R = PixelStageOf<P>;
-        if constexpr (hlsl::RunsInLanes<P>) (void)vertex_lanes();  // a bad SOFTVS_VERTEX_LANES throws here
         auto& d = next_draw<detail::BinnedDrawOf<R, S>>();
+        try {
+            shade_and_bin(d, program, globals, pixel_state, mesh, state, vp);
+        } catch (...) {
+            --used_;  // a draw that fails (an index past the last vertex, a bad SOFTVS_VERTEX_LANES, ...)
+            throw;    // is dropped, its counts too
+        }
+    }
+
+    // The draw's stages 1-4: its vertices shaded, its triangles set up and binned into d.
+    template <typename D, VertexProgram P, typename S>
+    void shade_and_bin(D& d, const P& program, const typename P::Globals& globals, const S& pixel_state,
+                       const Mesh& mesh, const DrawState& state, const Viewport& vp) {
+        using R = PixelStageOf<P>;
         d.stage = pixel_stage_of(program, globals);
         d.pixel_state = pixel_state;
         d.viewport = vp;
@@ -510,10 +522,8 @@ class Frame {
         std::vector<PipelineStats> stats(pool_.size());
         stats[0].vertices_shaded += v.shaded.size();
         if (!detail::SetupAndBin<typename R::Layout, observes_pixels<S>()>::run(
-                v.shaded, v.windows, guard, mesh, state.cull, state.back_faces, vp, pool_, d.chunks, stats)) {
-            --used_;  // an index past the last vertex: the draw is dropped, its counts too
+                v.shaded, v.windows, guard, mesh, state.cull, state.back_faces, vp, pool_, d.chunks, stats))
             throw std::invalid_argument(validate(mesh));
-        }
         for (std::size_t w = 0; w < stats.size(); ++w) per_worker_[w] += stats[w];
     }
 

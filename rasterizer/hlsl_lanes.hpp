@@ -136,8 +136,8 @@ template <int N>
     return L(typename L::Vector((when & Mask(a.vector())) | (~when & Mask(b.vector()))));
 }
 
-// The lanes in SSE registers of four, and back: how the wide lanes use SSE's instructions that
-// GCC's and Clang's vector types have no operator for (the square root, the 4x4 transposes).
+// The lanes in SSE registers of four, and back: how the wide lanes use SSE's 4x4 transposes
+// (vertex_lanes.hpp), which GCC's and Clang's vector types have no operator for.
 using Four = float __attribute__((vector_size(16)));  // __m128 without its may_alias
 template <int N>
 [[gnu::always_inline]] inline std::array<Four, N / 4> fours(const typename FloatLanesN<N>::Vector& v) {
@@ -155,8 +155,9 @@ template <int N>
         return L(__builtin_shufflevector(q[0], q[1], 0, 1, 2, 3, 4, 5, 6, 7));
 }
 
-// sqrtps: IEEE, as sqrtss. Eight lanes' is one AVX instruction (two SSE ones, in fours, took a
-// fifth of the vertex stage: the second waits for the first), so it is a function of AVX2's,
+// sqrtps: IEEE, as sqrtss. Eight lanes' is one AVX instruction (as two SSE ones, in fours, the
+// 8-lane vertex stage took longer than the 4-lane one: docs/performance.md, item 33), so it is a
+// function of AVX2's,
 // inlined into the vertex stage's loop compiled for it, and called from baseline code (a program's
 // copy that was not inlined) only on a CPU that has it: only that loop runs 8 lanes. It takes and
 // returns FloatLanesN, whose calling convention is the same under every instruction set.

@@ -1,6 +1,5 @@
 // span_dispatch.cpp — which span kernel runs (span_kernel.hpp): the widest instruction set the CPU
 // and the OS support, chosen once.
-#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>

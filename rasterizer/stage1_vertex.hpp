@@ -139,8 +139,8 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
     auto end = [&](std::size_t chunk) { return std::min(n, (chunk + 1) * chunk_size); };
     if constexpr (hlsl::RunsInLanes<P>) {
         auto in_lanes = [&]<int N>(std::integral_constant<int, N>) {
-            alignas(64) const LaneGlobals<P, N> lane_globals =
-                globals_in_lanes<P, N>(globals);  // whole lines
+            // On whole cache lines: a choice, not measured.
+            alignas(64) const LaneGlobals<P, N> lane_globals = globals_in_lanes<P, N>(globals);
             pool.parallel_for(chunks, [&](std::size_t chunk, unsigned) {
                 hlsl::compiled_for_lanes<N>([&] {
                     shade_in_lanes<P, N>(lane_globals, mesh, out.data(), begin(chunk), end(chunk), after,
@@ -149,12 +149,10 @@ void run_vertex_stage(const P& program, const typename P::Globals& globals, cons
             });
         };
         // Under Clang or at -O0, 8 lanes would run the program as baseline code (hlsl_lanes.hpp).
-        switch (vertex_lanes(lanes, hlsl::kLanesInlineDeeply ? 8 : 4)) {
-            case 8:
-                return in_lanes(std::integral_constant<int, 8>{});
-            default:
-                return in_lanes(std::integral_constant<int, 4>{});
-        }
+        if (vertex_lanes(lanes, hlsl::kLanesInlineDeeply ? 8 : 4) == 8)
+            in_lanes(std::integral_constant<int, 8>{});
+        else
+            in_lanes(std::integral_constant<int, 4>{});
     } else {
         pool.parallel_for(chunks, [&](std::size_t chunk, unsigned) {
             shade_one_at_a_time(program, globals, mesh, out.data(), begin(chunk), end(chunk), after, deform);

@@ -75,9 +75,7 @@ template <int N, typename S, typename L>
             _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
             x[q] = r0, y[q] = r1, z[q] = r2, w[q] = r3;
         }
-        using F = FloatLanesN<N>;
         l = L(hlsl::from_fours<N>(x), hlsl::from_fours<N>(y), hlsl::from_fours<N>(z), hlsl::from_fours<N>(w));
-        static_assert(std::is_same_v<L, glm::vec<4, F>>);
     } else {
         static_assert(is_glm_vec_or_mat<S>, "an input the lanes cannot hold: floats, vectors, matrices");
         for (glm::length_t i = 0; i < S::length(); ++i) {

@@ -523,12 +523,6 @@ bool same_bits_or_both_nan(float a, float b) {
     return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
 }
 
-// Why: a program runs in lanes only because each lane does that vertex's float operations in the
-// same order, so every output must be the same bits as the program run once per vertex, zero's sign
-// included, for any globals and inputs and any count of the last lanes. A NaN must be a NaN: which
-// one (its sign) follows the order the compiler gives a commutative operation's operands, in the
-// scalar code too, and nothing downstream tells NaNs apart (every comparison is false, saturate
-// makes each 0).
 // The lane widths this CPU runs (4 always; 8 with AVX2), saying when it skips 8.
 std::vector<int> lane_widths_here() {
     if (span::supported(span::Isa::avx2)) return {4, 8};
@@ -536,6 +530,12 @@ std::vector<int> lane_widths_here() {
     return {4};
 }
 
+// Why: a program runs in lanes only because each lane does that vertex's float operations in the
+// same order, so every output must be the same bits as the program run once per vertex, zero's sign
+// included, for any globals and inputs and any count of the last lanes. A NaN must be a NaN: which
+// one (its sign) follows the order the compiler gives a commutative operation's operands, in the
+// scalar code too, and nothing downstream tells NaNs apart (every comparison is false, saturate
+// makes each 0).
 template <typename P, int N>
 void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
     const ScopedFloatEnvironment flush;  // as every pipeline thread runs
