@@ -46,15 +46,14 @@ LaneGlobals<P, N> globals_in_lanes(const typename P::Globals& globals) {
 
 // The program over vertices 0 .. count - 1 of a batch, N at once: inputs(k, live) gives the lanes'
 // In for vertices k .. k + live - 1 (the last N may be fewer: the other lanes' outputs are
-// dropped), and done(k, outs, lane_out, live) gets their outputs per vertex and as the program gave
-// them. Inlined, with all it calls, into code compiled for N lanes (hlsl::compiled_for_lanes).
+// dropped), and done(k, lane_out, live) gets their outputs as the program gave them. Inlined, with
+// all it calls, into code compiled for N lanes (hlsl::compiled_for_lanes).
 template <VertexProgram P, int N, typename Inputs, typename Done>
 inline void run_in_lanes(std::size_t count, Inputs&& inputs, const LaneGlobals<P, N>& globals, Done&& done) {
     using LaneProgram = typename hlsl::LanesOf<P, N>::type;
     for (std::size_t k = 0; k < count; k += N) {
         const std::size_t live = std::min(std::size_t(N), count - k);
-        const auto lane_out = LaneProgram{}(inputs(k, live), globals);
-        done(k, lanes::scatter_outputs<N, typename P::Out>(lane_out), lane_out, live);
+        done(k, LaneProgram{}(inputs(k, live), globals), live);
     }
 }
 
@@ -86,10 +85,15 @@ inline void shade_in_lanes(const LaneGlobals<P, N>& lane_globals, const Mesh& me
     typename P::In in[kVertexBatch];
     for (std::size_t first = begin; first < end; first += kVertexBatch) {
         const std::size_t count = std::min(kVertexBatch, end - first);
-        auto done = [&](std::size_t k, const auto& outs, const auto& lane_out, std::size_t live) {
+        auto done = [&](std::size_t k, const auto& lane_out, std::size_t live) {
+            using Layout = OutputLayout<typename P::Out>;
             const std::size_t i = first + k;
-            for (std::size_t j = 0; j < live; ++j)
-                out[i + j] = OutputLayout<typename P::Out>::to_floats(outs[j]);
+            if (Layout::is_float_array && live == std::size_t(N)) {
+                lanes::scatter_to_floats<N>(lane_out, out + i);
+            } else {
+                const auto outs = lanes::scatter_outputs<N, typename P::Out>(lane_out);
+                for (std::size_t j = 0; j < live; ++j) out[i + j] = Layout::to_floats(outs[j]);
+            }
             if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
                 after.lanes(i, live, lane_out.SV_Position);
             else

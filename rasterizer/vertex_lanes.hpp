@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -145,14 +146,49 @@ template <int N, typename Out, typename LaneOut>
     return out;
 }
 
+// The lanes' Out into N vertices' floats (OutputLayout's, for an Out of floats only: its members'
+// floats in order), each member straight from its lanes: a float4 by 4x4 transposes, any other
+// member lane by lane. (scatter_outputs and a copy of each vertex did the same in twice the stores.)
+template <int N, std::size_t F, typename M>
+[[gnu::always_inline]] inline void scatter_member(const M& m, std::array<float, F>* out, std::size_t& at) {
+    if constexpr (std::is_same_v<M, FloatLanesN<N>>) {
+        for (int k = 0; k < N; ++k) out[k][at] = m[k];
+        at += 1;
+    } else if constexpr (std::is_same_v<M, glm::vec<4, FloatLanesN<N>>>) {
+        const auto x = hlsl::fours<N>(m.x.vector()), y = hlsl::fours<N>(m.y.vector()),
+                   z = hlsl::fours<N>(m.z.vector()), w = hlsl::fours<N>(m.w.vector());
+        for (int q = 0; q < N / 4; ++q) {
+            __m128 r0 = x[q], r1 = y[q], r2 = z[q], r3 = w[q];
+            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+            _mm_storeu_ps(out[4 * q].data() + at, r0), _mm_storeu_ps(out[4 * q + 1].data() + at, r1);
+            _mm_storeu_ps(out[4 * q + 2].data() + at, r2), _mm_storeu_ps(out[4 * q + 3].data() + at, r3);
+        }
+        at += 4;
+    } else {
+        static_assert(is_glm_vec_or_mat<M> && is_float_lanes<typename M::value_type>,
+                      "an output the lanes cannot hold: floats, vectors, matrices");
+        for (glm::length_t c = 0; c < M::length(); ++c) scatter_member<N>(m[c], out, at);
+    }
+}
+template <int N, std::size_t F, typename LaneOut>
+[[gnu::always_inline]] inline void scatter_to_floats(const LaneOut& l, std::array<float, F>* out) {
+    std::size_t at = 0;
+    std::apply([&](const auto&... m) { (scatter_member<N>(m, out, at), ...); }, reflect::tie_members(l));
+}
+
 // The lanes' In for vertices first .. first + live - 1 (live <= N) read straight from the mesh's
 // streams, when nothing deforms them: fetch_vertex's conversions lane by lane (a stream's element
 // truncated to the member's length; POSITION's w 1 when it has one), the unused lanes repeating
 // vertex `first`.
+//
+// With N live vertices that each have a next one in a stream of 3 or 4 floats, that stream's
+// members are read as 16 bytes a vertex (a float3's reads the next vertex's first float, unused)
+// and turned into lanes by 4x4 transposes: the same floats, a shuffle where there was an insert.
 template <int N, typename LaneIn>
 [[gnu::always_inline]] inline LaneIn fetch_inputs(const Mesh& m, std::size_t first, std::size_t live) {
     std::size_t index[N];
     for (std::size_t k = 0; k < std::size_t(N); ++k) index[k] = first + (k < live ? k : 0);
+    const bool whole = live == std::size_t(N);
     // POSITION alone may be one longer than its stream (w = 1); any other member is truncated.
     auto from = [&](const auto& stream, auto& member, auto position) {
         using S = typename std::remove_cvref_t<decltype(stream)>::value_type;
@@ -161,6 +197,20 @@ template <int N, typename LaneIn>
             is_glm_vec_or_mat<L> && L::length() <= S::length() + (decltype(position)::value ? 1 : 0),
             "an input the lanes cannot hold: a float vector no longer than its stream");
         using F = FloatLanesN<N>;
+        if constexpr ((S::length() == 3 || S::length() == 4) && sizeof(S) == S::length() * sizeof(float))
+            if (whole && first + N < stream.size()) {
+                std::array<hlsl::Four, N / 4> column[4];
+                for (int q = 0; q < N / 4; ++q) {
+                    const S* v = &stream[first + 4 * q];
+                    __m128 r0 = _mm_loadu_ps(glm::value_ptr(v[0])), r1 = _mm_loadu_ps(glm::value_ptr(v[1])),
+                           r2 = _mm_loadu_ps(glm::value_ptr(v[2])), r3 = _mm_loadu_ps(glm::value_ptr(v[3]));
+                    _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+                    column[0][q] = r0, column[1][q] = r1, column[2][q] = r2, column[3][q] = r3;
+                }
+                for (glm::length_t c = 0; c < L::length(); ++c)
+                    member[c] = c < S::length() ? hlsl::from_fours<N>(column[c]) : F(1.0f);
+                return;
+            }
         for (glm::length_t c = 0; c < L::length(); ++c)
             member[c] = c < S::length() ? [&]<int... K>(std::integer_sequence<int, K...>) {
                 return F(typename F::Vector{stream[index[K]][c]...});
