@@ -88,9 +88,10 @@ inline void shade_in_lanes(const LaneGlobals<P, N>& lane_globals, const Mesh& me
         auto done = [&](std::size_t k, const auto& lane_out, std::size_t live) {
             using Layout = OutputLayout<typename P::Out>;
             const std::size_t i = first + k;
-            if (Layout::is_float_array && live == std::size_t(N)) {
-                lanes::scatter_to_floats<N>(lane_out, out + i);
-            } else {
+            bool stored = false;
+            if constexpr (Layout::is_float_array)
+                if (live == std::size_t(N)) lanes::scatter_to_floats<N>(lane_out, out + i), stored = true;
+            if (!stored) {
                 const auto outs = lanes::scatter_outputs<N, typename P::Out>(lane_out);
                 for (std::size_t j = 0; j < live; ++j) out[i + j] = Layout::to_floats(outs[j]);
             }

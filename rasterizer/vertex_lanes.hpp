@@ -148,7 +148,7 @@ template <int N, typename Out, typename LaneOut>
 
 // The lanes' Out into N vertices' floats (OutputLayout's, for an Out of floats only: its members'
 // floats in order), each member straight from its lanes: a float4 by 4x4 transposes, any other
-// member lane by lane. (scatter_outputs and a copy of each vertex did the same in twice the stores.)
+// member lane by lane: one store a float4, not scatter_outputs' and then a copy's.
 template <int N, std::size_t F, typename M>
 [[gnu::always_inline]] inline void scatter_member(const M& m, std::array<float, F>* out, std::size_t& at) {
     if constexpr (std::is_same_v<M, FloatLanesN<N>>) {
@@ -165,9 +165,9 @@ template <int N, std::size_t F, typename M>
         }
         at += 4;
     } else {
-        static_assert(is_glm_vec_or_mat<M> && is_float_lanes<typename M::value_type>,
-                      "an output the lanes cannot hold: floats, vectors, matrices");
-        for (glm::length_t c = 0; c < M::length(); ++c) scatter_member<N>(m[c], out, at);
+        static_assert(is_glm_vec_or_mat<M>, "an output the lanes cannot hold: floats, vectors, matrices");
+        if constexpr (is_glm_vec_or_mat<M>)
+            for (glm::length_t c = 0; c < M::length(); ++c) scatter_member<N>(m[c], out, at);
     }
 }
 template <int N, std::size_t F, typename LaneOut>
@@ -181,9 +181,9 @@ template <int N, std::size_t F, typename LaneOut>
 // truncated to the member's length; POSITION's w 1 when it has one), the unused lanes repeating
 // vertex `first`.
 //
-// With N live vertices that each have a next one in a stream of 3 or 4 floats, that stream's
-// members are read as 16 bytes a vertex (a float3's reads the next vertex's first float, unused)
-// and turned into lanes by 4x4 transposes: the same floats, a shuffle where there was an insert.
+// With N live vertices in a stream of 3 or 4 floats, each read as 16 bytes (a float3's takes the
+// next vertex's first float, unused, so the last of them must have a next one), the stream's
+// members are made into lanes by 4x4 transposes: the same floats, a shuffle for each insert.
 template <int N, typename LaneIn>
 [[gnu::always_inline]] inline LaneIn fetch_inputs(const Mesh& m, std::size_t first, std::size_t live) {
     std::size_t index[N];
@@ -197,8 +197,10 @@ template <int N, typename LaneIn>
             is_glm_vec_or_mat<L> && L::length() <= S::length() + (decltype(position)::value ? 1 : 0),
             "an input the lanes cannot hold: a float vector no longer than its stream");
         using F = FloatLanesN<N>;
-        if constexpr ((S::length() == 3 || S::length() == 4) && sizeof(S) == S::length() * sizeof(float))
-            if (whole && first + N < stream.size()) {
+        if constexpr ((S::length() == 3 || S::length() == 4) &&
+                      std::is_same_v<typename S::value_type, float> &&
+                      sizeof(S) == S::length() * sizeof(float))
+            if (whole && first + N + (S::length() == 3 ? 1 : 0) <= stream.size()) {
                 std::array<hlsl::Four, N / 4> column[4];
                 for (int q = 0; q < N / 4; ++q) {
                     const S* v = &stream[first + 4 * q];

@@ -726,19 +726,29 @@ struct EveryStreamOf {
     struct Globals {
         float4x4 g_WVP;
     };
-    struct Out {
+    struct Out {  // outputs of every width, a float4 at an odd float, so that each store's place is checked
         float4 SV_Position;
+        float3 TEXCOORD0;
         float4 COLOR0;
-        float4 TEXCOORD0;
+        real TEXCOORD1;
+        float2 TEXCOORD2;
     };
     Out operator()(const In& in, const Globals& g) const {
         Out out;
         out.SV_Position = mul(in.POSITION, g.g_WVP);
-        out.COLOR0 = in.COLOR0 * float4(in.NORMAL, 0.5f);  // not 1: see hlsl_lanes.hpp on x * 1
-        out.TEXCOORD0 = float4(in.TEXCOORD0, in.TEXCOORD1);
+        out.TEXCOORD0 = float3(in.COLOR0) * in.NORMAL;
+        out.COLOR0 = float4(in.TEXCOORD1, in.NORMAL.x, in.COLOR0.w);
+        out.TEXCOORD1 = in.COLOR0.w * 0.5f;  // not 1: see hlsl_lanes.hpp on x * 1
+        out.TEXCOORD2 = in.TEXCOORD0;
         return out;
     }
 };
+
+// Why: the lanes' outputs reach each vertex's floats member by member (vertex_lanes.hpp); a float,
+// float2 and float3 as well as a float4 must land where the one-vertex program puts them.
+TEST(VertexLanes, OutputsOfEveryWidthGiveTheBitsOfOneVertexAtATime) {
+    expect_lanes_equal_one_vertex_at_a_time<EveryStreamOf<>>(8);
+}
 
 // Why: the vertex stage reads a mesh's streams a lane's vertices at a time straight into the lanes
 // when nothing deforms them, and through fetch_vertex when something does (here a morph target);
@@ -749,7 +759,7 @@ TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
     Mesh mesh;
     MorphTarget target;
     std::uint32_t state = 31;
-    for (int i = 0; i < 1031; ++i) {  // 4 chunks of 256, then 7 vertices: 3 of 4 lanes, 7 of 8
+    for (int i = 0; i < 1032; ++i) {  // 4 chunks of 256, then 8 vertices: 4 lanes twice, 8 once
         auto v3 = [&] { return float3(probe_float(state), probe_float(state), probe_float(state)); };
         mesh.positions.push_back(v3()), mesh.normals.push_back(v3());
         mesh.colors.push_back(
@@ -759,26 +769,36 @@ TEST(VertexLanes, EveryStreamReachesTheLanesAsOneVertexAtATime) {
         target.positions.push_back(v3()), target.normals.push_back(v3());
     }
     mesh.targets.push_back(target);
+    // The mesh's last vertex has no next one to read 16 bytes into: that step reads a float a lane
+    // (without spare capacity, so that AddressSanitizer would see a read past the streams). A
+    // second mesh, one vertex shorter, ends in a partial step.
+    for (auto* v : {&mesh.positions, &mesh.normals}) v->shrink_to_fit();
+    Mesh shorter = mesh;
+    for (auto* v : {&shorter.positions, &shorter.normals}) v->pop_back(), v->shrink_to_fit();
+    shorter.colors.pop_back(), shorter.texcoords.pop_back(), shorter.texcoords1.pop_back();
+    shorter.targets[0].positions.pop_back(), shorter.targets[0].normals.pop_back();
     const std::vector<float> weights{0.25f};
     ObjectState s;
     s.proj = hlsl::perspective_fov_lh(1.0, 1.5, 0.5, 10);
     const auto g = make_globals<P::Globals>(s);
     ThreadPool pool(2);
-    for (const int lanes : lane_widths_here())
-        for (const VertexDeform deform : {VertexDeform{}, VertexDeform{&weights, nullptr}}) {
-            SCOPED_TRACE(std::to_string(lanes) + " lanes");
-            std::vector<ClipVertex<OutputLayout<P::Out>::floats>> out;
-            run_vertex_stage(P{}, g, mesh, out, pool, NothingAfter{}, deform, lanes);
-            ASSERT_EQ(out.size(), mesh.vertex_count());
-            const ScopedFloatEnvironment flush;
-            for (std::size_t i = 0; i < out.size(); ++i) {
-                const auto one =
-                    OutputLayout<P::Out>::to_floats(P{}(fetch_vertex<P::In>(mesh, i, deform), g));
-                for (std::size_t f = 0; f < one.size(); ++f)
-                    ASSERT_TRUE(same_bits_or_both_nan(one[f], out[i][f]))
-                        << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
+    for (const Mesh* m : {&mesh, &shorter})
+        for (const int lanes : lane_widths_here())
+            for (const VertexDeform deform : {VertexDeform{}, VertexDeform{&weights, nullptr}}) {
+                SCOPED_TRACE(std::to_string(lanes) + " lanes, " + std::to_string(m->vertex_count()) +
+                             " vertices");
+                std::vector<ClipVertex<OutputLayout<P::Out>::floats>> out;
+                run_vertex_stage(P{}, g, *m, out, pool, NothingAfter{}, deform, lanes);
+                ASSERT_EQ(out.size(), m->vertex_count());
+                const ScopedFloatEnvironment flush;
+                for (std::size_t i = 0; i < out.size(); ++i) {
+                    const auto one =
+                        OutputLayout<P::Out>::to_floats(P{}(fetch_vertex<P::In>(*m, i, deform), g));
+                    for (std::size_t f = 0; f < one.size(); ++f)
+                        ASSERT_TRUE(same_bits_or_both_nan(one[f], out[i][f]))
+                            << "vertex " << i << ", float " << f << (deform.morph_weights ? ", morphed" : "");
+                }
             }
-        }
 }
 
 // Why: the vertex stage's lanes are 4 or 8, 8 only where the CPU has AVX2, and asking for any other
