@@ -157,10 +157,10 @@ template <int N>
 
 // sqrtps: IEEE, as sqrtss. Eight lanes' is one AVX instruction (as two SSE ones, in fours, the
 // 8-lane vertex stage took longer than the 4-lane one: docs/performance.md, item 33), so it is a
-// function of AVX2's,
-// inlined into the vertex stage's loop compiled for it, and called from baseline code (a program's
-// copy that was not inlined) only on a CPU that has it: only that loop runs 8 lanes. It takes and
-// returns FloatLanesN, whose calling convention is the same under every instruction set.
+// function of AVX2's, inlined into the vertex stage's loop compiled for it, and called from
+// baseline code (a program's copy that was not inlined) only on a CPU that has it: only that loop
+// runs 8 lanes. It takes and returns FloatLanesN, whose calling convention is the same under every
+// instruction set.
 [[gnu::always_inline]] inline FloatLanesN<4> sqrt(const FloatLanesN<4>& x) {
     return FloatLanesN<4>(_mm_sqrt_ps(x.vector()));
 }

@@ -82,18 +82,19 @@ inline void shade_in_lanes(const LaneGlobals<P, N>& lane_globals, const Mesh& me
                            std::size_t begin, std::size_t end, const After& after,
                            const VertexDeform& deform) {
     using LaneIn = typename hlsl::LanesOf<P, N>::type::In;
+    // A program in lanes is of floats (hlsl::Float's), so its Out is OutputLayout's floats as they are.
+    static_assert(OutputLayout<typename P::Out>::is_float_array);
     typename P::In in[kVertexBatch];
     for (std::size_t first = begin; first < end; first += kVertexBatch) {
         const std::size_t count = std::min(kVertexBatch, end - first);
         auto done = [&](std::size_t k, const auto& lane_out, std::size_t live) {
-            using Layout = OutputLayout<typename P::Out>;
             const std::size_t i = first + k;
-            bool stored = false;
-            if constexpr (Layout::is_float_array)
-                if (live == std::size_t(N)) lanes::scatter_to_floats<N>(lane_out, out + i), stored = true;
-            if (!stored) {
-                const auto outs = lanes::scatter_outputs<N, typename P::Out>(lane_out);
-                for (std::size_t j = 0; j < live; ++j) out[i + j] = Layout::to_floats(outs[j]);
+            if (live == std::size_t(N)) {
+                lanes::scatter_to_floats<N>(lane_out, out + i);
+            } else {  // the last vertices: past them are the next chunk's, or the end of `out`
+                ShadedVertex<P> tail[N];
+                lanes::scatter_to_floats<N>(lane_out, tail);
+                std::copy_n(tail, live, out + i);
             }
             if constexpr (requires { after.lanes(i, live, lane_out.SV_Position); })
                 after.lanes(i, live, lane_out.SV_Position);

@@ -1,6 +1,6 @@
 // vertex_lanes.hpp — a program's structs between one vertex and hlsl::LanesN's N (hlsl_lanes.hpp):
 // its globals broadcast to every lane, N vertices' inputs gathered lane by lane, and the lanes'
-// outputs scattered back to N vertices. The structs of P = Of<Float> and of Of<LanesN<N>> have the
+// outputs stored into N vertices' floats. The structs of P = Of<Float> and of Of<LanesN<N>> have the
 // same members in the same order (reflect.hpp reads them), float where P has float. Everything here
 // is inlined into the vertex stage's loop (stage1_vertex.hpp), whatever instruction set it is
 // compiled for.
@@ -59,56 +59,51 @@ template <typename S, typename L>
     }
 }
 
+// The four floats at each of N addresses (a float4, or a float3 and the float after it) as the lanes
+// of four FloatLanesN, and back: 4x4 transposes, shuffles only.
+template <int N>
+[[gnu::always_inline]] inline std::array<FloatLanesN<N>, 4> transpose_in(const float* const (&rows)[N]) {
+    std::array<hlsl::Four, N / 4> column[4];
+    for (int q = 0; q < N / 4; ++q) {
+        __m128 r0 = _mm_loadu_ps(rows[4 * q]), r1 = _mm_loadu_ps(rows[4 * q + 1]),
+               r2 = _mm_loadu_ps(rows[4 * q + 2]), r3 = _mm_loadu_ps(rows[4 * q + 3]);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        column[0][q] = r0, column[1][q] = r1, column[2][q] = r2, column[3][q] = r3;
+    }
+    return {hlsl::from_fours<N>(column[0]), hlsl::from_fours<N>(column[1]), hlsl::from_fours<N>(column[2]),
+            hlsl::from_fours<N>(column[3])};
+}
+template <int N>
+[[gnu::always_inline]] inline void transpose_out(const glm::vec<4, FloatLanesN<N>>& v,
+                                                 float* const (&rows)[N]) {
+    const auto x = hlsl::fours<N>(v.x.vector()), y = hlsl::fours<N>(v.y.vector()),
+               z = hlsl::fours<N>(v.z.vector()), w = hlsl::fours<N>(v.w.vector());
+    for (int q = 0; q < N / 4; ++q) {
+        __m128 r0 = x[q], r1 = y[q], r2 = z[q], r3 = w[q];
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(rows[4 * q], r0), _mm_storeu_ps(rows[4 * q + 1], r1);
+        _mm_storeu_ps(rows[4 * q + 2], r2), _mm_storeu_ps(rows[4 * q + 3], r3);
+    }
+}
+
 // Lane k of `l` from s[k] (the inputs: floats, float vectors and matrices only, per vertex).
 template <int N, typename S, typename L>
 [[gnu::always_inline]] inline void gather(const S* const (&s)[N], L& l) {
     if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanesN<N>>) {
         [&]<int... K>(std::integer_sequence<int, K...>) { l = L(typename L::Vector{*s[K]...}); }
         (std::make_integer_sequence<int, N>{});
-    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // 4x4 transposes (shuffles only)
-        static_assert(sizeof(S) == 4 * sizeof(float));             // x, y, z, w contiguous
-        std::array<hlsl::Four, N / 4> x, y, z, w;
-        for (int q = 0; q < N / 4; ++q) {
-            __m128 r0 = _mm_loadu_ps(glm::value_ptr(*s[4 * q])),
-                   r1 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 1])),
-                   r2 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 2])),
-                   r3 = _mm_loadu_ps(glm::value_ptr(*s[4 * q + 3]));
-            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-            x[q] = r0, y[q] = r1, z[q] = r2, w[q] = r3;
-        }
-        l = L(hlsl::from_fours<N>(x), hlsl::from_fours<N>(y), hlsl::from_fours<N>(z), hlsl::from_fours<N>(w));
+    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {
+        static_assert(sizeof(S) == 4 * sizeof(float));  // x, y, z, w contiguous
+        const float* rows[N];
+        for (int k = 0; k < N; ++k) rows[k] = glm::value_ptr(*s[k]);
+        const auto c = transpose_in<N>(rows);
+        l = L(c[0], c[1], c[2], c[3]);
     } else {
         static_assert(is_glm_vec_or_mat<S>, "an input the lanes cannot hold: floats, vectors, matrices");
         for (glm::length_t i = 0; i < S::length(); ++i) {
             const std::remove_cvref_t<decltype((*s[0])[i])>* si[N];
             for (int k = 0; k < N; ++k) si[k] = &(*s[k])[i];
             gather<N>(si, l[i]);
-        }
-    }
-}
-
-// s[k] from lane k of `l`.
-template <int N, typename L, typename S>
-[[gnu::always_inline]] inline void scatter(const L& l, S* const (&s)[N]) {
-    if constexpr (std::is_same_v<S, float> && std::is_same_v<L, FloatLanesN<N>>) {
-        for (int k = 0; k < N; ++k) *s[k] = l[k];
-    } else if constexpr (std::is_same_v<S, glm::vec<4, float>>) {  // 4x4 transposes (shuffles only)
-        static_assert(sizeof(S) == 4 * sizeof(float));             // x, y, z, w contiguous
-        const auto x = hlsl::fours<N>(l.x.vector()), y = hlsl::fours<N>(l.y.vector()),
-                   z = hlsl::fours<N>(l.z.vector()), w = hlsl::fours<N>(l.w.vector());
-        for (int q = 0; q < N / 4; ++q) {
-            __m128 r0 = x[q], r1 = y[q], r2 = z[q], r3 = w[q];
-            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-            _mm_storeu_ps(glm::value_ptr(*s[4 * q]), r0), _mm_storeu_ps(glm::value_ptr(*s[4 * q + 1]), r1);
-            _mm_storeu_ps(glm::value_ptr(*s[4 * q + 2]), r2),
-                _mm_storeu_ps(glm::value_ptr(*s[4 * q + 3]), r3);
-        }
-    } else {
-        static_assert(is_glm_vec_or_mat<S>, "an output the lanes cannot hold: floats, vectors, matrices");
-        for (glm::length_t i = 0; i < S::length(); ++i) {
-            std::remove_cvref_t<decltype((*s[0])[i])>* si[N];
-            for (int k = 0; k < N; ++k) si[k] = &(*s[k])[i];
-            scatter<N>(l[i], si);
         }
     }
 }
@@ -137,32 +132,18 @@ template <int N, typename LaneIn, typename In>
     return l;
 }
 
-// N vertices' Out from the lanes' Out, member by member.
-template <int N, typename Out, typename LaneOut>
-[[gnu::always_inline]] inline std::array<Out, N> scatter_outputs(const LaneOut& l) {
-    std::array<Out, N> out{};
-    for_each_member_of_lanes<N>(l, out.data(),
-                                [](const auto& lane, const auto& members) { scatter<N>(lane, members); });
-    return out;
-}
-
-// The lanes' Out into N vertices' floats (OutputLayout's, for an Out of floats only: its members'
-// floats in order), each member straight from its lanes: a float4 by 4x4 transposes, any other
-// member lane by lane: one store a float4, not scatter_outputs' and then a copy's.
+// The lanes' Out into N vertices' floats (OutputLayout's, for an Out of floats: its members' floats
+// in order), each member straight from its lanes: a float4 by 4x4 transposes, any other member lane
+// by lane.
 template <int N, std::size_t F, typename M>
 [[gnu::always_inline]] inline void scatter_member(const M& m, std::array<float, F>* out, std::size_t& at) {
     if constexpr (std::is_same_v<M, FloatLanesN<N>>) {
         for (int k = 0; k < N; ++k) out[k][at] = m[k];
         at += 1;
     } else if constexpr (std::is_same_v<M, glm::vec<4, FloatLanesN<N>>>) {
-        const auto x = hlsl::fours<N>(m.x.vector()), y = hlsl::fours<N>(m.y.vector()),
-                   z = hlsl::fours<N>(m.z.vector()), w = hlsl::fours<N>(m.w.vector());
-        for (int q = 0; q < N / 4; ++q) {
-            __m128 r0 = x[q], r1 = y[q], r2 = z[q], r3 = w[q];
-            _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-            _mm_storeu_ps(out[4 * q].data() + at, r0), _mm_storeu_ps(out[4 * q + 1].data() + at, r1);
-            _mm_storeu_ps(out[4 * q + 2].data() + at, r2), _mm_storeu_ps(out[4 * q + 3].data() + at, r3);
-        }
+        float* rows[N];
+        for (int k = 0; k < N; ++k) rows[k] = out[k].data() + at;
+        transpose_out<N>(m, rows);
         at += 4;
     } else {
         static_assert(is_glm_vec_or_mat<M>, "an output the lanes cannot hold: floats, vectors, matrices");
@@ -201,16 +182,11 @@ template <int N, typename LaneIn>
                       std::is_same_v<typename S::value_type, float> &&
                       sizeof(S) == S::length() * sizeof(float))
             if (whole && first + N + (S::length() == 3 ? 1 : 0) <= stream.size()) {
-                std::array<hlsl::Four, N / 4> column[4];
-                for (int q = 0; q < N / 4; ++q) {
-                    const S* v = &stream[first + 4 * q];
-                    __m128 r0 = _mm_loadu_ps(glm::value_ptr(v[0])), r1 = _mm_loadu_ps(glm::value_ptr(v[1])),
-                           r2 = _mm_loadu_ps(glm::value_ptr(v[2])), r3 = _mm_loadu_ps(glm::value_ptr(v[3]));
-                    _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-                    column[0][q] = r0, column[1][q] = r1, column[2][q] = r2, column[3][q] = r3;
-                }
+                const float* rows[N];
+                for (int k = 0; k < N; ++k) rows[k] = glm::value_ptr(stream[first + k]);
+                const auto column = transpose_in<N>(rows);
                 for (glm::length_t c = 0; c < L::length(); ++c)
-                    member[c] = c < S::length() ? hlsl::from_fours<N>(column[c]) : F(1.0f);
+                    member[c] = c < S::length() ? column[c] : F(1.0f);
                 return;
             }
         for (glm::length_t c = 0; c < L::length(); ++c)

@@ -552,30 +552,19 @@ void expect_lanes_equal_one_vertex_at_a_time(std::uint32_t seed) {
         using Floats = decltype(OutputLayout<typename P::Out>::to_floats(std::declval<typename P::Out>()));
         std::vector<Floats> lanes;
         std::vector<std::pair<std::size_t, std::size_t>> calls;  // each call's first vertex and count
-        std::size_t direct_matches = 0;
         const auto lane_globals = globals_in_lanes<P, N>(g);
-        // Compiled as the vertex stage compiles it, for N lanes' registers; the one-vertex reference
-        // outside it, in the baseline's code.
+        // Compiled as the vertex stage compiles it, for N lanes' registers, and stored as it stores
+        // them; the one-vertex reference outside it, in the baseline's code.
         hlsl::compiled_for_lanes<N>([&] {
-            run_in_lanes<P, N>(
-                in, count, lane_globals, [&](std::size_t k, const auto& lane_out, std::size_t n) {
-                    using Layout = OutputLayout<typename P::Out>;
-                    calls.emplace_back(k, n);
-                    const auto outs = lanes::scatter_outputs<N, typename P::Out>(lane_out);
-                    for (std::size_t j = 0; j < n; ++j) lanes.push_back(Layout::to_floats(outs[j]));
-                    // The vertex stage's own stores, for an Out of floats: the same bytes.
-                    if constexpr (Layout::is_float_array) {
-                        std::array<Floats, N> direct{};
-                        lanes::scatter_to_floats<N>(lane_out, direct.data());
-                        for (std::size_t j = 0; j < n; ++j)
-                            direct_matches += std::memcmp(&direct[j], &lanes[k + j], sizeof(Floats)) == 0;
-                    } else {
-                        direct_matches += n;
-                    }
-                });
+            run_in_lanes<P, N>(in, count, lane_globals,
+                               [&](std::size_t k, const auto& lane_out, std::size_t n) {
+                                   calls.emplace_back(k, n);
+                                   std::array<Floats, N> floats{};
+                                   lanes::scatter_to_floats<N>(lane_out, floats.data());
+                                   lanes.insert(lanes.end(), floats.begin(), floats.begin() + n);
+                               });
         });
         ASSERT_EQ(lanes.size(), count);
-        EXPECT_EQ(direct_matches, count) << P::name << " in " << N << " lanes: scatter_to_floats differs";
         for (std::size_t c = 0; c < calls.size(); ++c)
             EXPECT_EQ(calls[c], std::pair(c * N, std::min<std::size_t>(N, count - c * N)));
         for (std::size_t i = 0; i < count; ++i) {
